@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(cipg VERSION 0.1.0 DESCRIPTION "Actor-critic learning control benchmark suite (CIPG, RRC, FRRC)" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CIPG_WERROR "Treat compiler warnings as errors" OFF)
+option(CIPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CIPG_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(CIPG_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(CIPG_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CipgCompileOptions)
+include(CipgDependencies)
+
+add_subdirectory(core)
+add_subdirectory(envs)
+add_subdirectory(experiments)
+add_subdirectory(benchmarks)
+
+if(CIPG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

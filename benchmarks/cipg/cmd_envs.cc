@@ -1,0 +1,43 @@
+#include <iostream>
+
+#include "benchmarks/cipg/commands.h"
+#include "core/error.h"
+#include "envs/registry.h"
+
+namespace cipg::cli {
+
+ParamMap parse_assignments(const std::vector<std::string>& items, const std::string& option) {
+  ParamMap out;
+  for (const auto& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(option + " '" + item + "' is not of the form key=value");
+    const std::string key = item.substr(0, eq);
+    if (out.count(key)) throw InputError(option + " sets '" + key + "' twice");
+    out[key] = item.substr(eq + 1);
+  }
+  return out;
+}
+
+int run_envs(const EnvsOptions& o) {
+  if (!o.env.empty()) find_environment(o.env, environment_backends(o.env).empty() ? "" : environment_backends(o.env)[0]);
+  for (const auto& e : environment_registry()) {
+    if (!o.env.empty() && e.id != o.env) continue;
+    if (o.markdown) {
+      std::cout << "### " << e.id << " (" << e.backend << ")\n\n" << e.summary << "\n\n";
+      std::cout << "| parameter | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
+      for (const auto& p : e.params())
+        std::cout << "| `" << p.name << "` | " << p.default_text << " | " << p.unit << " | " << p.valid_values()
+                  << " | " << p.doc << " |\n";
+      std::cout << '\n';
+    } else {
+      std::cout << e.id << "  [backend " << e.backend << "]  " << e.summary << '\n';
+      for (const auto& p : e.params())
+        std::cout << "    " << p.name << " = " << p.default_text << (p.unit.empty() ? "" : " " + p.unit) << "    "
+                  << p.doc << "; " << p.valid_values() << '\n';
+    }
+  }
+  return 0;
+}
+
+}  // namespace cipg::cli

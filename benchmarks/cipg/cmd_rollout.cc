@@ -1,0 +1,44 @@
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "benchmarks/cipg/commands.h"
+#include "core/error.h"
+#include "core/io.h"
+#include "envs/env_text.h"
+#include "envs/registry.h"
+#include "experiments/rollout.h"
+
+namespace cipg::cli {
+
+int run_rollout(const RolloutOptions& o) {
+  const EnvironmentEntry& entry = find_environment(o.env, o.backend);
+  ParamMap params = parse_assignments(o.params, "--param");
+  if (!o.noise)
+    for (const auto& [k, v] : entry.noise_off) params[k] = v;
+  auto env = entry.make(params);
+  const EnvSpec& spec = env->spec();
+
+  require_input(o.actions.empty() != o.policy.empty(), "rollout: give exactly one of --actions or --policy");
+  require_input(o.policy.empty(), "rollout: --policy needs the actor-critic module, which is not built yet");
+  std::vector<int> actions = parse_actions(spec, o.actions);
+  int max_steps = o.max_steps < 0 ? spec.max_episode_steps : o.max_steps;
+  max_steps = std::min<int>(max_steps, static_cast<int>(actions.size()));
+
+  std::vector<double> obs(static_cast<size_t>(spec.observation.dim()));
+  env->reset(o.seed, obs);
+  if (!o.state.empty()) env->set_state(parse_state(spec, o.state));
+
+  std::ostringstream csv;
+  const RolloutSummary summary = write_rollout_csv(*env, scripted_actions(std::move(actions)), max_steps, csv);
+  if (o.out == "-") {
+    std::cout << csv.str();
+  } else {
+    write_file_atomic(o.out, csv.str());
+  }
+  std::cerr << "rollout: " << summary.steps << " steps, return " << summary.total_reward
+            << (summary.terminated ? ", terminated" : summary.truncated ? ", truncated" : "") << '\n';
+  return 0;
+}
+
+}  // namespace cipg::cli

@@ -1,0 +1,17 @@
+# Warnings, determinism and sanitizer flags shared by every cipg target (through cipg_options).
+add_library(cipg_options INTERFACE)
+target_compile_options(cipg_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                                              # identical rounding for a given binary: no fused multiply-add contraction
+                                              -ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports a false -Wrestrict on `"literal" + std::string&&` at -O3 (GCC bug 105329)
+  target_compile_options(cipg_options INTERFACE -Wno-restrict)
+endif()
+if(CIPG_WERROR)
+  target_compile_options(cipg_options INTERFACE -Werror)
+endif()
+if(CIPG_SANITIZE)
+  target_compile_options(cipg_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(cipg_options INTERFACE -fsanitize=address,undefined)
+endif()
+target_include_directories(cipg_options INTERFACE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,10 @@
+# Every dependency comes from Debian's archive (scripts/setup.sh installs them); nothing downloads.
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+add_library(cipg_pcg INTERFACE)
+target_include_directories(cipg_pcg SYSTEM INTERFACE ${PCG_INCLUDE_DIR})

@@ -1,0 +1,85 @@
+#include "envs/registry.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "envs/chain_walk.h"
+#include "envs/mountain_car.h"
+#include "envs/pendulum.h"
+
+namespace cipg {
+namespace {
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+template <class Params, class Env>
+EnvironmentEntry analytic_entry(std::string id, std::string summary, ParamMap noise_off) {
+  EnvironmentEntry e;
+  e.noise_off = std::move(noise_off);
+  e.id = id;
+  e.backend = "analytic";
+  e.summary = std::move(summary);
+  e.make = [id](const ParamMap& values) -> std::unique_ptr<Environment> {
+    return std::make_unique<Env>(make_params<Params>(values, id + " (analytic)"));
+  };
+  e.params = [] {
+    Params defaults;
+    ParamList list;
+    defaults.bind(list);
+    return list.specs();
+  };
+  return e;
+}
+
+std::vector<EnvironmentEntry> build_registry() {
+  std::vector<EnvironmentEntry> r;
+  r.push_back(analytic_entry<ChainParams, ChainWalk>("chain", "20-state chain walk (Lagoudakis & Parr), exact tabular model",
+                                                     {{"success_probability", "1"}}));
+  r.push_back(analytic_entry<PendulumParams, Pendulum>("pendulum", "inverted pendulum on a cart, eq. 31 integrated with RK4",
+                                                          {{"noise_amplitude", "0"}}));
+  r.push_back(analytic_entry<MountainCarParams, MountainCar>("mountain_car", "mountain car, eq. 33", {}));
+  return r;
+}
+
+}  // namespace
+
+const std::vector<EnvironmentEntry>& environment_registry() {
+  static const std::vector<EnvironmentEntry> registry = build_registry();
+  return registry;
+}
+
+std::vector<std::string> environment_ids() {
+  std::vector<std::string> ids;
+  for (const auto& e : environment_registry())
+    if (std::find(ids.begin(), ids.end(), e.id) == ids.end()) ids.push_back(e.id);
+  return ids;
+}
+
+std::vector<std::string> environment_backends(std::string_view id) {
+  std::vector<std::string> backends;
+  for (const auto& e : environment_registry())
+    if (e.id == id) backends.push_back(e.backend);
+  return backends;
+}
+
+const EnvironmentEntry& find_environment(std::string_view id, std::string_view backend) {
+  const auto backends = environment_backends(id);
+  if (backends.empty())
+    throw InputError("unknown environment '" + std::string(id) + "'; valid environments: " + join(environment_ids()));
+  for (const auto& e : environment_registry())
+    if (e.id == id && e.backend == backend) return e;
+  throw InputError("environment '" + std::string(id) + "' has no backend '" + std::string(backend) +
+                   "'; valid backends: " + join(backends));
+}
+
+std::unique_ptr<Environment> make_environment(std::string_view id, std::string_view backend, const ParamMap& params) {
+  auto env = find_environment(id, backend).make(params);
+  if (env->spec().state.dim() > 16) throw std::logic_error("environment state dimension above 16");
+  return env;
+}
+
+}  // namespace cipg

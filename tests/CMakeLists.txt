@@ -1,0 +1,18 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# One executable per area keeps rebuilds small; every test is discovered into CTest.
+function(cipg_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE CIPG_EXE="$<TARGET_FILE:cipg>"
+                                             CIPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+cipg_test(test_core SOURCES test_params.cc LIBS cipg_core)
+cipg_test(test_envs SOURCES test_env_contract.cc test_chain_walk.cc test_pendulum.cc test_mountain_car.cc
+          LIBS cipg_envs)
+cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
+add_dependencies(test_cli cipg)
