@@ -22,6 +22,7 @@ include(CipgDependencies)
 
 add_subdirectory(core)
 add_subdirectory(envs)
+add_subdirectory(algorithms)
 add_subdirectory(experiments)
 add_subdirectory(benchmarks)
 

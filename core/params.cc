@@ -198,6 +198,12 @@ ParamMap ParamList::values() const {
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> ParamList::ordered_values() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& e : entries_) out.emplace_back(e.spec.name, e.get());
+  return out;
+}
+
 std::string ParamList::names() const {
   std::vector<std::string> n;
   for (const auto& e : entries_) n.push_back(e.spec.name);

@@ -74,6 +74,8 @@ class ParamList {
   void apply(const ParamMap& values, std::string_view context);
   /// All current values as text.
   ParamMap values() const;
+  /// All current values as text, in binding order.
+  std::vector<std::pair<std::string, std::string>> ordered_values() const;
   /// Comma-separated list of the bound names.
   std::string names() const;
 

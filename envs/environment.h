@@ -38,6 +38,10 @@ struct SpaceSpec {
 
 /// Static description of an environment instance.
 struct EnvSpec {
+  /// What makes an episode successful: nothing (chain), surviving to the step limit (pendulum),
+  /// reaching a terminal goal (mountain car).
+  enum class Goal { kNone, kSurvive, kReach };
+
   std::string id;       ///< "chain", "pendulum", "mountain_car"
   std::string backend;  ///< "analytic", "bullet", "box2d"
   SpaceSpec state;      ///< valid states for set_state
@@ -47,6 +51,7 @@ struct EnvSpec {
   std::string input_unit;
   int max_episode_steps = 0;  ///< truncation limit
   double gamma = 0;           ///< the paper's discount factor for this task
+  Goal goal = Goal::kNone;
 
   /// Number of discrete actions.
   int num_actions() const { return static_cast<int>(action_names.size()); }

@@ -26,6 +26,12 @@ EnvironmentEntry analytic_entry(std::string id, std::string summary, ParamMap no
   e.make = [id](const ParamMap& values) -> std::unique_ptr<Environment> {
     return std::make_unique<Env>(make_params<Params>(values, id + " (analytic)"));
   };
+  e.resolve = [id](const ParamMap& values) {
+    Params params = make_params<Params>(values, id + " (analytic)");
+    ParamList list;
+    params.bind(list);
+    return list.ordered_values();
+  };
   e.params = [] {
     Params defaults;
     ParamList list;

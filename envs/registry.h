@@ -20,6 +20,8 @@ struct EnvironmentEntry {
   std::function<std::unique_ptr<Environment>(const ParamMap&)> make;  ///< validates its parameters
   std::function<std::vector<ParamSpec>()> params;                     ///< parameters with defaults
   ParamMap noise_off;  ///< parameter values that make the dynamics deterministic
+  /// Every parameter's value after applying `values` over the defaults, in binding order.
+  std::function<std::vector<std::pair<std::string, std::string>>(const ParamMap&)> resolve;
 };
 
 /// Every registered (environment, backend) pair, in listing order.

@@ -7,6 +7,7 @@
 #include "core/io.h"
 #include "envs/env_text.h"
 #include "envs/registry.h"
+#include "experiments/results_io.h"
 #include "experiments/rollout.h"
 
 namespace cipg::cli {
@@ -20,17 +21,22 @@ int run_rollout(const RolloutOptions& o) {
   const EnvSpec& spec = env->spec();
 
   require_input(o.actions.empty() != o.policy.empty(), "rollout: give exactly one of --actions or --policy");
-  require_input(o.policy.empty(), "rollout: --policy needs the actor-critic module, which is not built yet");
-  std::vector<int> actions = parse_actions(spec, o.actions);
   int max_steps = o.max_steps < 0 ? spec.max_episode_steps : o.max_steps;
-  max_steps = std::min<int>(max_steps, static_cast<int>(actions.size()));
+  ActionSource source;
+  if (!o.policy.empty()) {
+    source = policy_actions(read_policy_file(o.policy), spec, o.greedy, derive_seed(o.seed, 7));
+  } else {
+    std::vector<int> actions = parse_actions(spec, o.actions);
+    max_steps = std::min<int>(max_steps, static_cast<int>(actions.size()));
+    source = scripted_actions(std::move(actions));
+  }
 
   std::vector<double> obs(static_cast<size_t>(spec.observation.dim()));
   env->reset(o.seed, obs);
   if (!o.state.empty()) env->set_state(parse_state(spec, o.state));
 
   std::ostringstream csv;
-  const RolloutSummary summary = write_rollout_csv(*env, scripted_actions(std::move(actions)), max_steps, csv);
+  const RolloutSummary summary = write_rollout_csv(*env, source, max_steps, csv);
   if (o.out == "-") {
     std::cout << csv.str();
   } else {

@@ -37,6 +37,25 @@ struct RolloutOptions {
 };
 int run_rollout(const RolloutOptions& o);
 
+/// `cipg run`: one experiment (an algorithm on an environment, over runs) into an output folder.
+struct RunOptions {
+  std::string config;                 ///< TOML configuration file
+  std::string env, backend, algorithm;
+  std::vector<std::string> env_params;  ///< key=value
+  std::vector<std::string> params;      ///< key=value experiment parameters
+  int runs = -1, iterations = -1;
+  long long seed = -1;
+  int threads = 0;
+  std::string out;
+  bool resume = false;
+  bool list_params = false;
+  bool progress = true;
+};
+int run_run(const RunOptions& o);
+
+/// A fresh default output folder name: results/<what>-YYYYmmdd-HHMMSS.
+std::string default_output_folder(const std::string& what);
+
 }  // namespace cipg::cli
 
 namespace cipg::cli {

@@ -33,6 +33,25 @@ void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_rollout(o)}; });
 }
 
+void add_run(CLI::App& app, cipg::cli::RunOptions& o) {
+  auto* cmd = app.add_subcommand("run", "Run one experiment: an algorithm on an environment over independent runs");
+  cmd->add_option("-c,--config", o.config, "TOML configuration file (see configs/)");
+  cmd->add_option("--env", o.env, "Environment: chain, pendulum, mountain_car");
+  cmd->add_option("--backend", o.backend, "Backend: analytic (default), bullet (pendulum), box2d (mountain_car)");
+  cmd->add_option("--algorithm", o.algorithm, "Algorithm: cipg-rrc, cipg-frrc, rlstd-pg, c-pg");
+  cmd->add_option("-p,--env-param", o.env_params, "Environment parameter key=value (repeatable)");
+  cmd->add_option("-s,--set", o.params, "Experiment parameter key=value (repeatable; see --list-params)");
+  cmd->add_option("--runs", o.runs, "Independent runs (default 20)");
+  cmd->add_option("--iterations", o.iterations, "Iterations per run (default: the paper's)");
+  cmd->add_option("--seed", o.seed, "Master seed");
+  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
+  cmd->add_option("-o,--out", o.out, "Output folder (default results/run-<experiment>-<time>)");
+  cmd->add_flag("--resume", o.resume, "Finish the missing runs of an interrupted output folder");
+  cmd->add_flag("--list-params", o.list_params, "Print every experiment parameter with its resolved value and exit");
+  cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_run(o)}; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,6 +62,8 @@ int main(int argc, char** argv) {
   cipg::cli::RolloutOptions rollout;
   add_envs(app, envs);
   add_rollout(app, rollout);
+  cipg::cli::RunOptions run;
+  add_run(app, run);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;
     bool known = false;

@@ -1,0 +1,54 @@
+#include "algorithms/policy.h"
+
+#include <cmath>
+
+namespace cipg {
+
+void GibbsPolicy::probabilities(const Eigen::Ref<const Eigen::VectorXd>& phi, Eigen::Ref<Eigen::VectorXd> probs) const {
+  const int m = num_actions();
+  probs.noalias() = u_.transpose() * phi;  // logits
+  const double top = probs.maxCoeff();
+  double total = 0;
+  for (int a = 0; a < m; ++a) {
+    probs(a) = std::exp(probs(a) - top);
+    total += probs(a);
+  }
+  probs /= total;
+}
+
+int GibbsPolicy::sample(const Eigen::Ref<const Eigen::VectorXd>& probs, Rng& rng) {
+  const double x = rng.uniform();
+  double cumulative = 0;
+  const int m = static_cast<int>(probs.size());
+  for (int a = 0; a < m - 1; ++a) {
+    cumulative += probs(a);
+    if (x < cumulative) return a;
+  }
+  return m - 1;
+}
+
+int GibbsPolicy::greedy(const Eigen::Ref<const Eigen::VectorXd>& phi) const {
+  int best = 0;
+  double best_logit = u_.col(0).dot(phi);
+  for (int a = 1; a < num_actions(); ++a) {
+    const double l = u_.col(a).dot(phi);
+    if (l > best_logit) {
+      best_logit = l;
+      best = a;
+    }
+  }
+  return best;
+}
+
+void GibbsPolicy::compatible_features(const Eigen::Ref<const Eigen::VectorXd>& phi, int action,
+                                      const Eigen::Ref<const Eigen::VectorXd>& probs,
+                                      Eigen::Ref<Eigen::MatrixXd> psi) const {
+  for (int b = 0; b < num_actions(); ++b) psi.col(b) = ((b == action ? 1.0 : 0.0) - probs(b)) * phi;
+}
+
+void GibbsPolicy::ascend(const Eigen::Ref<const Eigen::VectorXd>& phi, int action,
+                         const Eigen::Ref<const Eigen::VectorXd>& probs, double step) {
+  for (int b = 0; b < num_actions(); ++b) u_.col(b) += (step * ((b == action ? 1.0 : 0.0) - probs(b))) * phi;
+}
+
+}  // namespace cipg

@@ -1,0 +1,64 @@
+#include <ctime>
+#include <iostream>
+
+#include "benchmarks/cipg/commands.h"
+#include "core/error.h"
+#include "experiments/jobs.h"
+#include "experiments/results_io.h"
+
+namespace cipg::cli {
+
+std::string default_output_folder(const std::string& what) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  return "results/" + what + "-" + stamp;
+}
+
+int run_run(const RunOptions& o) {
+  ParamMap env_params = parse_assignments(o.env_params, "--env-param");
+  ParamMap params = parse_assignments(o.params, "--set");
+  if (o.runs >= 0) params["runs"] = std::to_string(o.runs);
+  if (o.iterations >= 0) params["iterations"] = std::to_string(o.iterations);
+  if (o.seed >= 0) params["seed"] = std::to_string(o.seed);
+
+  ExperimentSpec spec;
+  if (!o.config.empty()) {
+    require_input(o.env.empty() && o.backend.empty() && o.algorithm.empty(),
+                  "run: --config sets env, backend and algorithm; do not also pass --env, --backend or --algorithm");
+    spec = load_experiment_config(o.config, env_params, params);
+  } else {
+    require_input(!o.env.empty(), "run: give --config FILE or --env (chain, pendulum, mountain_car)");
+    require_input(!o.algorithm.empty(), "run: give --algorithm (cipg-rrc, cipg-frrc, rlstd-pg, c-pg)");
+    spec = make_experiment(o.env, o.backend.empty() ? "analytic" : o.backend, o.algorithm, env_params, params);
+  }
+  if (o.list_params) {
+    ParamList list;
+    spec.bind(list);
+    for (const auto& p : list.specs())
+      std::cout << p.name << " = " << list.get(p.name) << (p.unit.empty() ? "" : " " + p.unit) << "    " << p.doc
+                << "; " << p.valid_values() << '\n';
+    return 0;
+  }
+  const std::string out = o.out.empty() ? default_output_folder("run-" + spec.name()) : o.out;
+  RunnerOptions ro;
+  ro.threads = o.threads;
+  ro.progress = o.progress;
+  ro.label = spec.name();
+  install_interrupt_handlers();
+  const JobsOutcome outcome = execute_jobs({{spec, out}}, ro, o.resume);
+  for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
+  if (!outcome.complete) {
+    std::cerr << "cipg: interrupted; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
+    return 130;
+  }
+  int diverged = 0;
+  for (const auto& r : outcome.runs[0]) diverged += r.diverged ? 1 : 0;
+  std::cerr << "cipg: " << spec.runs << " runs (" << outcome.computed << " computed, " << outcome.reused
+            << " reused), " << diverged << " diverged; results in " << out << '\n';
+  return 0;
+}
+
+}  // namespace cipg::cli

@@ -1,0 +1,90 @@
+#pragma once
+// One experiment = one algorithm on one environment/backend, repeated over independent runs,
+// evaluated after every iteration with the paper's protocol (SPEC.md sections 4-6).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "algorithms/actor_critic.h"
+#include "algorithms/features.h"
+#include "core/params.h"
+
+namespace cipg {
+
+/// The evaluation protocol's parameters.
+struct EvaluationParams {
+  int episodes = 100;   ///< episodes per evaluation [paper]
+  bool greedy = false;  ///< OPEN (evaluation policy): stochastic Gibbs (default) or greedy
+  int max_steps = 0;    ///< episode step limit; 0 = the environment's (3000 pendulum, 5000 car) [paper]
+
+  /// Registers the fields ("eval_episodes", "eval_policy", "eval_max_steps").
+  void bind(ParamList& p);
+};
+
+/// Everything that defines an experiment; resolve() fills in the paper's defaults.
+struct ExperimentSpec {
+  std::string env = "chain";
+  std::string backend = "analytic";
+  std::string algorithm = "cipg-rrc";
+  ParamMap env_params;      ///< environment parameters (validated by the registry)
+  int runs = 20;            ///< independent runs [paper]
+  int iterations = 20;      ///< policy iterations per run [paper: chain 20, pendulum 30, car 20]
+  unsigned long long seed = 1;  ///< master seed; run r uses derive_seed(seed, env, r)
+  AlgorithmParams algorithm_params;
+  FeatureParams features;
+  EvaluationParams evaluation;
+
+  /// Registers runs, iterations, seed and every algorithm, critic, feature and evaluation parameter.
+  void bind(ParamList& p);
+  /// A short name "<env>-<backend>-<algorithm>".
+  std::string name() const;
+};
+
+/// The paper's experiment of `algorithm` on `env` (iterations, m, gamma, beta_c, xi); `overrides`
+/// (parameter name -> text) are applied on top. Throws InputError on unknown names or bad values.
+ExperimentSpec make_experiment(const std::string& env, const std::string& backend, const std::string& algorithm,
+                               const ParamMap& env_params = {}, const ParamMap& overrides = {});
+
+/// Metrics after one iteration (iteration 0 = the initial policy). Fields that do not apply to an
+/// environment are NaN (episode metrics on the chain, value errors elsewhere).
+struct IterationMetrics {
+  int iteration = 0;
+  long long samples = 0;        ///< training samples consumed so far
+  double mean_steps = 0;        ///< evaluation: mean episode length
+  double success_rate = 0;      ///< evaluation: fraction of successful episodes
+  double mse_vstar = 0;         ///< chain: mean over states of (V_hat - V*)^2
+  double mse_vpi = 0;           ///< chain: mean over states of (V_hat - V^{pi_u})^2
+  double theta_norm = 0;        ///< ||theta|| of the critic
+  double u_norm = 0;            ///< ||u|| of the actor
+  double train_cpu_seconds = 0; ///< cumulative training CPU time of this run
+  std::vector<double> left_probability;  ///< chain: P(left | s) for s = 1..N
+};
+
+/// Outcome of one run.
+struct RunResult {
+  int run = 0;
+  unsigned long long seed = 0;
+  std::vector<IterationMetrics> iterations;  ///< 0..completed iterations
+  bool diverged = false;
+  RunFault fault;                  ///< the numerical fault when diverged
+  std::string fault_text;          ///< fault.describe(), kept for reading results back
+  double train_cpu_seconds = 0;
+  double eval_cpu_seconds = 0;
+  Eigen::MatrixXd final_policy;    ///< U (n x m) after the last completed iteration
+};
+
+/// Seed of run `run` of an experiment: shared by every algorithm (common random numbers).
+unsigned long long run_seed(const ExperimentSpec& spec, int run);
+
+/// Runs run `run` of `spec`; `keep_going` is polled between iterations (returning false abandons
+/// the run, which is then reported with fewer iterations and `complete` false).
+RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going,
+                         bool* complete = nullptr, const std::function<void(int)>& on_iteration = {});
+
+/// Per-thread CPU time in seconds.
+double thread_cpu_seconds();
+
+}  // namespace cipg

@@ -1,0 +1,46 @@
+#pragma once
+// Runs many independent runs on a pool of threads. Each run is a pure function of its experiment
+// and run index (its seed is derived from them), and results are delivered per run, so the output
+// is bit-identical whatever the number of threads or the order of completion.
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "experiments/experiment.h"
+
+namespace cipg {
+
+/// One run to execute.
+struct RunTask {
+  const ExperimentSpec* spec = nullptr;
+  int run = 0;
+};
+
+/// How to execute a task list.
+struct RunnerOptions {
+  int threads = 0;         ///< 0 = all hardware threads
+  bool progress = true;    ///< draw a progress line on stderr when it is a terminal
+  std::string label;       ///< prefix of the progress line
+};
+
+/// Executes `tasks` in parallel (largest first); `on_done(index, result)` is called once per
+/// completed run, serialised under a lock. Runs abandoned because of an interrupt (see
+/// interrupt_requested) are not delivered. Returns the number of runs completed.
+size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options,
+                 const std::function<void(size_t, RunResult&&)>& on_done);
+
+/// Relative cost estimate of one run, for scheduling and the progress estimate.
+double estimated_cost(const ExperimentSpec& spec);
+
+/// Installs SIGINT and SIGTERM handlers that request a clean stop.
+void install_interrupt_handlers();
+/// True once SIGINT or SIGTERM was received (or request_interrupt() called).
+bool interrupt_requested();
+/// Requests a clean stop (as a signal would).
+void request_interrupt();
+/// Number of threads `requested` resolves to (0 = hardware concurrency, at least 1).
+int resolve_threads(int requested);
+
+}  // namespace cipg
