@@ -54,6 +54,8 @@ void AlgorithmParams::bind(ParamList& p) {
   p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
   p.enumeration("psi_policy", psi_policy, {"current", "behaviour"},
                 "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
+  p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
+                "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
   critic.bind(p);
 }
 
@@ -129,7 +131,9 @@ bool ActorCritic::run_iteration() {
       return false;
     }
     const double delta = r.reward + discount * critic_->value(phi_next_) - critic_->value(phi_);
-    const double beta = params_.beta0 * params_.beta_c / (params_.beta_c + static_cast<double>(t_));
+    const double clock = params_.beta_clock == AlgorithmParams::BetaClock::kSample ? static_cast<double>(t_)
+                                                                                   : static_cast<double>(iterations_);
+    const double beta = params_.beta0 * params_.beta_c / (params_.beta_c + clock);
     if (!std::isfinite(delta)) {
       NumericalFault f;
       f.kind = NumericalFault::Kind::kNonFinite;

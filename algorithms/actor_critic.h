@@ -8,7 +8,8 @@
 //   RLSTD-PG: RLSTD critic never reset, actions from the live policy u.
 //   c-PG: TD(0) critic, actions from the live policy u.
 // Actor (all four): delta = r + g theta^T phi' - theta^T phi with the critic just updated on the
-// sample, u += beta_t delta psi(s, a), beta_t = beta0 beta_c / (beta_c + t), t a global sample count.
+// sample, u += beta_t delta psi(s, a), beta_t = beta0 beta_c / (beta_c + t), t a global sample count
+// (or, with beta_clock = iteration, the number of completed iterations).
 
 #include <memory>
 #include <string>
@@ -39,11 +40,15 @@ CriticKind algorithm_critic(AlgorithmKind kind);
 /// Parameters of an actor-critic run; paper_algorithm_params() gives the paper's values.
 struct AlgorithmParams {
   enum class PsiPolicy { kCurrent, kBehaviour };
+  enum class BetaClock { kSample, kIteration };
   int samples_per_iteration = 1000;  ///< m [paper: chain 1000, pendulum 3000, car 1000]
   double gamma = 0.9;                ///< discount [paper: chain 0.9, pendulum 0.96; car OPEN 0.99]
   double beta0 = 0.1;                ///< actor step-size scale [paper]
   double beta_c = 100;               ///< actor step-size constant [paper: chain 100, others 1000]
   PsiPolicy psi_policy = PsiPolicy::kCurrent;  ///< OPEN (psi policy): psi at u (Alg. 1) or at u_b
+  /// What t counts in beta_t: samples (SPEC.md default, never reset) or completed iterations (the
+  /// step size is then constant within an iteration). Eq. 30 is garbled; see docs/deviations.md.
+  BetaClock beta_clock = BetaClock::kSample;
   CriticParams critic;               ///< xi: 1e-4 for CIPG, 1 for RLSTD-PG [paper]
 
   /// Registers the fields for listing, validation and assignment.

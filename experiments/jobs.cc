@@ -59,6 +59,7 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
       s.hi.push_back(mi.high);
     }
     Figure f;
+    if (std::string(m.name) == "success_rate") f.y_range = std::make_pair(-0.02, 1.02);
     f.title = job.spec.name() + ": " + m.label;
     f.xlabel = "iteration";
     f.ylabel = m.label;
@@ -69,7 +70,8 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
   return warnings;
 }
 
-JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume) {
+JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
+                         bool figures) {
   JobsOutcome outcome;
   outcome.runs.resize(jobs.size());
   std::vector<std::vector<std::optional<RunResult>>> slots(jobs.size());
@@ -128,7 +130,8 @@ JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOpt
     }
     if (missing.empty()) {
       write_result_tables(jobs[j].dir, jobs[j].spec, outcome.runs[j]);
-      for (auto& w : write_experiment_figures(jobs[j], outcome.runs[j])) outcome.warnings.push_back(w);
+      if (figures)
+        for (auto& w : write_experiment_figures(jobs[j], outcome.runs[j])) outcome.warnings.push_back(w);
       write_file_atomic(jobs[j].dir / "STATUS", "complete\n");
     } else {
       outcome.complete = false;

@@ -9,7 +9,7 @@
 //   runs/run_NNN.json   per-run record (exact values; what --resume reuses)
 //   policies/run_NNN.json  final policy of each run (cipg render / rollout --policy)
 //   raw.csv runs.csv summary.csv   tables (see write_result_tables)
-//   figures/*.png|svg   per-iteration metrics with 95% intervals
+//   figures/*.png|svg   per-iteration metrics with 95% intervals (if figures are requested)
 //   STATUS              "complete", or what is missing
 
 #include <filesystem>
@@ -38,7 +38,8 @@ struct JobsOutcome {
 
 /// Runs every missing run of every job in one parallel pool, writing as it goes. With `resume`
 /// false a job folder must be empty or absent; with `resume` true its config.toml must match.
-JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume);
+JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
+                         bool figures = true);
 
 /// Writes the per-experiment figures of finished runs into dir/figures; returns warnings.
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs);

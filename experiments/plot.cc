@@ -31,7 +31,7 @@ std::string quote(const std::string& s) {
 
 std::string num(double x) { return std::isfinite(x) ? format_double(x) : "NaN"; }
 
-int run_gnuplot(const fs::path& script) {
+int run_gnuplot(const fs::path& script, const fs::path& log) {
   const std::string path = script.string();
   char arg0[] = "gnuplot";
   std::vector<char> arg1(path.begin(), path.end());
@@ -41,6 +41,7 @@ int run_gnuplot(const fs::path& script) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return -1;
@@ -83,8 +84,8 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
     if (!ser.lo.empty())
       body << datq << " index " << s << " using 1:3:4 with filledcurves fs transparent solid 0.18 noborder lc rgb '"
            << color << "' notitle, \\\n     ";
-    body << datq << " index " << s << " using 1:2 with linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color << "' title "
-         << quote(ser.title);
+    body << datq << " index " << s << " using 1:2 with " << (ser.x.size() > 60 ? "lines lw 2" : "linespoints lw 2 pt 7 ps 0.6")
+         << " lc rgb '" << color << "' title " << quote(ser.title);
   }
   body << "\n";
   std::ostringstream script;
@@ -95,11 +96,16 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
          << body.str() << "set terminal svg size 900,560 font 'Sans,11' dynamic\nset output "
          << quote(stem.filename().string() + ".svg") << "\nreplot\nunset output\n";
   write_file_atomic(gp, script.str());
-  const int rc = run_gnuplot(gp);
+  const fs::path log = fs::path(stem.string() + ".log");
+  const int rc = run_gnuplot(gp, log);
   if (rc != 0) {
-    if (error) *error = rc < 0 ? "gnuplot is not installed (apt-get install gnuplot-nox)" : "gnuplot failed on " + gp.string();
+    if (error)
+      *error = rc < 0 ? "gnuplot is not installed (apt-get install gnuplot-nox); figure data and script kept at " + gp.string()
+                      : "gnuplot failed on " + gp.string() + " (see " + log.string() + ")";
     return false;
   }
+  std::error_code ec;
+  fs::remove(log, ec);
   return true;
 }
 

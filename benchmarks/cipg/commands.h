@@ -53,6 +53,29 @@ struct RunOptions {
 };
 int run_run(const RunOptions& o);
 
+/// `cipg figure NAME`: one of the paper's figures on its own (fig2).
+struct FigureOptions {
+  std::string name;
+  std::vector<std::string> env_params;
+  std::vector<std::string> params;
+  int threads = 0;
+  std::string out;
+};
+int run_figure(const FigureOptions& o);
+
+/// `cipg reproduce`: the paper's experimental section, figures, Table I and REPORT.md.
+struct ReproduceCliOptions {
+  std::string profile = "paper";
+  std::string backend = "analytic";
+  std::string out;
+  int threads = 0;
+  bool resume = false;
+  long long seed = 1;
+  bool progress = true;
+  std::string command_line;
+};
+int run_reproduce(const ReproduceCliOptions& o);
+
 /// A fresh default output folder name: results/<what>-YYYYmmdd-HHMMSS.
 std::string default_output_folder(const std::string& what);
 

@@ -52,6 +52,30 @@ void add_run(CLI::App& app, cipg::cli::RunOptions& o) {
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_run(o)}; });
 }
 
+void add_figure(CLI::App& app, cipg::cli::FigureOptions& o) {
+  auto* cmd = app.add_subcommand("figure", "Draw one of the paper's figures on its own (fig2: critic norms)");
+  cmd->add_option("name", o.name, "Figure: fig2")->required();
+  cmd->add_option("-p,--env-param", o.env_params, "Chain parameter key=value (repeatable)");
+  cmd->add_option("-s,--set", o.params,
+                  "Figure parameter key=value: samples, runs, seed, record_every, policy (uniform|optimal), gamma, "
+                  "rlstd_xi, rc_xi, rrc_xi, frrc_xi, chain_sigma");
+  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
+  cmd->add_option("-o,--out", o.out, "Output folder (default results/fig2-<time>)");
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_figure(o)}; });
+}
+
+void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
+  auto* cmd = app.add_subcommand("reproduce", "Reproduce the paper's experiments, figures and Table I with a REPORT.md");
+  cmd->add_option("--profile", o.profile, "paper (default: the paper's protocol), quick, tiny");
+  cmd->add_option("--backend", o.backend, "analytic (default) or physics (pendulum on Bullet, car on Box2D, beside analytic)");
+  cmd->add_option("-o,--out", o.out, "Output folder (default results/reproduce-<profile>-<time>)");
+  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
+  cmd->add_option("--seed", o.seed, "Master seed (default 1)");
+  cmd->add_flag("--resume", o.resume, "Finish an interrupted reproduction in --out, computing only missing runs");
+  cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_reproduce(o)}; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -64,6 +88,11 @@ int main(int argc, char** argv) {
   add_rollout(app, rollout);
   cipg::cli::RunOptions run;
   add_run(app, run);
+  cipg::cli::FigureOptions figure;
+  add_figure(app, figure);
+  cipg::cli::ReproduceCliOptions reproduce;
+  for (int i = 0; i < argc; ++i) reproduce.command_line += (i ? " " : "") + std::string(argv[i]);
+  add_reproduce(app, reproduce);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;
     bool known = false;

@@ -1,0 +1,56 @@
+#pragma once
+// The reproduction's figures (the paper's Figs. 3-4, 6-7, 9-10) and REPORT.md: each headline
+// claim of the paper (SPEC.md section 6) beside our figure with a verdict, Table I as measured
+// here, the OPEN choices used, the ablations and every diverged run.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "experiments/experiment.h"
+#include "experiments/fig2.h"
+#include "experiments/reproduce.h"
+
+namespace cipg {
+
+/// One finished experiment of a reproduction.
+struct ReportJob {
+  std::string variant;  ///< "" for the paper's protocol, else the ablation id
+  ExperimentSpec spec;
+  std::filesystem::path dir;
+  std::vector<RunResult> runs;
+};
+
+/// An ablation of OPEN choices: the same experiments with some parameters changed.
+struct AblationVariant {
+  std::string id;     ///< folder name
+  std::string title;  ///< what changes
+  std::string env;
+  std::vector<std::string> algorithms;
+  ParamMap env_params;
+  ParamMap params;
+};
+
+/// The ablations `cipg reproduce` runs (chain sigma, reward timing, FRRC weight; pendulum and car
+/// step-size clock and evaluation policy).
+std::vector<AblationVariant> ablation_variants();
+
+/// Everything the report needs.
+struct ReportContext {
+  ReproduceOptions options;
+  ReproduceProfile profile;
+  std::filesystem::path out;
+  const Fig2Result* fig2 = nullptr;
+  Fig2Params fig2_params;
+  const std::vector<ReportJob>* jobs = nullptr;
+  double wall_seconds = 0;
+  size_t computed = 0, reused = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Draws figures/fig3, fig4-*, fig6, fig7, fig9, fig10 (PNG and SVG); returns warnings.
+std::vector<std::string> write_paper_figures(const ReportContext& ctx);
+/// Writes REPORT.md and table1.csv into ctx.out.
+void write_report(const ReportContext& ctx);
+
+}  // namespace cipg

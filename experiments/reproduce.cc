@@ -1,0 +1,197 @@
+#include "experiments/reproduce.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "envs/registry.h"
+#include "experiments/fig2.h"
+#include "experiments/jobs.h"
+#include "experiments/plot.h"
+#include "experiments/report.h"
+#include "experiments/stats.h"
+
+namespace cipg {
+namespace fs = std::filesystem;
+
+ReproduceProfile reproduce_profile(const std::string& name) {
+  ReproduceProfile p;
+  p.name = name;
+  if (name == "paper") return p;
+  if (name == "quick") {
+    p.runs = 5;
+    p.eval_episodes = 20;
+    p.chain_iterations = 10;
+    p.pendulum_iterations = 15;
+    p.car_iterations = 10;
+    p.fig2_runs = 10;
+    p.ablation_runs = 3;
+    p.ablation_episodes = 10;
+    return p;
+  }
+  if (name == "tiny") {
+    p.runs = 2;
+    p.eval_episodes = 2;
+    p.chain_iterations = p.pendulum_iterations = p.car_iterations = 2;
+    p.chain_samples = p.pendulum_samples = p.car_samples = 200;
+    p.fig2_runs = 2;
+    p.fig2_samples = 500;
+    p.ablation_runs = 1;
+    p.ablation_episodes = 2;
+    return p;
+  }
+  throw InputError("unknown profile '" + name + "'; valid profiles: paper, quick, tiny");
+}
+
+std::vector<std::string> reproduce_profile_names() { return {"paper", "quick", "tiny"}; }
+
+namespace {
+
+const char* kEnvs[] = {"chain", "pendulum", "mountain_car"};
+
+std::string physics_backend(const std::string& env) {
+  if (env == "pendulum") return "bullet";
+  if (env == "mountain_car") return "box2d";
+  return "analytic";
+}
+
+ParamMap profile_overrides(const ReproduceProfile& p, const std::string& env, unsigned long long seed, bool ablation) {
+  ParamMap o;
+  o["runs"] = std::to_string(ablation ? p.ablation_runs : p.runs);
+  o["eval_episodes"] = std::to_string(ablation ? p.ablation_episodes : p.eval_episodes);
+  o["seed"] = std::to_string(seed);
+  if (env == "chain") {
+    o["iterations"] = std::to_string(p.chain_iterations);
+    o["samples_per_iteration"] = std::to_string(p.chain_samples);
+  } else if (env == "pendulum") {
+    o["iterations"] = std::to_string(p.pendulum_iterations);
+    o["samples_per_iteration"] = std::to_string(p.pendulum_samples);
+  } else {
+    o["iterations"] = std::to_string(p.car_iterations);
+    o["samples_per_iteration"] = std::to_string(p.car_samples);
+  }
+  return o;
+}
+
+std::string reproduce_config_text(const ReproduceOptions& o, const ReproduceProfile& p) {
+  std::ostringstream s;
+  s << "# cipg reproduce invocation\nprofile = \"" << p.name << "\"\nbackend = \"" << o.backend << "\"\nseed = " << o.seed
+    << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << "\nchain_iterations = " << p.chain_iterations
+    << "\npendulum_iterations = " << p.pendulum_iterations << "\ncar_iterations = " << p.car_iterations
+    << "\nchain_samples = " << p.chain_samples << "\npendulum_samples = " << p.pendulum_samples
+    << "\ncar_samples = " << p.car_samples << "\nfig2_runs = " << p.fig2_runs << "\nfig2_samples = " << p.fig2_samples
+    << "\nablations = " << (p.ablations ? "true" : "false") << "\nablation_runs = " << p.ablation_runs
+    << "\nablation_episodes = " << p.ablation_episodes << '\n';
+  return s.str();
+}
+
+}  // namespace
+
+int reproduce(const ReproduceOptions& o) {
+  const ReproduceProfile profile = reproduce_profile(o.profile);
+  require_input(o.backend == "analytic" || o.backend == "physics",
+                "reproduce: unknown backend '" + o.backend + "'; valid backends: analytic, physics");
+  const auto wall_start = std::chrono::steady_clock::now();
+  const fs::path out = o.out;
+  ensure_writable_directory(out, "output folder");
+  const std::string invocation = reproduce_config_text(o, profile);
+  const fs::path invocation_path = out / "reproduce.toml";
+  std::error_code ec;
+  if (o.resume) {
+    if (fs::exists(invocation_path, ec) && read_file(invocation_path, "reproduce.toml") != invocation)
+      throw InputError("cannot resume into '" + out.string() +
+                       "': it was started with a different profile, backend or seed (see its reproduce.toml)");
+  } else if (fs::exists(out, ec) && fs::directory_iterator(out, ec) != fs::directory_iterator()) {
+    throw InputError("output folder '" + out.string() +
+                     "' already holds results; pass --resume to finish them, or choose another --out");
+  }
+  write_file_atomic(invocation_path, invocation);
+  write_file_atomic(out / "STATUS", "running\n");
+
+  // --- the experiments --------------------------------------------------------------------------
+  std::vector<ExperimentJob> jobs;
+  std::vector<ReportJob> report_jobs;
+  auto add = [&](const std::string& variant, const std::string& env, const std::string& backend,
+                 const std::string& algorithm, const ParamMap& env_params, ParamMap overrides, bool ablation) {
+    for (const auto& [k, v] : profile_overrides(profile, env, o.seed, ablation))
+      if (!overrides.count(k)) overrides[k] = v;
+    ExperimentSpec spec = make_experiment(env, backend, algorithm, env_params, overrides);
+    const fs::path dir = variant.empty() ? out / spec.name() : out / "ablations" / variant / spec.name();
+    jobs.push_back({spec, dir});
+    report_jobs.push_back({variant, spec, dir, {}});
+  };
+  for (const char* env : kEnvs) {
+    std::vector<std::string> backends = {"analytic"};
+    if (o.backend == "physics" && std::string(env) != "chain") {
+      const std::string pb = physics_backend(env);
+      find_environment(env, pb);  // a clear error if the physics backend is not built
+      backends.push_back(pb);
+    }
+    for (const auto& backend : backends)
+      for (AlgorithmKind k : kAllAlgorithms) add("", env, backend, algorithm_name(k), {}, {}, false);
+  }
+  if (profile.ablations) {
+    for (const auto& v : ablation_variants()) {
+      for (const auto& alg : v.algorithms) add(v.id, v.env, "analytic", alg, v.env_params, v.params, true);
+    }
+  }
+
+  // --- Fig. 2 (fast; recomputed on resume, deterministic) -------------------------------------
+  Fig2Params fig2;
+  fig2.runs = profile.fig2_runs;
+  fig2.samples = profile.fig2_samples;
+  fig2.seed = o.seed;
+  const Fig2Result fig2_result = run_fig2(fig2, {}, o.threads);
+  std::vector<std::string> warnings = write_fig2(out / "fig2", fig2, {}, fig2_result);
+
+  RunnerOptions ro;
+  ro.threads = o.threads;
+  ro.progress = o.progress;
+  ro.label = "reproduce";
+  JobsOutcome outcome = execute_jobs(jobs, ro, o.resume, /*figures=*/false);
+  for (auto& w : outcome.warnings) warnings.push_back(w);
+
+  if (!outcome.complete) {
+    std::ostringstream status;
+    status << "incomplete: interrupted\n";
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      const int missing = jobs[j].spec.runs - static_cast<int>(outcome.runs[j].size());
+      if (missing > 0) status << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << missing << " of "
+                              << jobs[j].spec.runs << " runs missing\n";
+    }
+    status << "run the same command with --resume to compute only the missing runs\n";
+    write_file_atomic(out / "STATUS", status.str());
+    std::cerr << "cipg: interrupted; " << outcome.computed << " runs finished and kept in " << out.string()
+              << " (see STATUS); rerun with --resume\n";
+    return 130;
+  }
+  for (size_t j = 0; j < jobs.size(); ++j) report_jobs[j].runs = std::move(outcome.runs[j]);
+
+  ReportContext ctx;
+  ctx.options = o;
+  ctx.profile = profile;
+  ctx.out = out;
+  ctx.fig2 = &fig2_result;
+  ctx.fig2_params = fig2;
+  ctx.jobs = &report_jobs;
+  ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  ctx.computed = outcome.computed;
+  ctx.reused = outcome.reused;
+  for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
+  ctx.warnings = warnings;
+  write_report(ctx);
+  write_file_atomic(out / "STATUS", "complete\n");
+  for (const auto& w : warnings) std::cerr << "cipg: warning: " << w << '\n';
+  std::cerr << "cipg: reproduction complete in " << static_cast<int>(ctx.wall_seconds + 0.5) << " s ("
+            << outcome.computed << " runs computed, " << outcome.reused << " reused); see "
+            << (out / "REPORT.md").string() << '\n';
+  return 0;
+}
+
+}  // namespace cipg

@@ -1,0 +1,48 @@
+#pragma once
+// `cipg reproduce`: the paper's whole experimental section (Fig. 2, Figs. 3-4 chain, 6-7 pendulum,
+// 9-10 mountain car, Table I), ablations of the OPEN choices, figures and a REPORT.md that puts
+// every headline number of the paper beside ours with a verdict.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+
+namespace cipg {
+
+/// How much of the paper's protocol to run.
+struct ReproduceProfile {
+  std::string name;
+  int runs = 20;              ///< independent runs per experiment [paper]
+  int eval_episodes = 100;    ///< evaluation episodes per iteration [paper]
+  int chain_iterations = 20, pendulum_iterations = 30, car_iterations = 20;  ///< [paper]
+  int chain_samples = 1000, pendulum_samples = 3000, car_samples = 1000;     ///< m [paper]
+  int fig2_runs = 20, fig2_samples = 5000;  ///< [paper]
+  bool ablations = true;      ///< run the OPEN-choice ablations
+  int ablation_runs = 10;
+  int ablation_episodes = 20;
+};
+
+/// The named profiles: "paper" (the paper's protocol; also the default), "quick" (reduced, minutes
+/// less), "tiny" (a smoke test of every artefact in seconds). Throws InputError for other names.
+ReproduceProfile reproduce_profile(const std::string& name);
+/// Names of the profiles.
+std::vector<std::string> reproduce_profile_names();
+
+/// Options of one invocation.
+struct ReproduceOptions {
+  std::string profile = "paper";
+  std::string backend = "analytic";  ///< "analytic", or "physics" (pendulum on Bullet, car on Box2D, beside analytic)
+  std::filesystem::path out;
+  int threads = 0;
+  bool resume = false;
+  bool progress = true;
+  unsigned long long seed = 1;
+  std::string command_line;  ///< recorded in REPORT.md
+};
+
+/// Runs the reproduction; returns the process exit code (0 complete, 130 interrupted).
+int reproduce(const ReproduceOptions& options);
+
+}  // namespace cipg
