@@ -64,6 +64,8 @@ std::string scalar_text(const toml::node& node, const std::string& key, const Pa
     return s->get();
   }
   if (wants_text) throw wrong(node.is_boolean() ? "boolean" : node.is_number() ? "number" : "non-scalar");
+  if (spec && spec->kind == ParamSpec::Kind::kBoolean && !node.is_boolean())
+    throw wrong(node.is_number() ? "number" : "non-scalar");
   if (auto i = node.as_integer()) return std::to_string(i->get());
   if (auto f = node.as_floating_point()) {
     if (!std::isfinite(f->get())) throw InputError(origin + ": key '" + key + "' is not finite");
@@ -165,15 +167,14 @@ void write_result_tables(const fs::path& dir, const ExperimentSpec& spec, const 
   const size_t n_states = runs.empty() || runs[0].iterations.empty() ? 0 : runs[0].iterations[0].left_probability.size();
   {
     std::ostringstream raw;
-    raw << "run,seed,iteration,samples,status,mean_steps,success_rate,mse_vstar,mse_vpi,theta_norm,u_norm,train_cpu_s";
+    raw << "run,seed,iteration,samples,status,mean_steps,success_rate,mse_vstar,mse_vpi,theta_norm,u_norm";
     for (size_t s = 1; s <= n_states; ++s) raw << ",p_left_" << s;
     raw << '\n';
     for (const auto& r : runs)
       for (const auto& m : r.iterations) {
         raw << r.run << ',' << r.seed << ',' << m.iteration << ',' << m.samples << ',' << (r.diverged ? "diverged" : "ok")
             << ',' << csv_number(m.mean_steps) << ',' << csv_number(m.success_rate) << ',' << csv_number(m.mse_vstar)
-            << ',' << csv_number(m.mse_vpi) << ',' << csv_number(m.theta_norm) << ',' << csv_number(m.u_norm) << ','
-            << format_double(m.train_cpu_seconds);
+            << ',' << csv_number(m.mse_vpi) << ',' << csv_number(m.theta_norm) << ',' << csv_number(m.u_norm);
         for (double p : m.left_probability) raw << ',' << csv_number(p);
         raw << '\n';
       }

@@ -19,7 +19,7 @@ void write_run_record(const std::filesystem::path& dir, const ExperimentSpec& sp
 /// Reads a per-run record if it exists and belongs to `spec` (same resolved configuration).
 std::optional<RunResult> read_run_record(const std::filesystem::path& dir, const ExperimentSpec& spec, int run);
 
-/// Writes raw.csv (one row per run and iteration), runs.csv (one row per run: status, fault,
+/// Writes raw.csv (one row per run and iteration; no timings, so it is bit-reproducible), runs.csv (one row per run: status, fault,
 /// times) and summary.csv (one row per iteration: mean and 95% interval over non-diverged runs,
 /// with the number of runs used and excluded) into `dir`, atomically.
 void write_result_tables(const std::filesystem::path& dir, const ExperimentSpec& spec,

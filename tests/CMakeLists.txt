@@ -16,4 +16,6 @@ cipg_test(test_envs SOURCES test_env_contract.cc test_chain_walk.cc test_pendulu
           LIBS cipg_envs)
 cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
-cipg_test(test_algorithms SOURCES test_critics.cc LIBS cipg_algorithms)
+cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc LIBS cipg_experiments)
+cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_experiments)
+add_dependencies(test_experiments cipg)

@@ -1,0 +1,209 @@
+// The Gibbs actor, the i.i.d. actor-critic learners and their evaluation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "algorithms/actor_critic.h"
+#include "algorithms/evaluation.h"
+#include "algorithms/policy.h"
+#include "envs/chain_walk.h"
+#include "envs/registry.h"
+#include "experiments/experiment.h"
+#include "experiments/runner.h"
+
+namespace cipg {
+namespace {
+
+Eigen::MatrixXd random_matrix(int r, int c, uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd m(r, c);
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < c; ++j) m(i, j) = rng.uniform(-2, 2);
+  return m;
+}
+
+TEST(GibbsPolicy, ProbabilitiesSumToOneAndFollowTheLogits) {
+  GibbsPolicy pi(5, 3);
+  pi.parameters() = random_matrix(5, 3, 1);
+  Eigen::VectorXd phi = random_matrix(5, 1, 2), probs(3);
+  pi.probabilities(phi, probs);
+  EXPECT_NEAR(probs.sum(), 1.0, 1e-15);
+  const Eigen::VectorXd logits = pi.parameters().transpose() * phi;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_NEAR(std::log(probs(a) / probs(b)), logits(a) - logits(b), 1e-12);
+  // huge logits do not overflow (max-logit subtraction)
+  pi.parameters() *= 1e4;
+  pi.probabilities(phi, probs);
+  EXPECT_TRUE(probs.allFinite());
+  EXPECT_NEAR(probs.sum(), 1.0, 1e-15);
+}
+
+// psi(s, a) is the gradient of log pi_u(a|s): central differences with h = 1e-6 agree to 1e-8
+// (their truncation error is O(h^2) ~ 1e-12 times the third derivative; measured 3e-10).
+TEST(GibbsPolicy, CompatibleFeaturesAreTheScoreFunction) {
+  const int n = 4, m = 3;
+  GibbsPolicy pi(n, m);
+  pi.parameters() = random_matrix(n, m, 3);
+  const Eigen::VectorXd phi = random_matrix(n, 1, 4);
+  Eigen::VectorXd probs(m);
+  pi.probabilities(phi, probs);
+  Eigen::MatrixXd psi(n, m);
+  for (int a = 0; a < m; ++a) {
+    pi.compatible_features(phi, a, probs, psi);
+    for (int i = 0; i < n; ++i)
+      for (int b = 0; b < m; ++b) {
+        GibbsPolicy plus = pi, minus = pi;
+        const double h = 1e-6;
+        plus.parameters()(i, b) += h;
+        minus.parameters()(i, b) -= h;
+        Eigen::VectorXd pp(m), pm(m);
+        plus.probabilities(phi, pp);
+        minus.probabilities(phi, pm);
+        const double fd = (std::log(pp(a)) - std::log(pm(a))) / (2 * h);
+        EXPECT_NEAR(psi(i, b), fd, 1e-8) << a << " " << i << " " << b;
+      }
+    // ascend() adds step * psi without forming it
+    GibbsPolicy stepped = pi;
+    stepped.ascend(phi, a, probs, 0.5);
+    EXPECT_LT((stepped.parameters() - pi.parameters() - 0.5 * psi).cwiseAbs().maxCoeff(), 1e-15);
+  }
+}
+
+TEST(GibbsPolicy, SamplingFollowsTheProbabilities) {
+  Eigen::VectorXd probs(3);
+  probs << 0.2, 0.5, 0.3;
+  Rng rng(5);
+  int counts[3] = {0, 0, 0};
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) ++counts[GibbsPolicy::sample(probs, rng)];
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(counts[a] / double(n), probs(a), 0.006);  // 4 binomial standard errors
+}
+
+// TD(0) with one-hot (tabular) features under the uniform policy converges to V^pi of the exact
+// tabular model (V^pi ranges 0.10..3.04). Measured max |v - V^pi| over the 20 states: 0.595 after
+// 20000 i.i.d. samples, 0.210 after 1e5, 0.108 after 4e5 (the step size is then still
+// 0.1 * 1000 / (1000 + 400000^(2/3)) = 0.016, so the remaining error is sampling noise).
+// Bound 0.2 at 4e5 samples, and the error must have shrunk since 20000.
+TEST(Td0Critic, ConvergesToTheTabularValueOfAFixedPolicy) {
+  ChainWalk env;
+  const ChainTabular model = env.tabular();
+  const Eigen::VectorXd left = Eigen::VectorXd::Constant(20, 0.5);
+  const Eigen::VectorXd v_pi = chain_policy_value(model, left, 0.9);
+  Td0Critic critic(20, {});
+  Rng rng(17);
+  env.seed(18);
+  Eigen::VectorXd phi(20), next(20);
+  double s[1], o[1];
+  double early = 0;
+  for (int k = 1; k <= 400000; ++k) {
+    env.sample_state(rng, {s, 1});
+    env.set_state({s, 1});
+    const StepResult r = env.step(rng.bernoulli(0.5) ? kChainLeft : kChainRight, {o, 1});
+    phi.setZero();
+    next.setZero();
+    phi(static_cast<int>(s[0]) - 1) = 1;
+    next(static_cast<int>(o[0]) - 1) = 1;
+    ASSERT_TRUE(critic.update(phi, r.reward, 0.9, next));
+    if (k == 20000) early = (critic.theta() - v_pi).cwiseAbs().maxCoeff();
+  }
+  const double late = (critic.theta() - v_pi).cwiseAbs().maxCoeff();
+  EXPECT_LT(late, 0.2);
+  EXPECT_LT(late, early);
+}
+
+// CIPG-RRC on the chain with the paper's parameters (SPEC defaults), runs 0-9 of master seed 1,
+// 20 iterations. Measured mean P(optimal action | s) after 20 iterations: >= 0.971 in states 1-8
+// and 13-20, 0.869 and 0.915 in states 9 and 12, 0.646 and 0.668 in the middle states 10 and 11,
+// where V* has its kink and the sigma = 4 RBFs cannot separate the two sides (so the paper's
+// "near optimal" holds away from the middle only). Bounds: 0.95, 0.8 and 0.55. The mean MSE
+// against V* falls from 26.4 (iteration 1) to 0.76 (2) and 0.157 (20).
+TEST(Cipg, LearnsTheChainsOptimalPolicyAwayFromTheMiddle) {
+  ExperimentSpec spec = make_experiment("chain", "analytic", "cipg-rrc", {}, {{"runs", "10"}});
+  std::vector<std::vector<double>> p_opt(20);
+  std::vector<double> mse1, mse2, mse20;
+  for (int run = 0; run < spec.runs; ++run) {
+    const RunResult r = run_experiment(spec, run, {});
+    ASSERT_FALSE(r.diverged);
+    ASSERT_EQ(r.iterations.size(), 21u);
+    const auto& left = r.iterations[20].left_probability;
+    for (int s = 0; s < 20; ++s) p_opt[s].push_back(s < 10 ? left[s] : 1 - left[s]);
+    mse1.push_back(r.iterations[1].mse_vstar);
+    mse2.push_back(r.iterations[2].mse_vstar);
+    mse20.push_back(r.iterations[20].mse_vstar);
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  for (int s = 1; s <= 20; ++s) {
+    const double bound = (s <= 8 || s >= 13) ? 0.95 : (s == 9 || s == 12) ? 0.8 : 0.55;
+    EXPECT_GT(mean(p_opt[s - 1]), bound) << "state " << s;
+  }
+  EXPECT_LT(mean(mse2), mean(mse1));
+  EXPECT_LT(mean(mse20), mean(mse2));
+  EXPECT_LT(mean(mse20), 0.4);
+}
+
+TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
+  auto env = make_environment("chain");
+  auto features = make_feature_map(env->spec(), {});
+  for (AlgorithmKind kind : kAllAlgorithms) {
+    AlgorithmParams p = paper_algorithm_params(kind, "chain");
+    p.samples_per_iteration = 100;
+    ActorCritic ac(kind, p, *env, *features, 3);
+    ASSERT_TRUE(ac.run_iteration());
+    ASSERT_TRUE(ac.run_iteration());
+    const bool cipg = kind == AlgorithmKind::kCipgRrc || kind == AlgorithmKind::kCipgFrrc;
+    EXPECT_EQ(ac.critic().samples(), cipg ? 100 : 200) << algorithm_name(kind);
+    EXPECT_EQ(ac.total_samples(), 200);
+  }
+}
+
+// Absurd settings force both fault kinds: a denominator threshold of 1 flags the first
+// 1 + v^T P u below 1; a TD(0) step size of 1e6 makes the c-PG critic blow up to infinity.
+TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
+  auto env = make_environment("chain");
+  auto features = make_feature_map(env->spec(), {});
+  AlgorithmParams p = paper_algorithm_params(AlgorithmKind::kCipgRrc, "chain");
+  p.critic.min_denominator = 1;
+  ActorCritic critic_fault(AlgorithmKind::kCipgRrc, p, *env, *features, 1);
+  EXPECT_FALSE(critic_fault.run_iteration());
+  EXPECT_EQ(critic_fault.fault().iteration, 1);
+  EXPECT_EQ(critic_fault.fault().source, "critic");
+  EXPECT_EQ(critic_fault.fault().fault.kind, NumericalFault::Kind::kSmallDenominator);
+  EXPECT_GE(critic_fault.fault().fault.sample, 0);
+  EXPECT_FALSE(critic_fault.run_iteration());  // a faulted learner stays stopped
+
+  p = paper_algorithm_params(AlgorithmKind::kCpg, "chain");
+  p.critic.td_alpha0 = 1e6;
+  ActorCritic blow_up(AlgorithmKind::kCpg, p, *env, *features, 1);
+  EXPECT_FALSE(blow_up.run_iteration());
+  EXPECT_EQ(blow_up.fault().source, "critic");
+  EXPECT_EQ(blow_up.fault().fault.kind, NumericalFault::Kind::kNonFinite);
+  EXPECT_NE(blow_up.fault().describe().find("critic fault in iteration 1: non-finite value"), std::string::npos);
+}
+
+TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {
+  auto env = make_environment("mountain_car", "analytic", {{"max_episode_steps", "300"}});
+  auto features = make_feature_map(env->spec(), {});
+  GibbsPolicy pi(features->dim(), 3);  // uniform policy: rarely reaches the goal in 300 steps
+  const EpisodeStats st = evaluate_policy(*env, *features, pi, 20, 1, false);
+  EXPECT_EQ(st.episodes, 20);
+  EXPECT_GT(st.mean_steps, 0);
+  EXPECT_LE(st.mean_steps, 300);
+  EXPECT_GE(st.success_rate, 0);
+  EXPECT_LE(st.success_rate, 1);
+  EXPECT_EQ(evaluate_policy(*env, *features, pi, 20, 1, false).mean_steps, st.mean_steps);  // seeded
+  // a pendulum that never fails within the limit is a success
+  auto pend = make_environment("pendulum", "analytic", {{"max_episode_steps", "5"}, {"noise_amplitude", "0"}});
+  auto pf = make_feature_map(pend->spec(), {});
+  GibbsPolicy none(pf->dim(), 3);
+  none.parameters().col(1).setConstant(50);  // always "no force" from a near-upright start
+  const EpisodeStats ps = evaluate_policy(*pend, *pf, none, 10, 2, true);
+  EXPECT_EQ(ps.mean_steps, 5);
+  EXPECT_EQ(ps.success_rate, 1);
+}
+
+}  // namespace
+}  // namespace cipg

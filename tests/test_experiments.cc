@@ -1,0 +1,206 @@
+// Experiments end to end: configuration files, output folders, determinism, resume, Fig. 2,
+// the tiny reproduction and policy files, through the library and the real executable.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "experiments/fig2.h"
+#include "experiments/results_io.h"
+#include "experiments/stats.h"
+#include "tests/cli_harness.h"
+
+namespace cipg {
+namespace {
+namespace fs = std::filesystem;
+using testing::make_temp_dir;
+using testing::run_cipg;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Stats, StudentIntervalMatchesTheTextbook) {
+  EXPECT_NEAR(student_t_975(1), 12.7062, 1e-4);
+  EXPECT_NEAR(student_t_975(19), 2.09302, 1e-5);
+  EXPECT_NEAR(student_t_975(60), 2.00030, 1e-4);
+  EXPECT_NEAR(student_t_975(1000), 1.96234, 1e-4);
+  const MeanInterval m = mean_interval({1, 2, 3, 4, std::nan("")});
+  EXPECT_EQ(m.n, 4);
+  EXPECT_DOUBLE_EQ(m.mean, 2.5);
+  // s = sqrt(5/3), half width = t_3 s / 2
+  EXPECT_NEAR(m.high - m.mean, 3.18245 * std::sqrt(5.0 / 3.0) / 2, 1e-4);
+}
+
+// At k = 1999 samples RRC (xi 1e-4) has the total ridge xi (k + 1) = 0.2 of RC (xi 0.2): the two
+// batch systems are the same matrix, so in every run their norms meet there; the mean curves
+// therefore cross within one recording interval of k = 1999.
+TEST(Fig2, RcAndRrcCrossWhereTheirRidgesAreEqual) {
+  Fig2Params p;
+  p.runs = 3;
+  p.samples = 2600;
+  p.record_every = 1;
+  const Fig2Result r = run_fig2(p, {}, 2);
+  const NormCurve& rc = r.curve("rc");
+  const NormCurve& rrc = r.curve("rrc");
+  EXPECT_NEAR(rc.theta_norm[1998].mean, rrc.theta_norm[1998].mean, 1e-9 * rc.theta_norm[1998].mean);  // k = 1999
+  for (const auto& c : r.crossings)
+    if (c.a == "rc" && c.b == "rrc") {
+      EXPECT_GT(c.sample, 1990);
+      EXPECT_LT(c.sample, 2010);
+    }
+  EXPECT_EQ(r.curve("frrc-2n").diverged_runs, 0);
+}
+
+TEST(Config, ResolvedConfigurationReadsBackToTheSameExperiment) {
+  const ExperimentSpec spec =
+      make_experiment("pendulum", "analytic", "cipg-frrc", {{"noise_amplitude", "5"}}, {{"runs", "3"}, {"critic_xi", "0.001"}});
+  const std::string text = experiment_config_toml(spec);
+  const ExperimentSpec back = parse_experiment_config(text, "test");
+  EXPECT_EQ(experiment_config_toml(back), text);
+  EXPECT_EQ(back.runs, 3);
+  EXPECT_EQ(back.algorithm_params.critic.xi, 0.001);
+  EXPECT_EQ(back.algorithm_params.samples_per_iteration, 3000);
+  EXPECT_EQ(back.iterations, 30);
+  EXPECT_NE(text.find("noise_amplitude = 5"), std::string::npos);
+}
+
+struct BadConfig {
+  std::string name, text, message;
+};
+void PrintTo(const BadConfig& b, std::ostream* os) { *os << b.name; }
+class ConfigErrors : public ::testing::TestWithParam<BadConfig> {};
+
+TEST_P(ConfigErrors, NameTheKeyAndWhatIsValid) {
+  try {
+    parse_experiment_config(GetParam().text, "bad.toml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(GetParam().message), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Experiments, ConfigErrors,
+    ::testing::Values(
+        BadConfig{"unknown_key", "env = \"chain\"\nalgorithm = \"c-pg\"\nepochs = 3\n", "unknown key 'epochs'; valid keys"},
+        BadConfig{"wrong_type", "env = \"chain\"\nalgorithm = \"c-pg\"\nruns = \"five\"\n", "key 'runs' has a string value"},
+        BadConfig{"float_for_int", "env = \"chain\"\nalgorithm = \"c-pg\"\nruns = 2.5\n", "'runs' = '2.5' is invalid"},
+        BadConfig{"out_of_range", "env = \"chain\"\nalgorithm = \"c-pg\"\ngamma = 1.5\n", "'gamma' = '1.5' is invalid; expected a finite number in [0, 1]"},
+        BadConfig{"nan", "env = \"chain\"\nalgorithm = \"c-pg\"\nbeta0 = nan\n", "key 'beta0' is not finite"},
+        BadConfig{"unknown_env", "env = \"acrobot\"\nalgorithm = \"c-pg\"\n", "unknown environment 'acrobot'"},
+        BadConfig{"unknown_algorithm", "env = \"chain\"\nalgorithm = \"ppo\"\n", "unknown algorithm 'ppo'"},
+        BadConfig{"unknown_env_param", "env = \"chain\"\nalgorithm = \"c-pg\"\n[env_params]\nslip = 0.2\n", "unknown key 'env_params.slip'"},
+        BadConfig{"bool_type", "env = \"chain\"\nalgorithm = \"c-pg\"\neval_greedy = 1\n", "key 'eval_greedy' has a number value; expected true or false"},
+        BadConfig{"choice_type", "env = \"chain\"\nalgorithm = \"c-pg\"\npsi_policy = 2\n", "key 'psi_policy' has a number value; expected one of: current, behaviour"},
+        BadConfig{"syntax", "env = \"chain\nalgorithm", "not valid TOML"},
+        BadConfig{"missing_env", "algorithm = \"c-pg\"\n", "key 'env' is required"}),
+    [](const ::testing::TestParamInfo<BadConfig>& param_info) { return param_info.param.name; });
+
+// Same seed, same raw results, bit for bit, for 1 and 2 worker threads.
+TEST(Determinism, RawResultsAreIdenticalForOneAndTwoThreads) {
+  const std::string dir = make_temp_dir("determinism");
+  for (const char* env : {"chain", "pendulum"}) {
+    std::string raw[2];
+    for (int t = 1; t <= 2; ++t) {
+      const std::string out = dir + "/" + env + std::to_string(t);
+      const auto r = run_cipg({"run", "--env", env, "--algorithm", "cipg-frrc", "--runs", "4", "--iterations", "3", "-s",
+                               "samples_per_iteration=300", "-s", "eval_episodes=3", "-j", std::to_string(t), "-o", out});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      raw[t - 1] = slurp(out + "/raw.csv");
+      EXPECT_EQ(slurp(out + "/STATUS"), "complete\n");
+    }
+    EXPECT_FALSE(raw[0].empty());
+    EXPECT_EQ(raw[0], raw[1]) << env;
+  }
+  fs::remove_all(dir);
+}
+
+// Removing finished runs and resuming recomputes exactly them, with identical results.
+TEST(Resume, RecomputesOnlyMissingRunsWithIdenticalResults) {
+  const std::string dir = make_temp_dir("resume");
+  const std::vector<std::string> args = {"run", "--env", "mountain_car", "--algorithm", "c-pg", "--runs", "4",
+                                         "--iterations", "2", "-s", "samples_per_iteration=200", "-s", "eval_episodes=2",
+                                         "-o", dir + "/out"};
+  ASSERT_EQ(run_cipg(args).exit_code, 0);
+  const std::string raw = slurp(dir + "/out/raw.csv");
+  fs::remove(dir + "/out/runs/run_001.json");
+  fs::remove(dir + "/out/runs/run_003.json");
+  fs::remove(dir + "/out/raw.csv");
+  std::vector<std::string> again = args;
+  const auto refused = run_cipg(again);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("already holds results; pass --resume"), std::string::npos);
+  again.push_back("--resume");
+  const auto r = run_cipg(again);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("2 computed, 2 reused"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir + "/out/raw.csv"), raw);
+  // a different configuration may not resume into the folder
+  again[8] = "3";  // --iterations 3
+  const auto mismatch = run_cipg(again);
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_NE(mismatch.err.find("config.toml differs"), std::string::npos) << mismatch.err;
+  fs::remove_all(dir);
+}
+
+TEST(Run, ConfigFileAndPolicyFileRoundTrip) {
+  const std::string dir = make_temp_dir("run_config");
+  {
+    std::ofstream cfg(dir + "/c.toml");
+    cfg << "env = \"chain\"\nalgorithm = \"cipg-rrc\"\nruns = 2\niterations = 2\n[env_params]\nreward_timing = \"left\"\n";
+  }
+  auto r = run_cipg({"run", "--config", dir + "/c.toml", "-o", dir + "/a"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // the resolved configuration reproduces the run
+  r = run_cipg({"run", "--config", dir + "/a/config.toml", "-o", dir + "/b"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(dir + "/a/raw.csv"), slurp(dir + "/b/raw.csv"));
+  EXPECT_NE(slurp(dir + "/a/config.toml").find("reward_timing = \"left\""), std::string::npos);
+  for (const char* f : {"raw.csv", "runs.csv", "summary.csv", "figures/mse_vstar.png", "figures/mse_vstar.svg",
+                        "policies/run_000.json", "runs/run_001.json"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "a" / f)) << f;
+  // the policy drives a rollout
+  r = run_cipg({"rollout", "--env", "chain", "--policy", dir + "/a/policies/run_000.json", "--state", "3", "--max-steps", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::parse_csv(r.out).size(), 7u);
+  const PolicyFile pf = read_policy_file(dir + "/a/policies/run_000.json");
+  EXPECT_EQ(pf.u.rows(), 12);
+  EXPECT_EQ(pf.u.cols(), 2);
+  EXPECT_EQ(pf.iterations, 2);
+  // a policy cannot drive another environment
+  r = run_cipg({"rollout", "--env", "pendulum", "--policy", dir + "/a/policies/run_000.json", "--max-steps", "5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("learned on 'chain'"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The tiny profile runs every stage of the reproduction and writes every artefact.
+TEST(Reproduce, TinyProfileWritesEveryArtefact) {
+  const std::string dir = make_temp_dir("reproduce");
+  const auto r = run_cipg({"reproduce", "--profile", "tiny", "-o", dir + "/out", "--no-progress"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path out = fs::path(dir) / "out";
+  for (const char* f : {"REPORT.md", "STATUS", "reproduce.toml", "table1.csv", "fig2/norms.csv", "fig2/crossings.csv",
+                        "fig2/fig2.png", "fig2/fig2.svg", "figures/fig3.png", "figures/fig3.svg", "figures/fig4-cipg-rrc.png",
+                        "figures/fig6.png", "figures/fig7.svg", "figures/fig9.png", "figures/fig10.png",
+                        "chain-analytic-cipg-rrc/raw.csv", "pendulum-analytic-c-pg/summary.csv",
+                        "mountain_car-analytic-rlstd-pg/policies/run_001.json",
+                        "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string report = slurp(out / "REPORT.md");
+  for (const char* needle : {"## Verdicts", "| figure | paper's claim | paper | ours | verdict |", "Fig. 2", "Fig. 3",
+                             "Fig. 4", "Fig. 6", "Fig. 7", "Figs. 9-10", "## Table I", "## OPEN choices used",
+                             "## Ablations", "## Diverged runs"})
+    EXPECT_NE(report.find(needle), std::string::npos) << needle;
+  EXPECT_EQ(slurp(out / "STATUS"), "complete\n");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cipg
