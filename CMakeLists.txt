@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CIPG_WERROR "Treat compiler warnings as errors" OFF)
+option(CIPG_NATIVE "Use AVX2/FMA (x86-64-v3) if the build machine has them" OFF)
 option(CIPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CIPG_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(CIPG_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})

@@ -76,12 +76,15 @@ GradientCorrectionCritic::GradientCorrectionCritic(int n, Regularization regular
       p_(2 * n, 2 * n),
       rho_(2 * n),
       b_(2 * n),
-      d_(n),
-      u_(2 * n),
-      pu_(2 * n),
-      col_(2 * n),
-      vp_(2 * n),
-      row_(2 * n) {
+      u1_(2 * n),
+      u2_(2 * n),
+      a1_(2 * n),
+      a2_(2 * n),
+      a3_(2 * n),
+      b1_(2 * n),
+      b2_(2 * n),
+      b3_(2 * n),
+      d_(n) {
   reset();
 }
 
@@ -107,56 +110,70 @@ void GradientCorrectionCritic::reset() {
   fault_ = {};
 }
 
-bool GradientCorrectionCritic::sherman_morrison(const char* step) {
-  // P <- P - (P u)(v^T P) / (1 + v^T P u), with pu_ = P u and vp_ = v^T P already computed;
-  // v^T P u is evaluated as (v^T P) u.
-  const double den = 1.0 + vp_.dot(u_);
-  if (!(std::fabs(den) >= params_.min_denominator))
-    return fail(std::isfinite(den) ? NumericalFault::Kind::kSmallDenominator : NumericalFault::Kind::kNonFinite, step,
-                den);
-  pu_ /= den;
-  p_.noalias() -= pu_ * vp_;
-  return true;
-}
-
-bool GradientCorrectionCritic::regularize(int j) {
-  // adds w e_j e_j^T to G:  P <- P - w P[:,j] P[j,:] / (1 + w P[j,j])
-  const double den = 1.0 + reg_weight_ * p_(j, j);
-  if (!(std::fabs(den) >= params_.min_denominator))
-    return fail(std::isfinite(den) ? NumericalFault::Kind::kSmallDenominator : NumericalFault::Kind::kNonFinite,
-                "regularization", den, j);
-  col_ = p_.col(j) * (reg_weight_ / den);
-  row_ = p_.row(j);
-  p_.noalias() -= col_ * row_;
-  return true;
+bool GradientCorrectionCritic::check(double den, const char* step, int index) {
+  if (std::fabs(den) >= params_.min_denominator) return true;
+  return fail(std::isfinite(den) ? NumericalFault::Kind::kSmallDenominator : NumericalFault::Kind::kNonFinite, step,
+              den, index);
 }
 
 bool GradientCorrectionCritic::update(const Eigen::Ref<const Eigen::VectorXd>& phi, double reward, double discount,
                                       const Eigen::Ref<const Eigen::VectorXd>& phi_next) {
   if (fault_) return false;
-  const int n = n_;
-  // rank-1 step 1: u1 = [phi; phi], v1 = [phi - g phi'; 0]
-  u_.head(n) = phi;
-  u_.tail(n) = phi;
-  pu_.noalias() = p_ * u_;
+  const int n = n_, n2 = 2 * n_;
+  u1_.head(n) = phi;
+  u1_.tail(n) = phi;
+  u2_.head(n) = discount * phi_next;
+  u2_.tail(n) = phi;
   d_ = phi - discount * phi_next;
-  vp_.noalias() = d_.transpose() * p_.topRows(n);
-  if (!sherman_morrison("rank-2 u1 v1")) return false;
-  // rank-1 step 2: u2 = [g phi'; phi], v2 = [0; phi]
-  u_.head(n) = discount * phi_next;
-  pu_.noalias() = p_ * u_;
-  vp_.noalias() = phi.transpose() * p_.bottomRows(n);
-  if (!sherman_morrison("rank-2 u2 v2")) return false;
-  // sustained regularisation
-  if (regularization_ == Regularization::kEveryCoordinate) {
-    for (int j = 0; j < 2 * n; ++j)
-      if (!regularize(j)) return false;
-  } else if (regularization_ == Regularization::kCyclicCoordinate) {
-    if (!regularize(next_p_)) return false;
-    next_p_ = (next_p_ + 1) % (2 * n);
+  a1_.noalias() = p_ * u1_;                     // P u1
+  a2_.noalias() = p_ * u2_;                     // P u2
+  b1_.noalias() = d_.transpose() * p_.topRows(n);      // v1^T P, v1 = [d; 0]
+  b2_.noalias() = phi.transpose() * p_.bottomRows(n);  // v2^T P, v2 = [0; phi]
+
+  // eq. 17: first Sherman-Morrison step
+  const double den1 = 1.0 + b1_.dot(u1_);
+  if (!check(den1, "rank-2 u1 v1")) return false;
+  a1_ /= den1;
+  // eq. 18 on D = P - a1 b1: D u2 and v2^T D from the vectors already computed
+  const double v2_p_u1 = b2_.dot(u1_);
+  a2_.noalias() -= b1_.dot(u2_) * a1_;
+  b2_.noalias() -= (v2_p_u1 / den1) * b1_;
+  const double den2 = 1.0 + b2_.dot(u2_);
+  if (!check(den2, "rank-2 u2 v2")) return false;
+  a2_ /= den2;
+
+  b_.noalias() += reward * u1_;
+
+  bool cyclic = regularization_ == Regularization::kCyclicCoordinate;
+  if (cyclic) {
+    // eq. 20 on D2 = D - a2 b2: its column and row p and diagonal entry from the factors
+    const int p = next_p_;
+    a3_ = p_.col(p) - b1_(p) * a1_ - b2_(p) * a2_;
+    b3_ = p_.row(p) - a1_(p) * b1_ - a2_(p) * b2_;
+    const double den3 = 1.0 + reg_weight_ * a3_(p);
+    if (!check(den3, "regularization", p)) return false;
+    a3_ *= reg_weight_ / den3;
+    next_p_ = (p + 1) % n2;
   }
-  b_.head(n) += reward * phi;
-  b_.tail(n) += reward * phi;
+  // one pass over P for all rank-1 terms
+  if (cyclic) {
+    for (int j = 0; j < n2; ++j) p_.col(j) -= b1_(j) * a1_ + b2_(j) * a2_ + b3_(j) * a3_;
+  } else {
+    for (int j = 0; j < n2; ++j) p_.col(j) -= b1_(j) * a1_ + b2_(j) * a2_;
+  }
+
+  if (regularization_ == Regularization::kEveryCoordinate) {
+    // eq. 19: P <- P - xi P[:,j] P[j,:] / (1 + xi P[j,j]) for j = 1..2n, in order
+    for (int j = 0; j < n2; ++j) {
+      const double den = 1.0 + reg_weight_ * p_(j, j);
+      if (!check(den, "regularization", j)) return false;
+      a3_ = p_.col(j) * (reg_weight_ / den);
+      b3_ = p_.row(j);
+      for (int c = 0; c < n2; ++c) p_.col(c) -= b3_(c) * a3_;
+    }
+  }
+  // rho_k = P_k b_k, as the paper computes it: an O(n) recursive update of rho is cheaper but
+  // drifts from P b by eps |P| |b| per step, which at xi = 1e-7 (|P| ~ 1e7) costs 400x accuracy
   rho_.noalias() = p_ * b_;
   ++samples_;
   if (!std::isfinite(rho_.sum())) return fail(NumericalFault::Kind::kNonFinite, "rho", rho_.sum());

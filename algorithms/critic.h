@@ -106,11 +106,20 @@ class RlstdCritic final : public Critic {
 /// RC, RRC and FRRC: recursive LSTD with gradient correction (paper eq. 14-20) solving
 /// G_k rho = b_k for rho = [theta; w] (2n), with per-sample rank-2 term
 ///   u1 v1^T + u2 v2^T,  u1 = [phi; phi], v1 = [phi - g phi'; 0], u2 = [g phi'; phi], v2 = [0; phi],
-/// b += [r phi; r phi], and the regularisation of the variant after the rank-2 step:
+/// b += [r phi; r phi] = r u1, and the regularisation of the variant after the rank-2 step:
 ///   RC   none:                            G_k = xi I + sum samples
 ///   RRC  xi e_j e_j^T for every j:        G_k = xi (k + 1) I + sum samples            (O(n^3))
 ///   FRRC w e_p e_p^T for one cyclic p:    G_k = xi I + sum samples + w sum_i e_{p_i} e_{p_i}^T
 ///        with w = xi (literal) or 2n xi (OPEN frrc weight)                              (O(n^2))
+///
+/// The Sherman-Morrison steps are those of eq. 17-18 (and 19-20), in the same order with the same
+/// denominators, evaluated without re-reading P between them: with P u1, P u2, v1^T P and v2^T P
+/// computed once,
+///   den1 = 1 + v1^T P u1,             a1 = P u1 / den1,          b1 = v1^T P
+///   D u2 = P u2 - a1 (b1 u2),         v2^T D = v2^T P - (v2^T P u1 / den1) b1
+///   den2 = 1 + (v2^T D) u2,           a2 = D u2 / den2,          b2 = v2^T D
+///   FRRC: D2 = D - a2 b2^T; den3 = 1 + w D2[p,p]; a3 = w D2[:,p] / den3; b3 = D2[p,:]
+/// and P <- P - a1 b1^T - a2 b2^T (- a3 b3^T) in a single pass; then rho = P b.
 class GradientCorrectionCritic final : public Critic {
  public:
   enum class Regularization { kNone, kEveryCoordinate, kCyclicCoordinate };
@@ -131,17 +140,17 @@ class GradientCorrectionCritic final : public Critic {
   int next_coordinate() const { return next_p_; }
 
  private:
-  bool sherman_morrison(const char* step);
-  bool regularize(int j);
+  bool check(double den, const char* step, int index = -1);
   CriticParams params_;
   Regularization regularization_;
   double reg_weight_;
   int next_p_ = 0;
-  Eigen::MatrixXd p_;         // 2n x 2n
-  Eigen::VectorXd rho_, b_;   // 2n
-  Eigen::VectorXd d_;         // n work
-  Eigen::VectorXd u_, pu_, col_;  // 2n work
-  Eigen::RowVectorXd vp_, row_;   // 1 x 2n work
+  Eigen::MatrixXd p_;                  // P, 2n x 2n
+  Eigen::VectorXd rho_, b_;            // 2n
+  Eigen::VectorXd u1_, u2_;            // 2n work
+  Eigen::VectorXd a1_, a2_, a3_;       // 2n work: column factors of the rank-1 terms
+  Eigen::RowVectorXd b1_, b2_, b3_;    // 1 x 2n work: row factors
+  Eigen::VectorXd d_;                  // n work
 };
 
 /// TD(0) [Sutton 1988], discounted: delta = r + g v^T phi' - v^T phi, v += alpha_t delta phi,

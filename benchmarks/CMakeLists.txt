@@ -5,6 +5,6 @@ target_link_libraries(cipg PRIVATE cipg_experiments CLI11::CLI11)
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   # One Google Benchmark executable; each area adds its file here.
-  add_executable(cipg_bench micro/bench_envs.cc)
+  add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc)
   target_link_libraries(cipg_bench PRIVATE cipg_experiments benchmark::benchmark_main)
 endif()

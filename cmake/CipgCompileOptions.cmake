@@ -7,6 +7,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # GCC 12 reports a false -Wrestrict on `"literal" + std::string&&` at -O3 (GCC bug 105329)
   target_compile_options(cipg_options INTERFACE -Wno-restrict)
 endif()
+if(CIPG_NATIVE)
+  # AVX2 + FMA (x86-64-v3) when the build machine has them: 1.5-2x on the critics' matrix updates.
+  # Not -march=native: GCC 12 reports false maybe-uninitialized warnings in its AVX-512 headers.
+  # Results are bit-identical for a given binary, not across instruction sets (docs/determinism.md).
+  include(CheckCXXSourceRuns)
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                        CIPG_HOST_HAS_AVX2_FMA)
+  if(CIPG_HOST_HAS_AVX2_FMA)
+    target_compile_options(cipg_options INTERFACE -march=x86-64-v3)
+  endif()
+endif()
 if(CIPG_WERROR)
   target_compile_options(cipg_options INTERFACE -Werror)
 endif()

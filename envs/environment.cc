@@ -40,13 +40,16 @@ void Environment::reset(std::span<double> observation) {
 }
 
 StepResult Environment::step(int action, std::span<double> observation) {
-  const EnvSpec& s = spec();
-  if (action < 0 || action >= s.num_actions())
-    throw InputError(s.id + ": action " + std::to_string(action) + " is out of range; expected 0.." +
-                     std::to_string(s.num_actions() - 1));
+  if (num_actions_ < 0) {
+    num_actions_ = spec().num_actions();
+    max_episode_steps_ = spec().max_episode_steps;
+  }
+  if (action < 0 || action >= num_actions_)
+    throw InputError(spec().id + ": action " + std::to_string(action) + " is out of range; expected 0.." +
+                     std::to_string(num_actions_ - 1));
   StepResult result = advance(action);
   ++elapsed_steps_;
-  result.truncated = !result.terminated && elapsed_steps_ >= s.max_episode_steps;
+  result.truncated = !result.terminated && elapsed_steps_ >= max_episode_steps_;
   observe(observation);
   return result;
 }

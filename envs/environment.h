@@ -119,6 +119,8 @@ class Environment {
  private:
   Rng rng_;
   int elapsed_steps_ = 0;
+  int num_actions_ = -1;        // spec().num_actions(), cached on the first step
+  int max_episode_steps_ = 0;   // spec().max_episode_steps, cached with it
 };
 
 /// Validates `state` against `spec` (size, finiteness, bounds); returns an error text or "".

@@ -27,7 +27,7 @@ struct PendulumParams {
   double force_magnitude = 50.0; ///< N: actions are -F, 0, +F [paper]
   double noise_amplitude = 10.0; ///< N: uniform force noise in [-a, a]; 0 switches it off [paper]
   double dt = 0.1;               ///< s per control step [paper]
-  int substeps = 4;              ///< RK4 substeps per control step
+  int substeps = 2;              ///< RK4 substeps per control step (one-step error <= 4.7e-6 rad; see docs/models.md)
   double failure_angle = 1.5707963267948966;  ///< rad: terminal when |theta| exceeds it [paper]
   double start_range = 0.2;      ///< start theta, theta_dot ~ U[-r, r] [choice]
   double sample_rate_range = 2.0;  ///< training theta_dot ~ U[-r, r] rad/s (theta ~ U[-pi/2, pi/2]) [choice]

@@ -48,8 +48,10 @@ TEST(Pendulum, IntegratorConvergesAtFourthOrder) {
   }
 }
 
-// At the default 4 substeps the one-step angle error over the training box stays below 1e-6 rad
-// (measured maximum 3.1e-7 rad over 20000 random states and forces; 1e-6 is about 3x above it).
+// At the default 2 substeps the one-step error over the training box (|theta| <= pi/2,
+// |theta_dot| <= 3, any action with noise) is at most 4.7e-6 rad and 4.7e-5 rad/s (measured over
+// 20000 random states and forces against 2048 substeps); bounds 1e-5 and 1e-4. That is ~1/1000 of
+// the per-step effect of the +-10 N force noise (~9e-3 rad).
 TEST(Pendulum, DefaultSubstepsAreAccurate) {
   const PendulumParams p;
   Rng rng(1);
@@ -62,34 +64,44 @@ TEST(Pendulum, DefaultSubstepsAreAccurate) {
     worst_theta = std::max(worst_theta, std::fabs(a.theta - b.theta));
     worst_rate = std::max(worst_rate, std::fabs(a.theta_dot - b.theta_dot));
   }
-  EXPECT_LT(worst_theta, 1e-6);
-  EXPECT_LT(worst_rate, 1e-5);
+  EXPECT_LT(worst_theta, 1e-5);
+  EXPECT_LT(worst_rate, 1e-4);
 }
 
-// With F = 0 the cart-pole conserves energy and horizontal momentum; RK4's drift over 10 s of
-// 0.1 s steps is the only change.
+// With F = 0 the cart-pole conserves energy and horizontal momentum; RK4's drift is the only
+// change. Measured worst drift over 10 s (100 steps) from three swinging starts: energy 4.7e-3 J
+// (of m g l = 9.8 J) and momentum 7.0e-4 kg m/s at the default 2 substeps, 1.6e-4 J and
+// 3.9e-5 kg m/s at 4, 5.6e-6 J and 2.6e-6 kg m/s at 8. Bounds 10x the default's (5e-2, 7e-3);
+// the drift must also shrink at RK4's order (at least 2^3.5 per doubling; measured 2^4.1 to 2^4.9).
 TEST(Pendulum, ConservesEnergyAndMomentumWithoutForce) {
-  PendulumParams p = quiet();
-  p.failure_angle = 3.2;  // let it swing through the whole test
-  p.max_episode_steps = 1000000;
-  Pendulum env(p);
-  for (const CartPoleState start : {CartPoleState{0.3, 0.0, 0, 0}, CartPoleState{-1.0, 1.5, 0.2, -0.4},
-                                    CartPoleState{1.5, -2.0, 0, 0.3}}) {
+  auto drift = [](int substeps, const CartPoleState& start) {
+    PendulumParams p = quiet();
+    p.failure_angle = 3.2;  // let it swing through the whole test
+    p.max_episode_steps = 1000000;
+    p.substeps = substeps;
+    Pendulum env(p);
     const double state0[4] = {start.theta, start.theta_dot, start.x, start.x_dot};
     env.set_state(state0);
     const double e0 = cartpole_energy(p, start), p0 = cartpole_momentum(p, start);
     double obs[2], st[4];
-    double worst_e = 0, worst_p = 0;
+    std::pair<double, double> worst{0, 0};
     for (int t = 0; t < 100; ++t) {
       env.step(1, obs);  // action 1 = no force
       env.get_state(st);
-      // the pole swings through |theta| > pi/2 here; failure is switched off by failure_angle
       const CartPoleState s{st[0], st[1], st[2], st[3]};
-      worst_e = std::max(worst_e, std::fabs(cartpole_energy(p, s) - e0));
-      worst_p = std::max(worst_p, std::fabs(cartpole_momentum(p, s) - p0));
+      worst.first = std::max(worst.first, std::fabs(cartpole_energy(p, s) - e0));
+      worst.second = std::max(worst.second, std::fabs(cartpole_momentum(p, s) - p0));
     }
-    EXPECT_LT(worst_e, 2e-4) << "energy drift from theta " << start.theta;
-    EXPECT_LT(worst_p, 2e-4) << "momentum drift from theta " << start.theta;
+    return worst;
+  };
+  const int default_substeps = PendulumParams{}.substeps;
+  for (const CartPoleState start : {CartPoleState{0.3, 0.0, 0, 0}, CartPoleState{-1.0, 1.5, 0.2, -0.4},
+                                    CartPoleState{1.5, -2.0, 0, 0.3}}) {
+    const auto coarse = drift(default_substeps, start), fine = drift(2 * default_substeps, start);
+    EXPECT_LT(coarse.first, 5e-2) << "energy drift from theta " << start.theta;
+    EXPECT_LT(coarse.second, 7e-3) << "momentum drift from theta " << start.theta;
+    EXPECT_GT(std::log2(coarse.first / fine.first), 3.5) << start.theta;
+    EXPECT_GT(std::log2(coarse.second / fine.second), 3.5) << start.theta;
   }
 }
 
