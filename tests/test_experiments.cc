@@ -102,6 +102,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"missing_env", "algorithm = \"c-pg\"\n", "key 'env' is required"}),
     [](const ::testing::TestParamInfo<BadConfig>& param_info) { return param_info.param.name; });
 
+TEST(Config, EveryShippedConfigurationParses) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(CIPG_SOURCE_DIR) / "configs")) {
+    if (entry.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(load_experiment_config(entry.path())) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 3);
+}
+
 // Same seed, same raw results, bit for bit, for 1 and 2 worker threads.
 TEST(Determinism, RawResultsAreIdenticalForOneAndTwoThreads) {
   const std::string dir = make_temp_dir("determinism");
