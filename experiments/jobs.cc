@@ -81,6 +81,9 @@ JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOpt
     const ExperimentJob& job = jobs[j];
     const std::string config = experiment_config_toml(job.spec);
     const fs::path config_path = job.dir / "config.toml";
+    std::error_code probe;
+    if (fs::exists(job.dir, probe) && !fs::is_directory(job.dir, probe))
+      throw InputError("output folder '" + job.dir.string() + "' exists and is not a folder");
     if (!resume && !folder_is_empty(job.dir))
       throw InputError("output folder '" + job.dir.string() +
                        "' already holds results; pass --resume to finish them, or choose another --out");

@@ -17,9 +17,13 @@ std::string slurp(const std::string& path) {
 }
 }  // namespace
 
-CommandResult run_cipg(const std::vector<std::string>& args) {
-  const std::string dir = make_temp_dir("cli_run");
-  const std::string out_path = dir + "/stdout", err_path = dir + "/stderr";
+BackgroundRun start_cipg(const std::vector<std::string>& args) {
+  BackgroundRun run;
+  run.dir = make_temp_dir("cli_run");
+  run.out_path = run.dir + "/stdout";
+  run.err_path = run.dir + "/stderr";
+  const std::string& out_path = run.out_path;
+  const std::string& err_path = run.err_path;
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
@@ -32,15 +36,22 @@ CommandResult run_cipg(const std::vector<std::string>& args) {
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
+  run.pid = pid;
+  return run;
+}
+
+CommandResult wait_cipg(const BackgroundRun& run) {
   int status = 0;
-  waitpid(pid, &status, 0);
+  waitpid(run.pid, &status, 0);
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  std::filesystem::remove_all(dir);
+  r.out = slurp(run.out_path);
+  r.err = slurp(run.err_path);
+  std::filesystem::remove_all(run.dir);
   return r;
 }
+
+CommandResult run_cipg(const std::vector<std::string>& args) { return wait_cipg(start_cipg(args)); }
 
 std::string make_temp_dir(const std::string& name) {
   static int counter = 0;

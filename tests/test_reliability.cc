@@ -1,0 +1,145 @@
+// Reliability: interrupted and resumed work, bad input on every command, pinned results.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "tests/cli_harness.h"
+
+namespace cipg {
+namespace {
+namespace fs = std::filesystem;
+using testing::make_temp_dir;
+using testing::run_cipg;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int count_records(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "runs", ec)) n += e.path().extension() == ".json" ? 1 : 0;
+  return n;
+}
+
+// SIGINT and SIGTERM mid-run: finished runs are kept, STATUS names the missing ones, the exit code
+// is 130, no temporary file is left, and --resume completes with results identical to an
+// uninterrupted run.
+TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
+  const std::string dir = make_temp_dir("interrupt");
+  auto args = [&](const std::string& out) {
+    return std::vector<std::string>{"run", "--env", "pendulum", "--algorithm", "cipg-rrc", "--runs", "12", "--iterations",
+                                    "6", "-s", "eval_episodes=5", "-j", "2", "--no-progress", "-o", out};
+  };
+  ASSERT_EQ(run_cipg(args(dir + "/reference")).exit_code, 0);
+  const std::string reference = slurp(dir + "/reference/raw.csv");
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = dir + "/interrupted" + std::to_string(sig);
+    const auto bg = testing::start_cipg(args(out));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (count_records(out) < 2 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_EQ(kill(bg.pid, sig), 0);
+    const auto r = testing::wait_cipg(bg);
+    const int kept = count_records(out);
+    if (kept == 12) {
+      // the whole run finished before the signal arrived: nothing to test for this signal
+      EXPECT_EQ(r.exit_code, 0);
+      continue;
+    }
+    EXPECT_EQ(r.exit_code, 130) << r.err;
+    EXPECT_NE(r.err.find("interrupted"), std::string::npos);
+    EXPECT_GE(kept, 2);
+    const std::string status = slurp(out + "/STATUS");
+    EXPECT_NE(status.find("incomplete: " + std::to_string(12 - kept) + " of 12 runs missing"), std::string::npos)
+        << status;
+    EXPECT_FALSE(fs::exists(out + "/raw.csv"));  // aggregates wait for every run
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    auto again = args(out);
+    again.push_back("--resume");
+    const auto resumed = run_cipg(again);
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find(std::to_string(12 - kept) + " computed, " + std::to_string(kept) + " reused"),
+              std::string::npos)
+        << resumed.err;
+    EXPECT_EQ(slurp(out + "/raw.csv"), reference);
+    EXPECT_EQ(slurp(out + "/STATUS"), "complete\n");
+  }
+  fs::remove_all(dir);
+}
+
+struct BadInput {
+  std::string name;
+  std::vector<std::string> args;
+  std::string message;
+};
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+class BadInputs : public ::testing::TestWithParam<BadInput> {};
+
+// Every class of bad input: one message naming the input, the value and what is valid; exit code
+// 2; nothing written.
+TEST_P(BadInputs, ExitWithCode2AndAClearMessage) {
+  const std::string dir = make_temp_dir("bad_input");
+  std::vector<std::string> args;
+  for (auto a : GetParam().args) {
+    const auto at = a.find("@DIR");
+    if (at != std::string::npos) a.replace(at, 4, dir);
+    args.push_back(a);
+  }
+  {
+    std::ofstream(dir + "/bad.toml") << "env = \"chain\"\nalgorithm = \"cipg-rrc\"\nxi = 3\n";
+    std::ofstream(dir + "/policy.json") << "{\"format\": \"cipg-policy-1\", \"config\": 3}";
+    std::ofstream(dir + "/notjson.json") << "{ not json";
+    std::ofstream(dir + "/file") << "x";
+  }
+  const auto before = std::distance(fs::directory_iterator(dir), fs::directory_iterator());
+  std::string message = GetParam().message;
+  if (const auto at = message.find("@DIR"); at != std::string::npos) message.replace(at, 4, dir);
+  const auto r = run_cipg(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), before);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Commands, BadInputs,
+    ::testing::Values(
+        BadInput{"run_unknown_env", {"run", "--env", "cartpole", "--algorithm", "c-pg", "-o", "@DIR/o"}, "unknown environment 'cartpole'"},
+        BadInput{"run_unknown_algorithm", {"run", "--env", "chain", "--algorithm", "ppo", "-o", "@DIR/o"}, "unknown algorithm 'ppo'; valid algorithms: cipg-rrc, cipg-frrc, rlstd-pg, c-pg"},
+        BadInput{"run_unknown_backend", {"run", "--env", "pendulum", "--backend", "mujoco", "--algorithm", "c-pg", "-o", "@DIR/o"}, "has no backend 'mujoco'"},
+        BadInput{"run_unknown_param", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "lr=1", "-o", "@DIR/o"}, "unknown parameter 'lr'; valid parameters: runs"},
+        BadInput{"run_bad_value", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "gamma=2", "-o", "@DIR/o"}, "'gamma' = '2' is invalid; expected a finite number in [0, 1]"},
+        BadInput{"run_nan", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "beta0=nan", "-o", "@DIR/o"}, "'beta0' = 'nan' is invalid"},
+        BadInput{"run_inf", {"run", "--env", "chain", "--algorithm", "c-pg", "-p", "end_reward=inf", "-o", "@DIR/o"}, "'end_reward' = 'inf' is invalid"},
+        BadInput{"run_malformed_assignment", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "gamma", "-o", "@DIR/o"}, "--set 'gamma' is not of the form key=value"},
+        BadInput{"run_missing_config", {"run", "--config", "@DIR/none.toml", "-o", "@DIR/o"}, "config file '@DIR/none.toml' cannot be read"},
+        BadInput{"run_bad_config_key", {"run", "--config", "@DIR/bad.toml", "-o", "@DIR/o"}, "unknown key 'xi'"},
+        BadInput{"run_unwritable_out", {"run", "--env", "chain", "--algorithm", "c-pg", "-o", "@DIR/file/o"}, "cannot be created"},
+        BadInput{"run_out_is_file", {"run", "--env", "chain", "--algorithm", "c-pg", "-o", "@DIR/file"}, "exists and is not a folder"},
+        BadInput{"run_runs_type", {"run", "--env", "chain", "--algorithm", "c-pg", "--runs", "many", "-o", "@DIR/o"}, "--runs"},
+        BadInput{"reproduce_profile", {"reproduce", "--profile", "huge", "-o", "@DIR/o"}, "unknown profile 'huge'; valid profiles: paper, quick, tiny"},
+        BadInput{"reproduce_backend", {"reproduce", "--profile", "tiny", "--backend", "gpu", "-o", "@DIR/o"}, "unknown backend 'gpu'; valid backends: analytic, physics"},
+        BadInput{"reproduce_resume_without_out", {"reproduce", "--resume"}, "--resume needs the --out folder"},
+        BadInput{"figure_unknown", {"figure", "fig5", "-o", "@DIR/o"}, "unknown figure 'fig5'; valid figures: fig2"},
+        BadInput{"figure_bad_param", {"figure", "fig2", "-s", "samples=0", "-o", "@DIR/o"}, "'samples' = '0' is invalid"},
+        BadInput{"rollout_missing_policy", {"rollout", "--env", "chain", "--policy", "@DIR/none.json"}, "policy file '@DIR/none.json' cannot be read"},
+        BadInput{"rollout_policy_not_json", {"rollout", "--env", "chain", "--policy", "@DIR/notjson.json"}, "is malformed"},
+        BadInput{"rollout_policy_wrong_fields", {"rollout", "--env", "chain", "--policy", "@DIR/policy.json"}, "is malformed"},
+        BadInput{"rollout_state_inf", {"rollout", "--env", "mountain_car", "--state", "inf,0", "--actions", "1"}, "not a comma-separated list of finite numbers"},
+        BadInput{"rollout_action_out_of_range", {"rollout", "--env", "mountain_car", "--actions", "3"}, "action '3' is not valid; valid actions: 0 (reverse), 1 (coast), 2 (forward)"}),
+    [](const ::testing::TestParamInfo<BadInput>& param_info) { return param_info.param.name; });
+
+}  // namespace
+}  // namespace cipg
