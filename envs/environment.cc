@@ -52,8 +52,11 @@ StepResult Environment::step(int action, std::span<double> observation) {
 }
 
 void Environment::set_state(std::span<const double> state) {
-  std::string error = check_in_box(spec().state, state, spec().id + " state");
-  if (error.empty()) error = check_state(state);
+  // the message names the environment only when there is one: set_state is on the training hot
+  // path and must not allocate
+  std::string error = check_in_box(spec().state, state, "state");
+  if (!error.empty()) throw InputError(spec().id + " " + error);
+  error = check_state(state);
   if (!error.empty()) throw InputError(error);
   write_state(state);
   elapsed_steps_ = 0;

@@ -5,7 +5,7 @@
 
 namespace cipg {
 
-void PendulumParams::bind(ParamList& p) {
+void PendulumParams::bind(ParamList& p, const std::string& substeps_doc) {
   p.real("gravity", gravity, "m/s^2", "gravitational acceleration g", {0, 100});
   p.real("pole_mass", pole_mass, "kg", "pole mass m", {1e-6, 1e6});
   p.real("cart_mass", cart_mass, "kg", "cart mass M", {1e-6, 1e6});
@@ -13,7 +13,7 @@ void PendulumParams::bind(ParamList& p) {
   p.real("force_magnitude", force_magnitude, "N", "actions apply -F, 0, +F", {0, 1e6});
   p.real("noise_amplitude", noise_amplitude, "N", "uniform force noise in [-a, a]; 0 is off", {0, 1e6});
   p.real("dt", dt, "s", "duration of one control step", {1e-6, 10});
-  p.integer("substeps", substeps, "", "RK4 substeps per control step", {1, 1000000});
+  p.integer("substeps", substeps, "", substeps_doc, {1, 1000000});
   p.real("failure_angle", failure_angle, "rad", "terminal when |theta| exceeds it", {1e-6, 3.2});
   p.real("start_range", start_range, "rad, rad/s", "start theta and theta_dot ~ U[-r, r]", {0, 1.5});
   p.real("sample_rate_range", sample_rate_range, "rad/s", "training theta_dot ~ U[-r, r]", {0, 10});

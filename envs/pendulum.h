@@ -33,8 +33,9 @@ struct PendulumParams {
   double sample_rate_range = 2.0;  ///< training theta_dot ~ U[-r, r] rad/s (theta ~ U[-pi/2, pi/2]) [choice]
   int max_episode_steps = 3000;  ///< evaluation horizon [paper]
 
-  /// Registers the fields for listing, validation and assignment.
-  void bind(ParamList& p);
+  /// Registers the fields for listing, validation and assignment; a physics backend that reuses the
+  /// struct passes what its `substeps` mean.
+  void bind(ParamList& p, const std::string& substeps_doc = "RK4 substeps per control step");
 };
 
 /// Cart-pole state in the order of EnvSpec::state.

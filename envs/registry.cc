@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "envs/box2d_mountain_car.h"
+#include "envs/bullet_pendulum.h"
 #include "envs/chain_walk.h"
 #include "envs/mountain_car.h"
 #include "envs/pendulum.h"
@@ -17,14 +19,14 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 template <class Params, class Env>
-EnvironmentEntry analytic_entry(std::string id, std::string summary, ParamMap noise_off) {
+EnvironmentEntry make_entry(std::string id, std::string backend, std::string summary, ParamMap noise_off) {
   EnvironmentEntry e;
   e.noise_off = std::move(noise_off);
   e.id = id;
-  e.backend = "analytic";
+  e.backend = backend;
   e.summary = std::move(summary);
-  e.make = [id](const ParamMap& values) -> std::unique_ptr<Environment> {
-    return std::make_unique<Env>(make_params<Params>(values, id + " (analytic)"));
+  e.make = [id, backend](const ParamMap& values) -> std::unique_ptr<Environment> {
+    return std::make_unique<Env>(make_params<Params>(values, id + " (" + backend + ")"));
   };
   e.params = [] {
     Params defaults;
@@ -37,11 +39,18 @@ EnvironmentEntry analytic_entry(std::string id, std::string summary, ParamMap no
 
 std::vector<EnvironmentEntry> build_registry() {
   std::vector<EnvironmentEntry> r;
-  r.push_back(analytic_entry<ChainParams, ChainWalk>("chain", "20-state chain walk (Lagoudakis & Parr), exact tabular model",
-                                                     {{"success_probability", "1"}}));
-  r.push_back(analytic_entry<PendulumParams, Pendulum>("pendulum", "inverted pendulum on a cart, eq. 31 integrated with RK4",
-                                                          {{"noise_amplitude", "0"}}));
-  r.push_back(analytic_entry<MountainCarParams, MountainCar>("mountain_car", "mountain car, eq. 33", {}));
+  r.push_back(make_entry<ChainParams, ChainWalk>("chain", "analytic",
+                                                 "20-state chain walk (Lagoudakis & Parr), exact tabular model",
+                                                 {{"success_probability", "1"}}));
+  r.push_back(make_entry<PendulumParams, Pendulum>("pendulum", "analytic",
+                                                   "inverted pendulum on a cart, eq. 31 integrated with RK4",
+                                                   {{"noise_amplitude", "0"}}));
+  r.push_back(make_entry<BulletPendulumParams, BulletPendulum>(
+      "pendulum", "bullet", "the same cart-pole simulated by Bullet 3.24 (double precision, btMultiBody)",
+      {{"noise_amplitude", "0"}}));
+  r.push_back(make_entry<MountainCarParams, MountainCar>("mountain_car", "analytic", "mountain car, eq. 33", {}));
+  r.push_back(make_entry<Box2DMountainCarParams, Box2DMountainCar>(
+      "mountain_car", "box2d", "the same car sliding on a hill simulated by Box2D 2.4.1", {}));
   return r;
 }
 

@@ -1,0 +1,290 @@
+#include "envs/box2d_mountain_car.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <box2d/box2d.h>
+
+#include "core/error.h"
+
+namespace cipg {
+
+void Box2DMountainCarParams::bind(ParamList& p) {
+  MountainCarParams::bind(p);
+  p.real("metres_per_unit", metres_per_unit, "m/unit", "world metres per model unit of position", {0.01, 1000});
+  p.real("hill_amplitude", hill_amplitude, "unit", "hill height amplitude A of A sin(f x)", {1e-6, 10});
+  p.real("gravity", gravity, "m/s^2", "gravitational acceleration of the world", {1e-6, 1000});
+  p.real("car_radius", car_radius, "m", "radius of the car's circle", {0.01, 100});
+  p.integer("terrain_segments", terrain_segments, "", "edges of the hill's chain shape", {8, 100000});
+  p.integer("substeps", substeps, "", "Box2D steps per control step", {1, 100000});
+  p.integer("velocity_iterations", velocity_iterations, "", "Box2D velocity iterations per Box2D step", {1, 1000});
+  p.integer("position_iterations", position_iterations, "", "Box2D position iterations per Box2D step", {0, 1000});
+  p.choice("thrust_mode", thrust_mode, {"impulse", "force"},
+           "engine timing: one impulse at the step's start (eq. 33's kick) or a constant force over the step");
+}
+
+double Box2DMountainCarParams::seconds_per_step() const {
+  return std::sqrt(gravity_term * metres_per_unit / (gravity * hill_amplitude * hill_frequency));
+}
+
+// Geometry and scale of one world, all in double; Box2D gets floats at the boundary.
+namespace {
+
+struct Hill {
+  double s, A, f;  // metres per unit, amplitude (units), frequency (1/unit)
+
+  /// Height (m) of the path of the car's centre above world X (m).
+  double centre_y(double X) const { return s * A * std::sin(f * X / s); }
+  /// Slope dY/dX of that path (dimensionless; the same in model units).
+  double slope(double X) const { return A * f * std::cos(f * X / s); }
+  /// d^2Y/dX^2 of that path (1/m).
+  double curvature(double X) const { return -A * f * f / s * std::sin(f * X / s); }
+};
+
+}  // namespace
+
+class Box2DMountainCar::World {
+ public:
+  explicit World(const Box2DMountainCarParams& p);
+
+  /// Replaces the car by a new one at model position x with horizontal velocity u (m/s) along the hill.
+  void place(double x, double u);
+  struct Outcome {
+    double centre_x = 0;        // m: the car's centre after the step
+    bool hit_wall = false;      // the car touched the wall during the step
+    bool against_wall = false;  // ... and still touched it in the last Box2D step
+  };
+  /// One control step under thrust a in {-1, 0, 1}.
+  Outcome step(double a);
+  /// The car's centre X (m).
+  double centre_x() const { return static_cast<double>(car_->GetPosition().x); }
+
+  Hill hill;
+  double tau;        // s per control step
+  double h;          // s per Box2D step
+  double speed_cap;  // m/s: governor on the horizontal speed
+  long airborne_substeps = 0;
+
+ private:
+  struct Contact {
+    bool hill = false, wall = false;
+  };
+  /// What the car touches.
+  Contact contact() const;
+  /// Scales the velocity down so that the horizontal speed stays within speed_cap.
+  void govern();
+
+  const Box2DMountainCarParams& p_;
+  b2World world_;
+  b2Body* terrain_ = nullptr;
+  b2Body* wall_ = nullptr;
+  b2Body* car_ = nullptr;
+  double contact_distance_;  // m: centre-to-terrain distance of the resting car
+};
+
+Box2DMountainCar::World::World(const Box2DMountainCarParams& p)
+    : hill{p.metres_per_unit, p.hill_amplitude, p.hill_frequency},
+      tau(p.seconds_per_step()),
+      h(tau / p.substeps),
+      speed_cap(p.max_speed * p.metres_per_unit / tau),
+      p_(p),
+      world_(b2Vec2(0.0f, static_cast<float>(-p.gravity))),
+      // Box2D pushes a contact out only below -b2_linearSlop of separation (edges carry a skin of
+      // b2_polygonRadius), so a resting car sits between r + skin - slop and r + skin; use the middle
+      contact_distance_(p.car_radius + b2_polygonRadius - 0.5 * b2_linearSlop) {
+  world_.SetAllowSleeping(false);
+  world_.SetContinuousPhysics(false);  // at most max_speed * s / substeps per Box2D step: no tunnelling
+
+  // Terrain: the inner parallel curve, at contact_distance_, of the centre's path Y = s A sin(f X / s),
+  // so that a circle resting on it has its centre on the path. One-sided chain: solid below, vertices
+  // right to left. It reaches 0.1 units beyond the goal and beyond the wall.
+  const double x_lo = hill.s * (p.min_position - 0.1), x_hi = hill.s * (p.goal_position + 0.1);
+  const int n = p.terrain_segments;
+  auto terrain_point = [&](double X) {
+    const double slope = hill.slope(X), norm = std::sqrt(1 + slope * slope);
+    return b2Vec2(static_cast<float>(X + contact_distance_ * slope / norm),
+                  static_cast<float>(hill.centre_y(X) - contact_distance_ / norm));
+  };
+  std::vector<b2Vec2> vertices;
+  vertices.reserve(static_cast<size_t>(n) + 1);
+  const double dx = (x_hi - x_lo) / n;
+  for (int i = 0; i <= n; ++i) vertices.push_back(terrain_point(x_hi - i * dx));
+  b2ChainShape chain;
+  chain.CreateChain(vertices.data(), n + 1, terrain_point(x_hi + dx), terrain_point(x_lo - dx));
+  b2BodyDef ground;
+  terrain_ = world_.CreateBody(&ground);
+  b2FixtureDef terrain_fixture;
+  terrain_fixture.shape = &chain;
+  terrain_fixture.friction = 0.0f;
+  terrain_fixture.restitution = 0.0f;
+  terrain_->CreateFixture(&terrain_fixture);
+
+  // Wall: a static box 2 m thick whose right face stops the resting car's centre at X = s min_position.
+  // A thin edge would let a fast car (up to max_speed s / substeps = 0.35 m per Box2D step) pass
+  // through it without continuous collision; the box's depth always pushes the car back out to the right.
+  const double wall_face = hill.s * p.min_position - contact_distance_;
+  const double wall_y = hill.centre_y(hill.s * p.min_position);
+  b2PolygonShape box;
+  box.SetAsBox(1.0f, 2.0f, b2Vec2(static_cast<float>(wall_face - 1.0), static_cast<float>(wall_y)), 0.0f);
+  wall_ = world_.CreateBody(&ground);
+  b2FixtureDef wall_fixture;
+  wall_fixture.shape = &box;
+  wall_fixture.friction = 0.0f;
+  wall_fixture.restitution = 0.0f;
+  wall_->CreateFixture(&wall_fixture);
+
+  place(-0.5, 0.0);
+}
+
+void Box2DMountainCar::World::place(double x, double u) {
+  // A new body has no contacts and hence no warm-start impulses: the step after set_state does not
+  // depend on what happened before it.
+  if (car_) world_.DestroyBody(car_);
+  const double X = hill.s * x;
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.position.Set(static_cast<float>(X), static_cast<float>(hill.centre_y(X)));
+  def.fixedRotation = true;  // a slider, not a wheel: no rolling inertia
+  def.allowSleep = false;
+  def.linearVelocity.Set(static_cast<float>(u), static_cast<float>(u * hill.slope(X)));
+  car_ = world_.CreateBody(&def);
+  b2CircleShape circle;
+  circle.m_radius = static_cast<float>(p_.car_radius);
+  b2FixtureDef fixture;
+  fixture.shape = &circle;
+  fixture.density = static_cast<float>(1.0 / (3.141592653589793 * p_.car_radius * p_.car_radius));  // about 1 kg
+  fixture.friction = 0.0f;
+  fixture.restitution = 0.0f;
+  car_->CreateFixture(&fixture);
+}
+
+void Box2DMountainCar::World::govern() {
+  const b2Vec2 v = car_->GetLinearVelocity();
+  const double vx = std::fabs(static_cast<double>(v.x));
+  if (vx > speed_cap) car_->SetLinearVelocity(static_cast<float>(speed_cap / vx) * v);
+}
+
+Box2DMountainCar::World::Contact Box2DMountainCar::World::contact() const {
+  Contact c;
+  for (const b2ContactEdge* e = car_->GetContactList(); e; e = e->next) {
+    if (!e->contact->IsTouching()) continue;
+    if (e->other == wall_) c.wall = true;
+    if (e->other == terrain_) c.hill = true;
+  }
+  return c;
+}
+
+Box2DMountainCar::World::Outcome Box2DMountainCar::World::step(double a) {
+  // the engine changes the horizontal velocity by thrust_gain units per step, per step
+  const double kick = p_.thrust_gain * a * hill.s / tau;  // m/s
+  const float mass = car_->GetMass();
+  const bool impulse = p_.thrust_mode == "impulse";
+  if (impulse && a != 0) {
+    car_->ApplyLinearImpulseToCenter(b2Vec2(mass * static_cast<float>(kick), 0.0f), true);
+    govern();
+  }
+  const float hf = static_cast<float>(h);
+  const b2Vec2 force(mass * static_cast<float>(kick / tau), 0.0f);
+  Outcome out;
+  for (int i = 0; i < p_.substeps; ++i) {
+    if (!impulse) car_->ApplyForceToCenter(force, true);  // the world clears forces after every Step
+    world_.Step(hf, p_.velocity_iterations, p_.position_iterations);
+    govern();
+    const Contact c = contact();  // touching flags as of this Step's collision pass
+    out.hit_wall = out.hit_wall || c.wall;
+    out.against_wall = c.wall;
+    if (!c.wall && !c.hill) ++airborne_substeps;
+  }
+  out.centre_x = centre_x();
+  return out;
+}
+
+namespace {
+
+void validate(const Box2DMountainCarParams& p) {
+  const std::string where = "mountain_car (box2d): ";
+  const double span = p.metres_per_unit * (p.goal_position - p.min_position + 0.2);
+  require_input(span / p.terrain_segments > 4 * b2_linearSlop,
+                where + "terrain_segments too many for the track: edges must be longer than " +
+                    format_double(4 * b2_linearSlop) + " m");
+  require_input(p.max_speed * p.metres_per_unit / p.substeps < 0.5 * b2_maxTranslation,
+                where + "the car would move more than " + format_double(0.5 * b2_maxTranslation) +
+                    " m per Box2D step at max_speed; raise substeps or lower metres_per_unit");
+  const double max_curvature = p.hill_amplitude * p.hill_frequency * p.hill_frequency / p.metres_per_unit;
+  require_input(max_curvature * (p.car_radius + b2_polygonRadius) < 0.5,
+                where + "car_radius must stay below half the hill's radius of curvature");
+}
+
+}  // namespace
+
+Box2DMountainCar::Box2DMountainCar(const Box2DMountainCarParams& params)
+    : params_(params), spec_(mountain_car_spec(params, "box2d")) {
+  validate(params_);
+  world_ = std::make_unique<World>(params_);
+}
+
+Box2DMountainCar::~Box2DMountainCar() = default;
+
+void Box2DMountainCar::get_state(std::span<double> state) const {
+  state[0] = x_;
+  state[1] = v_;
+}
+
+void Box2DMountainCar::observe(std::span<double> observation) const {
+  observation[0] = x_;
+  observation[1] = v_;
+}
+
+void Box2DMountainCar::write_state(std::span<const double> state) {
+  x_ = state[0];
+  v_ = state[1];
+  last_thrust_ = 0;
+  // v is the displacement over a step (a mean velocity); Box2D's semi-implicit Euler stores the
+  // velocity half a Box2D step back. Both differ from the velocity at x by half a step of the
+  // bead's acceleration (per step^2, from the hill's slope and curvature and gravity):
+  //   a = -(g h' + h' h'' v^2) / (1 + h'^2),  g = gravity tau^2 / s,
+  // so the car starts with v + (1 - 1/substeps) a / 2 units per step.
+  const Hill& hill = world_->hill;
+  const double X = hill.s * x_;
+  const double slope = hill.slope(X), curvature = hill.curvature(X) * hill.s;  // per unit
+  const double g = params_.gravity * world_->tau * world_->tau / hill.s;
+  const double accel = -(g * slope + slope * curvature * v_ * v_) / (1 + slope * slope);
+  const double u = v_ + (1.0 - 1.0 / params_.substeps) * 0.5 * accel;
+  world_->place(x_, u * hill.s / world_->tau);
+}
+
+void Box2DMountainCar::sample_state(Rng& rng, std::span<double> state) const {
+  mountain_car_sample_state(params_, rng, state);
+}
+void Box2DMountainCar::sample_start_state(Rng& rng, std::span<double> state) const {
+  mountain_car_start_state(params_, rng, state);
+}
+
+StepResult Box2DMountainCar::advance(int action) {
+  const MountainCarParams& p = params_;
+  last_thrust_ = action - 1.0;
+  const double before = world_->centre_x() / world_->hill.s;
+  const World::Outcome out = world_->step(last_thrust_);
+  const double after = out.centre_x / world_->hill.s;
+  StepResult r;
+  r.terminated = after >= p.goal_position;
+  x_ = std::clamp(after, p.min_position, p.goal_position);
+  // eq. 33: the wall stops the car (v = 0). A car against the wall at the end of the step reports 0
+  // (it may reach the wall in the last Box2D step, before a collision pass reports the contact, hence
+  // also after <= min); one that hit the wall and left it again reports its displacement since the stop.
+  if (out.against_wall || after <= p.min_position) {
+    v_ = 0;
+  } else {
+    v_ = std::clamp(after - (out.hit_wall ? p.min_position : before), -p.max_speed, p.max_speed);
+  }
+  r.reward = r.terminated ? 1.0 : 0.0;
+  r.applied_input = last_thrust_;
+  return r;
+}
+
+long Box2DMountainCar::airborne_substeps() const { return world_->airborne_substeps; }
+
+void Box2DMountainCar::describe(Scene& scene) const { describe_mountain_car(params_, x_, last_thrust_, scene); }
+
+}  // namespace cipg

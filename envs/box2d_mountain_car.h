@@ -1,0 +1,93 @@
+#pragma once
+// The mountain car (paper Sec. V.C, eq. 33) as a Box2D 2.4.1 world: a frictionless car sliding on a
+// static hill under gravity, pushed by its engine, stopped by a wall at the left bound.
+//
+// Model units (position x, velocity v per control step) map to metres and seconds by
+//   X = s x  (s = metres_per_unit),   t = tau k  (k control steps of tau seconds each).
+// The hill is Y = s A sin(f x) (A = hill_amplitude in model units, f = hill_frequency). A bead on
+// that wire obeys, in model units and steps,
+//   (1 + h'^2) x_dd + h' h'' x_d^2 = -g h' + u,   h' = A f cos(f x),  g = gravity tau^2 / s,
+// whose small-slope limit x_dd = -g A f cos(f x) + u is eq. 33's right-hand side when
+//   g A f = gravity_term  <=>  tau = sqrt(gravity_term s / (gravity A f))   (0.583 s by default),
+// and u = thrust_gain a (a in {-1, 0, 1}). Nothing computes eq. 33: Box2D's gravity, its contact
+// with the hill and the wall, and the engine's impulse move the car. Eq. 33 is a kick-drift map
+// (v gains the step's acceleration, then x moves by the new v), so the backend keeps that timing:
+//   - the engine acts as one horizontal impulse of thrust_gain per step at the step's start
+//     (`thrust_mode = impulse`; `force` spreads the same impulse over the step instead);
+//   - the reported v is the car's horizontal displacement over the last step (eq. 33: x' = x + v'),
+//     0 when the step ends against the wall (eq. 33's wall rule); set_state(x, v) places the car on
+//     the hill at x moving along it with horizontal velocity v plus the half step of gravity that
+//     displacement semantics implies (docs/physics.md).
+// The car is a fixed-rotation circle (no rolling inertia) with friction 0 and restitution 0 on a
+// one-sided chain shaped so that the circle's centre runs exactly on Y = s A sin(f x). The speed
+// limit |v| <= max_speed of eq. 33 is a governor that scales the car's velocity down when its
+// horizontal speed exceeds max_speed per step; reported v is clipped to it as in eq. 33.
+// Goal (x >= goal_position: terminal, reward 1), bounds, observation, start and training
+// distributions are those of the analytic car (shared helpers of envs/mountain_car.h).
+// Engine types stay inside box2d_mountain_car.cc.
+
+#include <memory>
+#include <string>
+
+#include "envs/mountain_car.h"
+
+namespace cipg {
+
+/// Parameters of the Box2D car: the analytic car's (same names, units and defaults) plus the world's scale.
+struct Box2DMountainCarParams : MountainCarParams {
+  double metres_per_unit = 20.0;  ///< s: metres per model unit; the track is 34 m, the car 0.2 m [choice]
+  double hill_amplitude = 0.005;  ///< A: hill amplitude in model units (0.1 m); slopes stay below A f = 0.015 [choice]
+  double gravity = 9.8;           ///< m/s^2; the step duration tau (0.583 s) follows from it [choice]
+  double car_radius = 0.1;        ///< m: radius of the car's circle [choice]
+  int terrain_segments = 800;     ///< edges of the hill's chain shape (4.75 cm each) [choice]
+  int substeps = 4;               ///< Box2D steps per control step [coarsest that keeps the parity of docs/physics.md]
+  /// Box2D velocity iterations per Box2D step [choice]: the car has one touching contact on the smooth
+  /// chain (two at the wall), which converges in one or two; 1 to 8 give the same parity residuals to
+  /// three digits, and Box2D's recommended 8 costs about 35% more per step.
+  int velocity_iterations = 2;
+  int position_iterations = 3;    ///< Box2D position iterations per Box2D step [Box2D's recommendation]
+  std::string thrust_mode = "impulse";  ///< "impulse" at the step's start (eq. 33's timing) or "force" over the step
+
+  /// Registers the fields (the analytic car's, then the world's) for listing, validation and assignment.
+  void bind(ParamList& p);
+  /// Seconds per control step tau = sqrt(gravity_term s / (gravity A f)).
+  double seconds_per_step() const;
+};
+
+/// The mountain car simulated by Box2D (see the file comment).
+class Box2DMountainCar final : public Environment {
+ public:
+  /// Builds the Box2D world (hill, wall, car); throws InputError on invalid parameters.
+  explicit Box2DMountainCar(const Box2DMountainCarParams& params = {});
+  ~Box2DMountainCar() override;
+  Box2DMountainCar(const Box2DMountainCar&) = delete;
+  Box2DMountainCar& operator=(const Box2DMountainCar&) = delete;
+
+  const EnvSpec& spec() const override { return spec_; }
+  void get_state(std::span<double> state) const override;
+  void observe(std::span<double> observation) const override;
+  void sample_state(Rng& rng, std::span<double> state) const override;
+  void describe(Scene& scene) const override;
+
+  /// The parameters this instance was built with.
+  const Box2DMountainCarParams& params() const { return params_; }
+  /// Box2D steps since construction after which the car touched neither the hill nor the wall (a diagnostic).
+  long airborne_substeps() const;
+
+  /// The Box2D world (forward-declared so that no Box2D type leaves the .cc file).
+  class World;
+
+ protected:
+  void sample_start_state(Rng& rng, std::span<double> state) const override;
+  void write_state(std::span<const double> state) override;
+  StepResult advance(int action) override;
+
+ private:
+  Box2DMountainCarParams params_;
+  EnvSpec spec_;
+  std::unique_ptr<World> world_;
+  double x_ = -0.5, v_ = 0;  ///< model-unit state, read back after each step (exactly as written by set_state)
+  double last_thrust_ = 0;
+};
+
+}  // namespace cipg

@@ -1,0 +1,82 @@
+#pragma once
+// The inverted pendulum on a cart (paper Sec. V.B, eq. 31) simulated by Bullet Physics 3.24 in
+// double precision.
+//
+// The physical system is the one the analytic model integrates: a cart of mass M on a frictionless
+// prismatic joint along x, a uniform rod of mass m and length 2l (inertia m (2l)^2 / 12 about its
+// centre) on a frictionless revolute joint at the cart, gravity g along -y, no damping, no sleeping.
+// The action's force F = action force + U[-noise, noise] (drawn by pendulum_force from the
+// environment's RNG) pushes the cart along +x for the whole control step dt; positive theta leans
+// the pole toward +x, so the pole obeys eq. 31:
+//   theta_dd = (g sin th - a m l th_d^2 sin(2 th)/2 - a cos(th) F) / (4l/3 - a m l cos^2 th),  a = 1/(m+M)
+// Bullet advances `substeps` fixed steps of dt / substeps per control step with its semi-implicit
+// (symplectic) Euler integrator, so its error against the exact solution is first order in the
+// substep (docs/physics.md gives the measured parity and speed).
+//
+// Two Bullet formulations of the same system are available (parameter `formulation`):
+//   multibody  (default) btMultiBody, Featherstone's reduced coordinates: the state is the joint
+//              coordinates (x, theta) and their rates, the joints are exact by construction;
+//   rigid_body btRigidBody cart and pole in maximal coordinates held by a btSliderConstraint (cart
+//              on the track) and a btHingeConstraint (pole on the cart), solved by sequential impulses.
+// State (theta, theta_dot, x, x_dot), observation (theta, theta_dot), rewards, failure (|theta| > pi/2
+// after a step: terminal, reward -1), start and training distributions are those of the analytic
+// pendulum (shared helpers of envs/pendulum.h). Engine types stay inside bullet_pendulum.cc.
+
+#include <memory>
+#include <string>
+
+#include "envs/pendulum.h"
+
+namespace cipg {
+
+/// Parameters of the Bullet cart-pole: the analytic pendulum's (same names, units and defaults; `substeps`
+/// counts Bullet steps here) plus the engine's.
+struct BulletPendulumParams : PendulumParams {
+  /// "multibody" (btMultiBody, reduced coordinates) or "rigid_body" (btRigidBody + constraints).
+  std::string formulation = "multibody";
+  /// Sequential-impulse iterations per Bullet step; used by "rigid_body" only [Bullet's default 10].
+  int solver_iterations = 10;
+
+  /// Defaults of the analytic model except `substeps`, the coarsest Bullet step that keeps the parity
+  /// tolerance of docs/physics.md.
+  BulletPendulumParams() { substeps = 10; }
+
+  /// Registers the fields (the analytic pendulum's, then Bullet's) for listing, validation and assignment.
+  void bind(ParamList& p);
+};
+
+/// The inverted pendulum simulated by Bullet (see the file comment).
+class BulletPendulum final : public Environment {
+ public:
+  /// Builds the Bullet world of the cart-pole; throws InputError on invalid parameters.
+  explicit BulletPendulum(const BulletPendulumParams& params = {});
+  ~BulletPendulum() override;
+  BulletPendulum(const BulletPendulum&) = delete;
+  BulletPendulum& operator=(const BulletPendulum&) = delete;
+
+  const EnvSpec& spec() const override { return spec_; }
+  void get_state(std::span<double> state) const override;
+  void observe(std::span<double> observation) const override;
+  void sample_state(Rng& rng, std::span<double> state) const override;
+  void describe(Scene& scene) const override;
+
+  /// The parameters this instance was built with.
+  const BulletPendulumParams& params() const { return params_; }
+
+  /// The engine behind a formulation (forward-declared so that no Bullet type leaves the .cc file).
+  class Engine;
+
+ protected:
+  void sample_start_state(Rng& rng, std::span<double> state) const override;
+  void write_state(std::span<const double> state) override;
+  StepResult advance(int action) override;
+
+ private:
+  BulletPendulumParams params_;
+  EnvSpec spec_;
+  std::unique_ptr<Engine> engine_;
+  CartPoleState state_;  ///< read back from Bullet after each step (exactly the written state after set_state)
+  double last_force_ = 0;
+};
+
+}  // namespace cipg
