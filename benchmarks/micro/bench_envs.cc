@@ -1,5 +1,11 @@
 // Environment step throughput for every registered (environment, backend) pair.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "envs/registry.h"
 
@@ -36,11 +42,58 @@ void BM_Env_SampleSetStep(benchmark::State& state, std::string id, std::string b
   state.counters["samples/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// Bytes in use on the heap (glibc's mallinfo2: small blocks plus mmapped ones).
+double heap_bytes() {
+  const struct mallinfo2 info = mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd);
+}
+
+// Resident set size of the process in bytes (/proc/self/status, VmRSS).
+double rss_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  double kib = 0;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      status >> kib;
+      break;
+    }
+    status.ignore(4096, '\n');
+  }
+  return kib * 1024.0;
+}
+
+// Memory per environment instance: build 1000 instances, reset each and take 10 steps (so lazily
+// built engine state such as contacts and solver caches exists), and divide the growth of the heap
+// and of the resident set by 1000. Runs once; the figures are counters, not times.
+void BM_Env_Memory(benchmark::State& state, std::string id, std::string backend) {
+  constexpr int kInstances = 1000;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<Environment>> envs;
+    envs.reserve(kInstances);
+    std::vector<double> obs(16);
+    const double heap0 = heap_bytes(), rss0 = rss_bytes();
+    for (int i = 0; i < kInstances; ++i) {
+      envs.push_back(make_environment(id, backend));
+      const int d = envs.back()->spec().observation.dim();
+      std::span<double> o(obs.data(), static_cast<size_t>(d));
+      envs.back()->reset(static_cast<uint64_t>(i), o);
+      for (int t = 0; t < 10; ++t) envs.back()->step(t % envs.back()->spec().num_actions(), o);
+    }
+    state.counters["heap_B_per_env"] = (heap_bytes() - heap0) / kInstances;
+    state.counters["rss_B_per_env"] = (rss_bytes() - rss0) / kInstances;
+    benchmark::DoNotOptimize(envs.data());
+  }
+}
+
 const bool registered = [] {
   for (const auto& e : environment_registry()) {
     benchmark::RegisterBenchmark(("BM_Env_Step/" + e.id + "/" + e.backend).c_str(), BM_Env_Step, e.id, e.backend);
     benchmark::RegisterBenchmark(("BM_Env_SampleSetStep/" + e.id + "/" + e.backend).c_str(), BM_Env_SampleSetStep,
                                  e.id, e.backend);
+    benchmark::RegisterBenchmark(("BM_Env_Memory/" + e.id + "/" + e.backend).c_str(), BM_Env_Memory, e.id, e.backend)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
   }
   return true;
 }();
