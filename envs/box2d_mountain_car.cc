@@ -76,6 +76,7 @@ class Box2DMountainCar::World {
   void govern();
 
   const Box2DMountainCarParams& p_;
+  bool impulse_;  // thrust_mode == "impulse"
   b2World world_;
   b2Body* terrain_ = nullptr;
   b2Body* wall_ = nullptr;
@@ -89,6 +90,7 @@ Box2DMountainCar::World::World(const Box2DMountainCarParams& p)
       h(tau / p.substeps),
       speed_cap(p.max_speed * p.metres_per_unit / tau),
       p_(p),
+      impulse_(p.thrust_mode == "impulse"),
       world_(b2Vec2(0.0f, static_cast<float>(-p.gravity))),
       // Box2D pushes a contact out only below -b2_linearSlop of separation (edges carry a skin of
       // b2_polygonRadius), so a resting car sits between r + skin - slop and r + skin; use the middle
@@ -179,8 +181,7 @@ Box2DMountainCar::World::Outcome Box2DMountainCar::World::step(double a) {
   // the engine changes the horizontal velocity by thrust_gain units per step, per step
   const double kick = p_.thrust_gain * a * hill.s / tau;  // m/s
   const float mass = car_->GetMass();
-  const bool impulse = p_.thrust_mode == "impulse";
-  if (impulse && a != 0) {
+  if (impulse_ && a != 0) {
     car_->ApplyLinearImpulseToCenter(b2Vec2(mass * static_cast<float>(kick), 0.0f), true);
     govern();
   }
@@ -188,7 +189,7 @@ Box2DMountainCar::World::Outcome Box2DMountainCar::World::step(double a) {
   const b2Vec2 force(mass * static_cast<float>(kick / tau), 0.0f);
   Outcome out;
   for (int i = 0; i < p_.substeps; ++i) {
-    if (!impulse) car_->ApplyForceToCenter(force, true);  // the world clears forces after every Step
+    if (!impulse_) car_->ApplyForceToCenter(force, true);  // the world clears forces after every Step
     world_.Step(hf, p_.velocity_iterations, p_.position_iterations);
     govern();
     const Contact c = contact();  // touching flags as of this Step's collision pass
@@ -222,6 +223,8 @@ Box2DMountainCar::Box2DMountainCar(const Box2DMountainCarParams& params)
     : params_(params), spec_(mountain_car_spec(params, "box2d")) {
   validate(params_);
   world_ = std::make_unique<World>(params_);
+  const double start[2] = {x_, v_};
+  write_state(start);
 }
 
 Box2DMountainCar::~Box2DMountainCar() = default;

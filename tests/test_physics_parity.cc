@@ -355,6 +355,96 @@ Deviation car_parity(const ParamMap& box2d_params, bool wall, int* sequences = n
   return d;
 }
 
+/// The exact continuous-time model that Box2D approximates and eq. 33 discretises, in model units
+/// and steps: a frictionless bead on h(x) = A sin(f x) under gravity g = gravity_term / (A f), with
+/// eq. 33's timing (the engine's 0.001 a as a kick at the step's start, v reported as the
+/// displacement per step). `full` keeps the slope factor and curvature term, otherwise the
+/// small-slope limit x_dd = -gravity_term cos(f x). RK4 with 200 substeps per step.
+class Bead {
+ public:
+  Bead(double amplitude, bool full) : A_(amplitude), g_(0.0025 / (amplitude * 3)), full_(full) {}
+
+  void set(double x, double v) {
+    x_ = x;
+    u_ = v + 0.5 * accel(x, v);  // the displacement over a step is the velocity half a step back
+  }
+  /// One step under thrust a in {-1, 0, 1}; writes (x, displacement).
+  void step(double a, double out[2]) {
+    const double x0 = x_;
+    u_ += 0.001 * a;
+    const double h = 1.0 / 200;
+    for (int i = 0; i < 200; ++i) {
+      const double k1x = u_, k1u = accel(x_, u_);
+      const double k2x = u_ + h / 2 * k1u, k2u = accel(x_ + h / 2 * k1x, k2x);
+      const double k3x = u_ + h / 2 * k2u, k3u = accel(x_ + h / 2 * k2x, k3x);
+      const double k4x = u_ + h * k3u, k4u = accel(x_ + h * k3x, k4x);
+      x_ += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      u_ += h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
+    }
+    out[0] = x_;
+    out[1] = x_ - x0;
+  }
+
+ private:
+  double accel(double x, double u) const {
+    const double slope = A_ * 3 * std::cos(3 * x), curvature = -A_ * 9 * std::sin(3 * x);
+    if (!full_) return -g_ * slope;
+    return -(g_ * slope + slope * curvature * u * u) / (1 + slope * slope);
+  }
+  double A_, g_;
+  bool full_;
+  double x_ = 0, u_ = 0;
+};
+
+// Where the residual of the next test comes from, each term measured on its own over the 43
+// sequences off the wall (max over all steps before the goal step; x in units, v in units/step):
+//   eq. 33 vs the exact small-slope ODE (time discretisation only):        1.5e-3, 1.1e-4
+//   eq. 33 vs the exact bead, slope factor and curvature term added:        2.4e-3, 1.7e-4
+//   Box2D vs the exact bead on its hill (contact, chain, substeps, float):  2.1e-3, 1.3e-4
+// Tolerances 2e-2 and 2e-3 on each. The defaults (800 chain edges, 4 substeps) are the coarsest
+// for which Box2D's own error stays below the model-form gap between eq. 33 and the bead; the test
+// checks that rule (with 400 edges or 2 substeps Box2D's error is 4.1e-3 or 4.7e-3, above it).
+TEST(Box2DMountainCarParity, ErrorBudget) {
+  Deviation discretisation, model_form, engine;
+  for (const auto& start : kCarStarts) {
+    for (const auto& actions : car_sequences()) {
+      if (touches_wall(start, actions)) continue;
+      MountainCar eq33;
+      Box2DMountainCar box;
+      Bead exact(box.params().hill_amplitude, true), small(box.params().hill_amplitude, false);
+      eq33.set_state(start);
+      box.set_state(start);
+      exact.set(start[0], start[1]);
+      small.set(start[0], start[1]);
+      double e[2], b[2], x[2], s[2];
+      for (int a : actions) {
+        const bool eq33_done = eq33.step(a, e).terminated;
+        const bool box_done = box.step(a, b).terminated;
+        exact.step(a - 1.0, x);
+        small.step(a - 1.0, s);
+        if (eq33_done || box_done) break;
+        for (int i = 0; i < 2; ++i) {
+          double& d_disc = i == 0 ? discretisation.first : discretisation.second;
+          double& d_form = i == 0 ? model_form.first : model_form.second;
+          double& d_eng = i == 0 ? engine.first : engine.second;
+          d_disc = std::max(d_disc, std::fabs(e[i] - s[i]));
+          d_form = std::max(d_form, std::fabs(e[i] - x[i]));
+          d_eng = std::max(d_eng, std::fabs(b[i] - x[i]));
+        }
+      }
+    }
+  }
+  std::printf("[ parity ] box2d budget: eq33-smallslope %.2e %.2e | eq33-bead %.2e %.2e | box2d-bead %.2e %.2e\n",
+              discretisation.first, discretisation.second, model_form.first, model_form.second, engine.first,
+              engine.second);
+  for (const Deviation* d : {&discretisation, &model_form, &engine}) {
+    EXPECT_LT(d->first, 2e-2);
+    EXPECT_LT(d->second, 2e-3);
+  }
+  EXPECT_LT(engine.first, model_form.first);
+  EXPECT_LT(engine.second, model_form.second);
+}
+
 // Box2D against eq. 33 on the 43 start/sequence pairs that stay off the wall (up to 150 steps).
 // Derived budget (docs/physics.md), each term measured on its own:
 //   eq. 33 vs the exact small-slope ODE (eq. 33 is its leapfrog map, second order): 1.5e-3, 1.1e-4
