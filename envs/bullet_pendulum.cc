@@ -35,7 +35,7 @@ class BulletPendulum::Engine {
 
  protected:
   // The collision machinery every Bullet world needs; nothing here ever collides, so the pools that
-  // btDefaultCollisionConfiguration preallocates (4096 manifolds and algorithms, about 4 MB) are
+  // btDefaultCollisionConfiguration preallocates (4096 manifolds and algorithms, 7.2 MB) are
   // cut to one element each.
   static btDefaultCollisionConstructionInfo small_pools() {
     btDefaultCollisionConstructionInfo info;
