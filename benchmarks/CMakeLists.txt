@@ -7,4 +7,7 @@ if(CIPG_BUILD_BENCHMARKS)
   # One Google Benchmark executable; each area adds its file here.
   add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc)
   target_link_libraries(cipg_bench PRIVATE cipg_experiments benchmark::benchmark_main)
+  # long-run soak (a benchmark, not a test): cipg_soak --steps 10000000
+  add_executable(cipg_soak soak.cc)
+  target_link_libraries(cipg_soak PRIVATE cipg_envs)
 endif()

@@ -12,7 +12,8 @@ namespace {
 std::string format_range(const Range& r, bool integer) {
   auto bound = [integer](double v) {
     if (std::isinf(v)) return std::string(v < 0 ? "-inf" : "inf");
-    return integer ? std::to_string(static_cast<long long>(v)) : format_double(v);
+    if (integer && v == 1.8446744073709552e19) return std::string("18446744073709551615");  // 2^64 - 1
+    return integer && std::fabs(v) < 9e18 ? std::to_string(static_cast<long long>(v)) : format_double(v);
   };
   return "[" + bound(r.min) + ", " + bound(r.max) + "]";
 }

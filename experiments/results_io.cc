@@ -328,8 +328,10 @@ void write_policy_file(const fs::path& path, const ExperimentSpec& spec, const R
   write_file_atomic(path, j.dump(1) + "\n");
 }
 
-PolicyFile read_policy_file(const fs::path& path) {
-  const std::string text = read_file(path, "policy file");
+PolicyFile read_policy_file(const fs::path& path) { return parse_policy_text(read_file(path, "policy file"), path.string()); }
+
+PolicyFile parse_policy_text(const std::string& text, const std::string& origin) {
+  const fs::path path(origin);
   PolicyFile p;
   try {
     const json j = json::parse(text);
@@ -339,6 +341,7 @@ PolicyFile read_policy_file(const fs::path& path) {
     p.run = j.at("run").get<int>();
     p.iterations = j.at("iterations").get<int>();
     p.u = matrix_from(j.at("u"));
+    if (p.u.rows() == 0 || p.u.cols() == 0) throw std::runtime_error("empty parameter matrix");
   } catch (const json::exception& e) {
     throw InputError("policy file '" + path.string() + "' is malformed: " + e.what());
   } catch (const std::runtime_error& e) {

@@ -46,6 +46,8 @@ struct PolicyFile {
 void write_policy_file(const std::filesystem::path& path, const ExperimentSpec& spec, const RunResult& r);
 /// Reads and validates a policy file; throws InputError naming the file and what is wrong.
 PolicyFile read_policy_file(const std::filesystem::path& path);
+/// Parses and validates policy-file text; `origin` names it in errors.
+PolicyFile parse_policy_text(const std::string& text, const std::string& origin);
 /// An action source that samples (or, if greedy, maximises) the policy of `file` with `seed`.
 ActionSource policy_actions(const PolicyFile& file, const EnvSpec& env, bool greedy, uint64_t seed);
 

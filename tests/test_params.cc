@@ -73,3 +73,23 @@ TEST(Params, ParsesDoubleListsStrictly) {
 
 }  // namespace
 }  // namespace cipg
+
+namespace cipg {
+namespace {
+struct Seeded {
+  unsigned long long seed = 1;
+  void bind(ParamList& p) { p.unsigned64("seed", seed, "a seed"); }
+};
+
+// Found by fuzz_policy: the error message of a 64-bit parameter converted 2^64 to long long (UB).
+TEST(Params, SixtyFourBitErrorsNameTheRange) {
+  try {
+    make_params<Seeded>({{"seed", "-3"}}, "demo");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("an integer in [0, 18446744073709551615]"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(make_params<Seeded>({{"seed", "18446744073709551615"}}, "demo").seed, 18446744073709551615ULL);
+}
+}  // namespace
+}  // namespace cipg

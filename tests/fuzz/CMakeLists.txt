@@ -1,0 +1,7 @@
+# libFuzzer targets (clang only): cmake --preset fuzz && cmake --build --preset fuzz, then
+# ./build-fuzz/bin/fuzz_config -max_total_time=60 tests/fuzz/corpus/config (see .ci/run).
+foreach(target fuzz_config fuzz_state_actions fuzz_policy)
+  add_executable(${target} ${target}.cc)
+  target_link_libraries(${target} PRIVATE cipg_experiments)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
