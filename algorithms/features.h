@@ -22,28 +22,31 @@ class FeatureMap {
   virtual void compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const = 0;
 };
 
-/// Gaussian radial basis functions on a scaled observation, optionally after a constant 1:
-///   phi(s) = [1, exp(-||z - c_k||^2 / (2 sigma^2)) for k = 1..K],  z_i = s_i / scale_i
-/// centers: K x d (one centre per row), scale: d.
+/// Gaussian radial basis functions on a tensor grid of centres over a scaled observation,
+/// optionally after a constant 1:
+///   phi(s) = [1, exp(-||z - c_k||^2 / (2 sigma^2)) for every grid point c_k],  z_i = s_i / scale_i
+/// The grid is the product of per-component centre lists (the last component varies fastest), so
+/// the Gaussian factorises per axis: phi costs sum_i K_i exponentials instead of prod_i K_i.
 class RbfFeatures final : public FeatureMap {
  public:
-  /// Builds the map; `centers` has one row per centre and one column per observation component.
-  RbfFeatures(Eigen::MatrixXd centers, Eigen::VectorXd scale, double sigma, bool constant);
+  /// Builds the map from per-component centre lists (in scaled coordinates) and scales (d each).
+  RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::VectorXd scale, double sigma, bool constant);
 
-  int dim() const override { return static_cast<int>(centers_.rows()) + (constant_ ? 1 : 0); }
+  int dim() const override { return num_centers_ + (constant_ ? 1 : 0); }
   void compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const override;
 
-  /// Centres (K x d) in scaled coordinates.
-  const Eigen::MatrixXd& centers() const { return centers_; }
+  /// Centres (K x d) in scaled coordinates, in feature order.
+  Eigen::MatrixXd centers() const;
   /// Width sigma.
   double sigma() const { return sigma_; }
 
  private:
-  Eigen::MatrixXd centers_;
+  std::vector<std::vector<double>> axis_centers_;
   Eigen::VectorXd inv_scale_;
   double sigma_;
   double inv_two_sigma_sq_;
   bool constant_;
+  int num_centers_;
 };
 
 /// Parameters of the paper's feature maps (the grids are the paper's; widths and scales are named).

@@ -5,7 +5,7 @@ target_link_libraries(cipg PRIVATE cipg_experiments CLI11::CLI11)
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   # One Google Benchmark executable; each area adds its file here.
-  add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc)
+  add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc micro/bench_algorithms.cc)
   target_link_libraries(cipg_bench PRIVATE cipg_experiments benchmark::benchmark_main)
   # long-run soak (a benchmark, not a test): cipg_soak --steps 10000000
   add_executable(cipg_soak soak.cc)

@@ -19,7 +19,7 @@ cipg_test(test_envs SOURCES test_env_contract.cc test_chain_walk.cc test_pendulu
 cipg_test(test_physics SOURCES test_physics_parity.cc alloc_counter.cc LIBS cipg_envs)
 cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
-cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc LIBS cipg_experiments)
+cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc test_features.cc LIBS cipg_experiments)
 cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_experiments)
 add_dependencies(test_experiments cipg)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)

@@ -1,0 +1,59 @@
+// Evaluation rollouts (environment step + features + Gibbs policy) and whole training iterations.
+#include <benchmark/benchmark.h>
+
+#include "algorithms/actor_critic.h"
+#include "algorithms/evaluation.h"
+#include "envs/registry.h"
+
+namespace cipg {
+namespace {
+
+// One evaluation step: phi(s), pi(.|s), sample a, step; episodes restart when they end.
+void BM_EvalRollout(benchmark::State& state, std::string id, std::string backend) {
+  auto env = make_environment(id, backend);
+  auto features = make_feature_map(env->spec(), {});
+  GibbsPolicy pi(features->dim(), env->spec().num_actions());
+  Rng rng(4);
+  for (int i = 0; i < pi.feature_dim(); ++i)
+    for (int a = 0; a < pi.num_actions(); ++a) pi.parameters()(i, a) = rng.uniform(-1, 1);
+  std::vector<double> obs(env->spec().observation.dim());
+  Eigen::VectorXd phi(features->dim()), probs(env->spec().num_actions());
+  env->reset(1, obs);
+  for (auto _ : state) {
+    features->compute(obs, phi);
+    pi.probabilities(phi, probs);
+    const StepResult r = env->step(GibbsPolicy::sample(probs, rng), obs);
+    if (r.done()) env->reset(obs);
+  }
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// One training iteration of the paper (m i.i.d. samples: sample, set, act, step, critic, actor).
+void BM_TrainingIteration(benchmark::State& state, std::string id, std::string backend, AlgorithmKind kind) {
+  auto env = make_environment(id, backend);
+  auto features = make_feature_map(env->spec(), {});
+  const AlgorithmParams params = paper_algorithm_params(kind, id);
+  ActorCritic ac(kind, params, *env, *features, 1);
+  for (auto _ : state) {
+    if (!ac.run_iteration()) {
+      state.SkipWithError(ac.fault().describe().c_str());
+      break;
+    }
+  }
+  state.counters["samples/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * params.samples_per_iteration, benchmark::Counter::kIsRate);
+}
+
+const bool registered = [] {
+  for (const auto& e : environment_registry()) {
+    benchmark::RegisterBenchmark(("BM_EvalRollout/" + e.id + "/" + e.backend).c_str(), BM_EvalRollout, e.id, e.backend);
+    for (AlgorithmKind k : kAllAlgorithms)
+      benchmark::RegisterBenchmark(("BM_TrainingIteration/" + e.id + "/" + e.backend + "/" + algorithm_name(k)).c_str(),
+                                   BM_TrainingIteration, e.id, e.backend, k)
+          ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace cipg

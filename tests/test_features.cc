@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "algorithms/features.h"
+#include "envs/registry.h"
+
+namespace cipg {
+namespace {
+
+// The factorised grid evaluation equals the direct formula exp(-||z - c||^2 / (2 sigma^2)) to a few
+// ulps (measured worst relative difference 2.2e-16; bound 2e-15), with the paper's shapes.
+TEST(Features, MatchTheDirectRbfFormulaWithThePapersShapes) {
+  const FeatureParams params;
+  struct Case {
+    const char* env;
+    int n;
+    double sigma;
+    std::vector<double> scale;
+  };
+  for (const Case& c : {Case{"chain", 12, params.chain_sigma, {1.0}},
+                        Case{"pendulum", 10, params.pendulum_sigma, {params.pendulum_theta_scale, params.pendulum_rate_scale}},
+                        Case{"mountain_car", 13, params.car_sigma, {params.car_position_scale, params.car_velocity_scale}}}) {
+    auto env = make_environment(c.env);
+    auto f = make_feature_map(env->spec(), params);
+    ASSERT_EQ(f->dim(), c.n) << c.env;
+    const Eigen::MatrixXd centers = dynamic_cast<const RbfFeatures&>(*f).centers();
+    ASSERT_EQ(centers.rows(), c.n - 1);
+    Rng rng(7);
+    std::vector<double> state(env->spec().state.dim()), obs(env->spec().observation.dim());
+    Eigen::VectorXd phi(c.n);
+    double worst = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      env->sample_state(rng, state);
+      env->set_state(state);
+      env->observe(obs);
+      f->compute(obs, phi);
+      EXPECT_EQ(phi(0), 1.0);
+      for (int k = 0; k < centers.rows(); ++k) {
+        double d2 = 0;
+        for (int i = 0; i < centers.cols(); ++i) {
+          const double z = obs[i] / c.scale[i] - centers(k, i);
+          d2 += z * z;
+        }
+        const double direct = std::exp(-d2 / (2 * c.sigma * c.sigma));
+        worst = std::max(worst, std::fabs(phi(k + 1) - direct) / direct);
+      }
+    }
+    EXPECT_LT(worst, 2e-15) << c.env;
+  }
+}
+
+TEST(Features, GridOrderIsTheLastComponentFastest) {
+  auto env = make_environment("mountain_car");
+  const Eigen::MatrixXd c = dynamic_cast<const RbfFeatures&>(*make_feature_map(env->spec(), {})).centers();
+  EXPECT_EQ(c(0, 0), -1.1);
+  EXPECT_EQ(c(0, 1), -0.7);
+  EXPECT_EQ(c(1, 1), 0.0);
+  EXPECT_EQ(c(3, 0), -0.6);
+  EXPECT_EQ(c(11, 0), 0.4);
+  EXPECT_EQ(c(11, 1), 0.7);
+}
+
+}  // namespace
+}  // namespace cipg
