@@ -8,8 +8,9 @@
 namespace cipg {
 namespace {
 
-// The factorised grid evaluation equals the direct formula exp(-||z - c||^2 / (2 sigma^2)) to a few
-// ulps (measured worst relative difference 2.2e-16; bound 2e-15), with the paper's shapes.
+// The factorised grid evaluation equals the direct formula exp(-||z - c||^2 / (2 sigma^2)): exp(a) exp(b)
+// and exp(a + b) differ by about |a + b| eps relatively, and |a + b| reaches ~20 far from a centre.
+// Measured worst relative difference 2.3e-15 over 200 training states per environment; bound 2e-14.
 TEST(Features, MatchTheDirectRbfFormulaWithThePapersShapes) {
   const FeatureParams params;
   struct Case {
@@ -46,7 +47,7 @@ TEST(Features, MatchTheDirectRbfFormulaWithThePapersShapes) {
         worst = std::max(worst, std::fabs(phi(k + 1) - direct) / direct);
       }
     }
-    EXPECT_LT(worst, 2e-15) << c.env;
+    EXPECT_LT(worst, 2e-14) << c.env;
   }
 }
 
