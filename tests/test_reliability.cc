@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,39 @@ TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
     EXPECT_EQ(slurp(out + "/raw.csv"), reference);
     EXPECT_EQ(slurp(out + "/STATUS"), "complete\n");
   }
+  fs::remove_all(dir);
+}
+
+uint64_t fnv1a(const std::string& text, uint64_t h = 1469598103934665603ULL) {
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+// A short reproduction's raw results, pinned. Bit-identical results hold for the same binary and
+// instruction set (docs/determinism.md): the pin is checked for x86-64-v3 builds (the release preset
+// on an AVX2/FMA machine); other builds only check that two runs agree.
+TEST(Determinism, PinnedHashOfATinyReproduction) {
+  const std::string dir = make_temp_dir("pinned");
+  std::string hashes[2];
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const std::string out = dir + "/r" + std::to_string(attempt);
+    const auto r = run_cipg({"reproduce", "--profile", "tiny", "--no-progress", "-j", attempt == 0 ? "1" : "2", "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::recursive_directory_iterator(out))
+      if (e.path().filename() == "raw.csv" || e.path().filename() == "norms.csv") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    EXPECT_EQ(files.size(), 46u);  // 12 main + 33 ablation experiments + Fig. 2
+    uint64_t h = 1469598103934665603ULL;
+    for (const auto& f : files) h = fnv1a(fs::relative(f, out).string() + "\n" + slurp(f), h);
+    std::ostringstream hex;
+    hex << std::hex << h;
+    hashes[attempt] = hex.str();
+  }
+  EXPECT_EQ(hashes[0], hashes[1]) << "1 and 2 threads disagree";
+#if defined(CIPG_ISA_X86_64_V3)
+  EXPECT_EQ(hashes[0], "42fd152092e06c24") << "the tiny reproduction's raw results changed; if intended, update the pin";
+#endif
   fs::remove_all(dir);
 }
 
