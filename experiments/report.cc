@@ -489,7 +489,19 @@ void write_report(const ReportContext& ctx) {
         "evaluation excluded) per run, mean over runs, on this machine; the paper's seconds were measured on its "
         "machine, so only the ratios compare.\n\n"
      << table1.str() << "\n";
-  md << "## Figures\n\n";
+  md << "## Cost of each experiment\n\nCPU seconds summed over runs (training, evaluation); with T worker threads "
+        "the wall time is about their sum divided by T.\n\n| experiment | runs | training CPU s | evaluation CPU s |\n"
+        "|---|---|---|---|\n";
+  for (const auto& j : *ctx.jobs) {
+    double train = 0, eval = 0;
+    for (const auto& r : j.runs) {
+      train += r.train_cpu_seconds;
+      eval += r.eval_cpu_seconds;
+    }
+    md << "| " << (j.variant.empty() ? "" : j.variant + "/") << j.spec.name() << " | " << j.runs.size() << " | "
+       << fmt(train, 4) << " | " << fmt(eval, 4) << " |\n";
+  }
+  md << "\n## Figures\n\n";
   md << "![Fig. 2](fig2/fig2.png)\n\n![Fig. 3](figures/fig3.png)\n\n![Fig. 4](figures/fig4-cipg-rrc.png)\n\n";
   for (const char* stem : {"fig6", "fig7", "fig9", "fig10"}) md << "![" << stem << "](figures/" << stem << ".png)\n\n";
   if (ctx.options.backend == "physics")
