@@ -8,3 +8,14 @@ find_package(Threads REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 add_library(cipg_pcg INTERFACE)
 target_include_directories(cipg_pcg SYSTEM INTERFACE ${PCG_INCLUDE_DIR})
+
+# MPI (Open MPI from Debian) for `mpirun cipg sweep`; optional. FindMPI's C component needs the C
+# language, enabled only for this. The option defaults to ON when MPI is found.
+if(NOT DEFINED CIPG_WITH_MPI OR CIPG_WITH_MPI)
+  enable_language(C)
+  find_package(MPI COMPONENTS C)
+endif()
+option(CIPG_WITH_MPI "Build the MPI driver of `cipg sweep` (needs an MPI library, e.g. libopenmpi-dev)" ${MPI_C_FOUND})
+if(CIPG_WITH_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "CIPG_WITH_MPI is ON but no MPI C library was found; install libopenmpi-dev or pass -DCIPG_WITH_MPI=OFF")
+endif()

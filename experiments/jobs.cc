@@ -70,13 +70,10 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
   return warnings;
 }
 
-JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
-                         bool figures) {
-  JobsOutcome outcome;
-  outcome.runs.resize(jobs.size());
-  std::vector<std::vector<std::optional<RunResult>>> slots(jobs.size());
-  std::vector<RunTask> tasks;
-  std::vector<std::pair<size_t, int>> task_owner;  // (job, run)
+JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, const RunOwnership& owned) {
+  JobsProgress progress;
+  progress.slots.resize(jobs.size());
+  progress.owned.resize(jobs.size());
   for (size_t j = 0; j < jobs.size(); ++j) {
     const ExperimentJob& job = jobs[j];
     const std::string config = experiment_config_toml(job.spec);
@@ -93,46 +90,69 @@ JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOpt
     } else {
       write_file_atomic(config_path, config);
     }
-    slots[j].resize(static_cast<size_t>(job.spec.runs));
+    progress.slots[j].resize(static_cast<size_t>(job.spec.runs));
+    progress.owned[j].assign(static_cast<size_t>(job.spec.runs), 1);
     for (int r = 0; r < job.spec.runs; ++r) {
+      if (owned && !owned(j, r)) {
+        progress.owned[j][static_cast<size_t>(r)] = 0;
+        continue;
+      }
       if (resume) {
         if (auto rec = read_run_record(job.dir, job.spec, r)) {
-          slots[j][static_cast<size_t>(r)] = std::move(*rec);
-          ++outcome.reused;
+          progress.slots[j][static_cast<size_t>(r)] = std::move(*rec);
+          ++progress.reused;
           continue;
         }
       }
-      tasks.push_back({&job.spec, r});
-      task_owner.emplace_back(j, r);
+      progress.tasks.push_back({&job.spec, r});
+      progress.task_job.push_back(j);
     }
     write_file_atomic(job.dir / "STATUS", "running\n");
   }
+  return progress;
+}
 
-  outcome.computed = run_tasks(tasks, options, [&](size_t i, RunResult&& r) {
-    const auto [j, run] = task_owner[i];
-    write_run_record(jobs[j].dir, jobs[j].spec, r);
-    ensure_writable_directory(jobs[j].dir / "policies", "output folder");
-    std::ostringstream name;
-    name << "run_" << std::setw(3) << std::setfill('0') << run << ".json";
-    write_policy_file(jobs[j].dir / "policies" / name.str(), jobs[j].spec, r);
-    slots[j][static_cast<size_t>(run)] = std::move(r);
-  });
+void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunResult&& result,
+                        JobsProgress& progress) {
+  const ExperimentJob& target = jobs.at(job);
+  const int run = result.run;
+  if (run < 0 || run >= target.spec.runs) throw std::logic_error("store_finished_run: run index out of range");
+  write_run_record(target.dir, target.spec, result);
+  ensure_writable_directory(target.dir / "policies", "output folder");
+  std::ostringstream name;
+  name << "run_" << std::setw(3) << std::setfill('0') << run << ".json";
+  write_policy_file(target.dir / "policies" / name.str(), target.spec, result);
+  progress.slots[job][static_cast<size_t>(run)] = std::move(result);
+  ++progress.computed;
+}
 
+JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, bool figures) {
+  JobsOutcome outcome;
+  outcome.runs.resize(jobs.size());
+  outcome.computed = progress.computed;
+  outcome.reused = progress.reused;
   outcome.complete = true;
   for (size_t j = 0; j < jobs.size(); ++j) {
-    std::vector<int> missing;
-    for (size_t r = 0; r < slots[j].size(); ++r) {
-      if (slots[j][r]) {
-        outcome.runs[j].push_back(*slots[j][r]);
-      } else {
+    std::vector<int> missing, elsewhere, held;
+    for (size_t r = 0; r < progress.slots[j].size(); ++r) {
+      if (progress.slots[j][r]) {
+        outcome.runs[j].push_back(*progress.slots[j][r]);
+        held.push_back(static_cast<int>(r));
+      } else if (progress.owned[j][r]) {
         missing.push_back(static_cast<int>(r));
+      } else {
+        elsewhere.push_back(static_cast<int>(r));
       }
     }
-    if (missing.empty()) {
+    if (missing.empty() && elsewhere.empty()) {
       write_result_tables(jobs[j].dir, jobs[j].spec, outcome.runs[j]);
       if (figures)
         for (auto& w : write_experiment_figures(jobs[j], outcome.runs[j])) outcome.warnings.push_back(w);
       write_file_atomic(jobs[j].dir / "STATUS", "complete\n");
+    } else if (missing.empty()) {
+      write_file_atomic(jobs[j].dir / "STATUS", "partial: this folder holds runs " + run_list(held) + " of " +
+                                                    std::to_string(jobs[j].spec.runs) +
+                                                    " (one shard of a sweep; `cipg sweep merge` combines the shards)\n");
     } else {
       outcome.complete = false;
       write_file_atomic(jobs[j].dir / "STATUS",
@@ -144,6 +164,14 @@ JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOpt
   std::sort(outcome.warnings.begin(), outcome.warnings.end());
   outcome.warnings.erase(std::unique(outcome.warnings.begin(), outcome.warnings.end()), outcome.warnings.end());
   return outcome;
+}
+
+JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
+                         bool figures) {
+  JobsProgress progress = prepare_jobs(jobs, resume);
+  run_tasks(progress.tasks, options,
+            [&](size_t i, RunResult&& r) { store_finished_run(jobs, progress.task_job[i], std::move(r), progress); });
+  return finish_jobs(jobs, progress, figures);
 }
 
 }  // namespace cipg

@@ -13,6 +13,8 @@
 //   STATUS              "complete", or what is missing
 
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,8 +40,38 @@ struct JobsOutcome {
 
 /// Runs every missing run of every job in one parallel pool, writing as it goes. With `resume`
 /// false a job folder must be empty or absent; with `resume` true its config.toml must match.
+/// (prepare_jobs, run_tasks over the missing runs with store_finished_run, then finish_jobs.)
 JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
                          bool figures = true);
+
+/// The job folders between prepare_jobs and finish_jobs: which runs this invocation owns, which
+/// are finished, and which are still to compute. Executors other than execute_jobs (the sweep's
+/// MPI driver, shards, merges) compute the tasks their own way and store each result.
+struct JobsProgress {
+  std::vector<std::vector<std::optional<RunResult>>> slots;  ///< per job and run: the finished runs
+  std::vector<std::vector<char>> owned;                      ///< per job and run: 1 if this invocation owns it
+  std::vector<RunTask> tasks;                                ///< owned runs without a record (spec points into the jobs)
+  std::vector<size_t> task_job;                              ///< job index of each task
+  size_t computed = 0;                                       ///< runs stored by store_finished_run
+  size_t reused = 0;                                         ///< runs read back from earlier records
+};
+
+/// Predicate: does this invocation own run `run` of job `job`? (Empty = owns every run.)
+using RunOwnership = std::function<bool(size_t job, int run)>;
+
+/// Creates (or, with `resume`, checks) each job folder and its config.toml, reads back the owned
+/// runs that already have records, and lists the owned runs still to compute. Throws InputError
+/// if a folder holds results and `resume` is false, or holds a different configuration.
+JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, const RunOwnership& owned = {});
+
+/// Writes the record and policy file of a finished run of job `job` (atomically) and keeps it.
+void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunResult&& result,
+                        JobsProgress& progress);
+
+/// Writes the tables, figures and STATUS "complete" of every job whose runs are all finished; a job
+/// whose owned runs are finished but which has runs owned elsewhere (a shard) gets STATUS
+/// "partial"; any other job gets STATUS "incomplete" naming the missing runs.
+JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, bool figures = true);
 
 /// Writes the per-experiment figures of finished runs into dir/figures; returns warnings.
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs);

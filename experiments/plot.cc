@@ -74,6 +74,17 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
        << "set grid lc rgb '#dddddd'\nset key outside right top noenhanced\nset border lw 1\n"
        << "set datafile missing 'NaN'\n";
   if (figure.log_y) body << "set logscale y\n";
+  if (figure.log_x) body << "set logscale x\n";
+  if (!figure.x_tics.empty()) {
+    body << "set xtics (";
+    for (size_t i = 0; i < figure.x_tics.size(); ++i)
+      body << (i ? ", " : "") << quote(figure.x_tics[i].second) << " " << num(figure.x_tics[i].first);
+    body << ") noenhanced\nset offsets 0.5, 0.5, 0, 0\n";
+  } else {
+    bool points = false;
+    for (const Series& ser : figure.series) points = points || ser.style != Series::Style::kBand;
+    if (points) body << "set offsets graph 0.05, graph 0.05, 0, 0\n";  // keep end points off the border
+  }
   if (figure.y_range) body << "set yrange [" << num(figure.y_range->first) << ":" << num(figure.y_range->second) << "]\n";
   body << "plot ";
   const std::string datq = quote(dat.filename().string());
@@ -81,6 +92,13 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
     const Series& ser = figure.series[s];
     const char* color = kPalette[s % (sizeof kPalette / sizeof kPalette[0])];
     if (s) body << ", \\\n     ";
+    if (ser.style != Series::Style::kBand) {
+      if (ser.style == Series::Style::kErrorBars)
+        body << datq << " index " << s << " using 1:2 with lines lw 2 lc rgb '" << color << "' notitle, \\\n     ";
+      body << datq << " index " << s << " using 1:2:3:4 with yerrorbars pt 7 ps 0.8 lw 1.5 lc rgb '" << color
+           << "' title " << quote(ser.title);
+      continue;
+    }
     if (!ser.lo.empty())
       body << datq << " index " << s << " using 1:3:4 with filledcurves fs transparent solid 0.18 noborder lc rgb '"
            << color << "' notitle, \\\n     ";

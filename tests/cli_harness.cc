@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,29 +18,54 @@ std::string slurp(const std::string& path) {
 }
 }  // namespace
 
-CommandResult run_cipg(const std::vector<std::string>& args) {
-  const std::string dir = make_temp_dir("cli_run");
-  const std::string out_path = dir + "/stdout", err_path = dir + "/stderr";
+int spawn_command(const std::vector<std::string>& argv, const std::string& out_path, const std::string& err_path) {
   const pid_t pid = fork();
   if (pid == 0) {
-    std::vector<char*> argv;
-    std::string exe = CIPG_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    setpgid(0, 0);
+    std::vector<std::string> copy = argv;
+    std::vector<char*> args;
+    for (auto& a : copy) args.push_back(a.data());
+    args.push_back(nullptr);
     if (!freopen(out_path.c_str(), "w", stdout) || !freopen(err_path.c_str(), "w", stderr)) _exit(127);
-    execv(exe.c_str(), argv.data());
+    execvp(args[0], args.data());
     _exit(127);
   }
+  setpgid(pid, pid);  // also here, so the group exists before the caller signals it
+  return pid;
+}
+
+int wait_command(int pid) {
   int status = 0;
   waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+CommandResult run_command(const std::vector<std::string>& argv) {
+  const std::string dir = make_temp_dir("cli_run");
+  const std::string out_path = dir + "/stdout", err_path = dir + "/stderr";
   CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.exit_code = wait_command(spawn_command(argv, out_path, err_path));
   r.out = slurp(out_path);
   r.err = slurp(err_path);
   std::filesystem::remove_all(dir);
   return r;
+}
+
+CommandResult run_cipg(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {CIPG_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_command(argv);
+}
+
+std::string find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / name;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return "";
 }
 
 std::string make_temp_dir(const std::string& name) {

@@ -76,6 +76,29 @@ struct ReproduceCliOptions {
 };
 int run_reproduce(const ReproduceCliOptions& o);
 
+/// `cipg sweep SPEC`: an experiment varied over grid values and random samples, on local threads,
+/// over MPI ranks (under mpirun or srun) or as one deterministic shard.
+struct SweepCliOptions {
+  std::string spec;        ///< sweep file (TOML)
+  std::string out;         ///< output folder
+  bool resume = false;
+  int threads = -1;        ///< -1: all cores locally; under MPI the node's cores divided by its ranks
+  std::string shard;       ///< "i/N": only the runs with global index mod N == i
+  std::string mpi = "auto";  ///< auto (MPI when started by an MPI launcher), on, off
+  bool figures = true;
+  bool progress = true;
+  bool list_cells = false;  ///< print the cells and exit
+};
+int run_sweep(const SweepCliOptions& o);
+
+/// `cipg sweep merge OUT DIR...`: combines shard folders into one sweep folder.
+struct SweepMergeOptions {
+  std::string out;
+  std::vector<std::string> parts;
+  bool figures = true;
+};
+int run_sweep_merge(const SweepMergeOptions& o);
+
 /// A fresh default output folder name: results/<what>-YYYYmmdd-HHMMSS.
 std::string default_output_folder(const std::string& what);
 

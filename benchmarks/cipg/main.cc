@@ -76,6 +76,29 @@ void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_reproduce(o)}; });
 }
 
+void add_sweep(CLI::App& app, cipg::cli::SweepCliOptions& o, cipg::cli::SweepMergeOptions& m) {
+  auto* cmd = app.add_subcommand(
+      "sweep", "Run an experiment over grid values and random samples of its parameters (locally, under mpirun, or in shards)");
+  cmd->add_option("spec", o.spec, "Sweep file: a `cipg run` TOML configuration plus [sweep.grid] / [sweep.random]");
+  cmd->add_option("-o,--out", o.out, "Output folder (default results/sweep-<file>-<time>)");
+  cmd->add_flag("--resume", o.resume, "Finish an interrupted sweep in --out, computing only the missing runs");
+  cmd->add_option("-j,--threads", o.threads,
+                  "Worker threads (default: all cores; under MPI, per rank: the node's cores divided by its ranks)");
+  cmd->add_option("--shard", o.shard, "Compute only slice i/N (runs whose global index mod N == i) into --out");
+  cmd->add_option("--mpi", o.mpi, "auto (default: MPI when started by mpirun/srun), on, off");
+  cmd->add_flag("!--no-figures", o.figures, "Do not draw figures (gnuplot)");
+  cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
+  cmd->add_flag("--list-cells", o.list_cells, "Print the cells (folder, seed, values) and exit");
+  auto* merge = cmd->add_subcommand("merge", "Combine shard folders of one sweep into the layout of an unsharded sweep");
+  merge->add_option("out", m.out, "Output folder (must be empty or absent)")->required();
+  merge->add_option("parts", m.parts, "Shard folders (written by cipg sweep --shard i/N)")->required();
+  merge->add_flag("!--no-figures", m.figures, "Do not draw figures (gnuplot)");
+  merge->callback([&m] { throw cipg::cli::RunResult{cipg::cli::run_sweep_merge(m)}; });
+  cmd->callback([&o, cmd] {
+    if (cmd->get_subcommands().empty()) throw cipg::cli::RunResult{cipg::cli::run_sweep(o)};
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,6 +116,9 @@ int main(int argc, char** argv) {
   cipg::cli::ReproduceCliOptions reproduce;
   for (int i = 0; i < argc; ++i) reproduce.command_line += (i ? " " : "") + std::string(argv[i]);
   add_reproduce(app, reproduce);
+  cipg::cli::SweepCliOptions sweep;
+  cipg::cli::SweepMergeOptions sweep_merge;
+  add_sweep(app, sweep, sweep_merge);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;
     bool known = false;

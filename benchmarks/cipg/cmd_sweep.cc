@@ -1,0 +1,85 @@
+#include <iostream>
+
+#include "benchmarks/cipg/commands.h"
+#include "core/error.h"
+#include "experiments/sweep.h"
+#include "experiments/sweep_mpi.h"
+
+namespace cipg::cli {
+
+int run_sweep(const SweepCliOptions& o) {
+  require_input(!o.spec.empty(), "sweep: give a sweep file (cipg sweep SPEC.toml), or use `cipg sweep merge OUT DIR...`");
+  require_input(o.mpi == "auto" || o.mpi == "on" || o.mpi == "off",
+                "sweep: --mpi '" + o.mpi + "' is invalid; expected auto, on or off");
+  require_input(o.threads >= -1, "sweep: --threads " + std::to_string(o.threads) +
+                                     " is invalid; expected a positive number of threads (0 = all cores)");
+  SweepOptions options;
+  options.runner.threads = o.threads;
+  options.runner.progress = o.progress;
+  options.resume = o.resume;
+  options.figures = o.figures;
+  if (!o.shard.empty()) options.shard = parse_shard(o.shard);
+
+  if (o.list_cells) {
+    const SweepPlan plan = load_sweep(o.spec);
+    std::cout << "cell,folder,seed";
+    for (const auto& axis : plan.axes) std::cout << ',' << axis.name;
+    std::cout << ",runs\n";
+    for (const auto& cell : plan.cells) {
+      std::cout << cell.index << ',' << cell.folder << ',' << cell.spec.seed;
+      for (const auto& v : cell.values) std::cout << ',' << v;
+      std::cout << ',' << cell.spec.runs << '\n';
+    }
+    return 0;
+  }
+
+  const bool launched = started_by_mpi_launcher();
+  const bool use_mpi = o.mpi == "on" || (o.mpi == "auto" && launched);
+  if (use_mpi && !sweep_mpi_built())
+    throw InputError(std::string("sweep: ") +
+                     (launched ? "started by an MPI launcher, but this cipg was built without MPI, so every rank "
+                                 "would compute the whole sweep; "
+                               : "--mpi on, but this cipg was built without MPI; ") +
+                     "rebuild with libopenmpi-dev installed (CMake option CIPG_WITH_MPI), or use --shard i/N slices");
+  const std::string stem = std::filesystem::path(o.spec).stem().string();
+  const std::string out = o.out.empty() ? default_output_folder("sweep-" + stem) : o.out;
+  install_interrupt_handlers();
+
+  SweepOutcome outcome;
+  std::string where;
+  if (use_mpi) {
+    const MpiSweepReport report = run_sweep_mpi(o.spec, out, options);
+    if (report.rank != 0) return report.failed ? 2 : report.interrupted ? 130 : 0;
+    outcome = report.outcome;
+    where = " on " + std::to_string(report.ranks) + " MPI ranks x " + std::to_string(report.threads) +
+            " threads (runs computed per rank:";
+    for (size_t n : report.runs_per_rank) where += " " + std::to_string(n);
+    where += ")";
+  } else {
+    const SweepPlan plan = load_sweep(o.spec);
+    options.runner.threads = o.threads < 0 ? 0 : o.threads;
+    outcome = run_sweep(plan, out, options);
+  }
+  for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
+  if (!outcome.complete) {
+    std::cerr << "cipg: interrupted; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
+    return 130;
+  }
+  std::cerr << "cipg: sweep of " << outcome.cells << " cells" << where << ": " << outcome.runs << " runs ("
+            << outcome.computed << " computed, " << outcome.reused << " reused)";
+  if (options.shard.enabled)
+    std::cerr << " in shard " << options.shard.text() << "; combine the shards with `cipg sweep merge OUT DIR...`";
+  std::cerr << "; results in " << out << '\n';
+  return 0;
+}
+
+int run_sweep_merge(const SweepMergeOptions& o) {
+  const std::vector<std::filesystem::path> parts(o.parts.begin(), o.parts.end());
+  const SweepOutcome outcome = merge_sweep_parts(o.out, parts, o.figures);
+  for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
+  std::cerr << "cipg: merged " << parts.size() << " folders: " << outcome.cells << " cells, " << outcome.reused
+            << " runs; results in " << o.out << '\n';
+  return 0;
+}
+
+}  // namespace cipg::cli
