@@ -76,6 +76,14 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
   progress.owned.resize(jobs.size());
   for (size_t j = 0; j < jobs.size(); ++j) {
     const ExperimentJob& job = jobs[j];
+    progress.slots[j].resize(static_cast<size_t>(job.spec.runs));
+    progress.owned[j].assign(static_cast<size_t>(job.spec.runs), 1);
+    bool owns_any = !owned;
+    for (int r = 0; r < job.spec.runs && !owns_any; ++r) owns_any = owned(j, r);
+    if (!owns_any) {  // nothing of this job here (a shard): no folder
+      progress.owned[j].assign(static_cast<size_t>(job.spec.runs), 0);
+      continue;
+    }
     const std::string config = experiment_config_toml(job.spec);
     const fs::path config_path = job.dir / "config.toml";
     if (!resume && !folder_is_empty(job.dir))
@@ -90,8 +98,6 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
     } else {
       write_file_atomic(config_path, config);
     }
-    progress.slots[j].resize(static_cast<size_t>(job.spec.runs));
-    progress.owned[j].assign(static_cast<size_t>(job.spec.runs), 1);
     for (int r = 0; r < job.spec.runs; ++r) {
       if (owned && !owned(j, r)) {
         progress.owned[j][static_cast<size_t>(r)] = 0;
@@ -144,6 +150,7 @@ JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& pr
         elsewhere.push_back(static_cast<int>(r));
       }
     }
+    if (held.empty() && missing.empty()) continue;  // no run of this job belongs here (a shard)
     if (missing.empty() && elsewhere.empty()) {
       write_result_tables(jobs[j].dir, jobs[j].spec, outcome.runs[j]);
       if (figures)

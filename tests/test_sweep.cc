@@ -281,6 +281,20 @@ TEST(SweepPlan, RandomDrawsAreSeededInRangeAndLogUniform) {
   EXPECT_GT(differ, 190);
 }
 
+TEST(SweepPlan, EveryShippedSweepFileParses) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(CIPG_SOURCE_DIR) / "configs" / "sweeps")) {
+    if (entry.path().extension() != ".toml") continue;
+    const SweepPlan plan = load_sweep(entry.path());
+    EXPECT_GT(plan.cells.size(), 1u) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 1);
+  const SweepPlan plan = load_sweep(fs::path(CIPG_SOURCE_DIR) / "configs/sweeps/chain-regularization.toml");
+  EXPECT_EQ(plan.cells.size(), 64u);
+  EXPECT_EQ(plan.total_runs(), 640u);
+}
+
 // ---------------------------------------------------------------------------------------------
 struct BadSweep {
   std::string name, text, message;
@@ -466,6 +480,9 @@ TEST(SweepIdentity, ShardsMergedEqualTheLocalSweep) {
   EXPECT_TRUE(fs::exists(dir + "/shard1/cell_000/runs/run_001.json"));
   EXPECT_FALSE(fs::exists(dir + "/shard1/cell_000/runs/run_000.json"));
   EXPECT_FALSE(fs::exists(dir + "/shard1/summary.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/shard1/cell_001")) << "units 2 and 3 belong to shards 2 and 0";
+  EXPECT_EQ(slurp(dir + "/shard1/cell_000/STATUS"),
+            "partial: this folder holds runs 1 of 2 (one shard of a sweep; `cipg sweep merge` combines the shards)\n");
   // merging without every shard names the missing one
   auto r = run_cipg({"sweep", "merge", dir + "/merged", dir + "/shard0", dir + "/shard2", "--no-figures"});
   EXPECT_EQ(r.exit_code, 2);
@@ -589,6 +606,19 @@ TEST(SweepResume, RefusesADifferentSweepOrShard) {
   r = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/out", "--no-figures", "--resume", "--shard", "0/2"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("(0 computed, 8 reused)"), std::string::npos) << r.err;
+  // while another process holds the folder, nothing may write into it
+  {
+    const SweepFolderLock held(dir + "/out");
+    r = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/out", "--no-figures", "--resume", "--shard", "0/2"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("'" + dir + "/out' is in use by another cipg process (pid " + std::to_string(getpid()) + ")"),
+              std::string::npos)
+        << r.err;
+  }
+  // --resume into an absent folder starts afresh (what a job array's first attempt does)
+  r = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/fresh", "--no-figures", "--resume", "--shard", "1/2"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("(8 computed, 0 reused)"), std::string::npos) << r.err;
   fs::remove_all(dir);
 }
 
