@@ -98,7 +98,9 @@ void collect_axes(const toml::table& t, const std::string& prefix, SweepAxis::Ki
                        &enode, enode.source().begin});
       continue;
     }
-    out.push_back({name, prefix + "." + name, kind, &node, node.source().begin});
+    // a quoted dotted key ("env_params.x") is shown quoted, to tell it from the table form
+    const std::string shown = name.find('.') == std::string::npos ? name : "\"" + name + "\"";
+    out.push_back({name, prefix + "." + shown, kind, &node, node.source().begin});
   }
 }
 

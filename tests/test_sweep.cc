@@ -329,7 +329,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "bad.toml: unknown axis 'sweep.grid.learning_rate'; valid axes: env, backend, algorithm, "
                  "env_params.num_states"},
         BadSweep{"unknown_env_axis", kBase + "[sweep.grid]\n\"env_params.slip\" = [0.1]\n",
-                 "unknown axis 'sweep.grid.env_params.slip'; valid axes"},
+                 "unknown axis 'sweep.grid.\"env_params.slip\"'; valid axes"},
         BadSweep{"empty_axis", kBase + "[sweep.grid]\ncritic_xi = []\n",
                  "bad.toml: sweep.grid.critic_xi is empty; give at least one value"},
         BadSweep{"not_an_array", kBase + "[sweep.grid]\ncritic_xi = 0.1\n",
@@ -354,7 +354,8 @@ INSTANTIATE_TEST_SUITE_P(
                                            "[sweep.random.uniform]\nbeta0 = [0.1, 0.2]\n",
                  "axis 'beta0' is given twice (sweep.grid.beta0 and sweep.random.uniform.beta0); give each axis once"},
         BadSweep{"duplicate_env_axis", kBase + "[sweep.grid]\n\"env_params.num_states\" = [10]\nenv_params.num_states = [12]\n",
-                 "axis 'env_params.num_states' is given twice"},
+                 "axis 'env_params.num_states' is given twice (sweep.grid.\"env_params.num_states\" and "
+                 "sweep.grid.env_params.num_states)"},
         BadSweep{"duplicate_toml_key", kBase + "[sweep.grid]\nbeta0 = [0.1]\nbeta0 = [0.2]\n", "bad.toml: not valid TOML"},
         BadSweep{"low_above_high", kBase + "[sweep.random]\nsamples = 2\n[sweep.random.uniform]\nbeta0 = [1.0, 0.1]\n",
                  "bad.toml: sweep.random.uniform.beta0 = [1, 0.1] has low > high; give [low, high] with low <= high"},
