@@ -505,9 +505,19 @@ void mpi_equals_local(int ranks) {
   ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/local", "--no-figures"}).exit_code, 0);
   const auto r = run_command(mpirun(ranks, {"sweep", dir + "/s.toml", "-o", dir + "/mpi", "--no-figures"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("cipg: sweep of 8 cells on " + std::to_string(ranks) + " MPI ranks x 1 threads"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("cipg: sweep of 8 cells on " + std::to_string(ranks) + " MPI ranks x "), std::string::npos)
       << r.err;
+  // every run was computed exactly once, by some rank
+  const size_t at = r.err.find("runs computed per rank:");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  std::istringstream counts(r.err.substr(at + 23, r.err.find(')', at) - at - 23));
+  int n = 0, total = 0, listed = 0;
+  while (counts >> n) {
+    total += n;
+    ++listed;
+  }
+  EXPECT_EQ(listed, ranks);
+  EXPECT_EQ(total, 16);
   expect_same_results(dir + "/local", dir + "/mpi");
   fs::remove_all(dir);
 }
@@ -530,7 +540,7 @@ TEST(SweepIdentity, MpiSingletonEqualsTheLocalSweep) {
   ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/local", "--no-figures"}).exit_code, 0);
   const auto r = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/mpi", "--no-figures", "--mpi", "on", "-j", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("on 1 MPI ranks x 2 threads"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("on 1 MPI rank x 2 threads (runs computed per rank: 16)"), std::string::npos) << r.err;
   expect_same_results(dir + "/local", dir + "/mpi");
   fs::remove_all(dir);
 }

@@ -51,8 +51,9 @@ int run_sweep(const SweepCliOptions& o) {
     const MpiSweepReport report = run_sweep_mpi(o.spec, out, options);
     if (report.rank != 0) return report.failed ? 2 : report.interrupted ? 130 : 0;
     outcome = report.outcome;
-    where = " on " + std::to_string(report.ranks) + " MPI ranks x " + std::to_string(report.threads) +
-            " threads (runs computed per rank:";
+    auto count = [](int n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); };
+    where = " on " + count(report.ranks, "MPI rank") + " x " + count(report.threads, "thread") +
+            " (runs computed per rank:";
     for (size_t n : report.runs_per_rank) where += " " + std::to_string(n);
     where += ")";
   } else {
