@@ -24,3 +24,5 @@ cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_
 add_dependencies(test_experiments cipg)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_reliability cipg)
+cipg_test(test_sweep SOURCES test_sweep.cc cli_harness.cc LIBS cipg_sweep)
+add_dependencies(test_sweep cipg)
