@@ -126,8 +126,18 @@ std::string mpi_missing() {
   return "";
 }
 
+// Open MPI's dlopen'd components leak at exit (unloaded modules, no symbols to suppress), so under
+// AddressSanitizer leak detection is switched off for processes that start MPI; every other check
+// (ASan, UBSan) stays on.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+
 std::vector<std::string> mpirun(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> argv = {"mpirun", "--allow-run-as-root", "-n", std::to_string(ranks)};
+  if (kAsan) argv.insert(argv.end(), {"-x", "ASAN_OPTIONS=detect_leaks=0"});
   if (ranks > 2) argv.push_back("--oversubscribe");
   argv.push_back(CIPG_EXE);
   argv.insert(argv.end(), args.begin(), args.end());
@@ -538,7 +548,9 @@ TEST(SweepIdentity, MpiSingletonEqualsTheLocalSweep) {
   const std::string dir = make_temp_dir("sweep_singleton");
   write_text(dir + "/s.toml", kSweep);
   ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/local", "--no-figures"}).exit_code, 0);
-  const auto r = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/mpi", "--no-figures", "--mpi", "on", "-j", "2"});
+  std::vector<std::string> argv = {"env", kAsan ? "ASAN_OPTIONS=detect_leaks=0" : "CIPG_TEST=1", CIPG_EXE, "sweep",
+                                   dir + "/s.toml", "-o", dir + "/mpi", "--no-figures", "--mpi", "on", "-j", "2"};
+  const auto r = run_command(argv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("on 1 MPI rank x 2 threads (runs computed per rank: 16)"), std::string::npos) << r.err;
   expect_same_results(dir + "/local", dir + "/mpi");
