@@ -23,6 +23,7 @@ include(CipgDependencies)
 add_subdirectory(core)
 add_subdirectory(envs)
 add_subdirectory(experiments)
+add_subdirectory(render)
 add_subdirectory(benchmarks)
 
 if(CIPG_BUILD_TESTS)

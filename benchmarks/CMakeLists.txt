@@ -1,10 +1,10 @@
 # The `cipg` executable (the paper's experiments, figures and tables) and the Google Benchmark suite.
-add_executable(cipg cipg/main.cc cipg/cmd_envs.cc cipg/cmd_rollout.cc)
-target_link_libraries(cipg PRIVATE cipg_experiments CLI11::CLI11)
+add_executable(cipg cipg/main.cc cipg/cmd_envs.cc cipg/cmd_rollout.cc cipg/cmd_render.cc)
+target_link_libraries(cipg PRIVATE cipg_experiments cipg_render CLI11::CLI11)
 
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   # One Google Benchmark executable; each area adds its file here.
-  add_executable(cipg_bench micro/bench_envs.cc)
-  target_link_libraries(cipg_bench PRIVATE cipg_experiments benchmark::benchmark_main)
+  add_executable(cipg_bench micro/bench_envs.cc micro/bench_render.cc)
+  target_link_libraries(cipg_bench PRIVATE cipg_experiments cipg_render benchmark::benchmark_main)
 endif()

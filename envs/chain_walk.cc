@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace cipg {
 
@@ -56,16 +58,24 @@ void ChainWalk::describe(Scene& scene) const {
   const int n = params_.num_states;
   scene.view_min = {0.0, -1.6};
   scene.view_max = {n + 1.0, 1.6};
+  const Color ink{0.35f, 0.35f, 0.4f, 1};
+  const bool numbered = n <= 40;  // state numbers stay legible up to this many states
   scene.rect({(n + 1) / 2.0, 0}, {(n - 1) / 2.0, 0.04}, 0, {0.55f, 0.55f, 0.6f, 1});
   for (int s = 1; s <= n; ++s) {
     const bool rewarding = (s == 1 || s == n);
     Color c = rewarding ? Color{0.95f, 0.75f, 0.15f, 1} : Color{0.8f, 0.82f, 0.86f, 1};
     scene.circle({double(s), 0}, 0.36, c);
+    if (numbered) scene.label({double(s), -0.8}, std::to_string(s), 0.3, ink, 0.5);
+    if (rewarding) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%+g", params_.end_reward);
+      scene.label({double(s), 0.6}, text, 0.3, ink, 0.5);
+    }
   }
   scene.circle({double(state_), 0}, 0.26, {0.85f, 0.2f, 0.2f, 1});
   if (last_action_ >= 0) {
     const double dir = last_action_ == kChainRight ? 1.0 : -1.0;
-    scene.arrow({state_ + 0.0, 0.7}, {state_ + 0.8 * dir, 0.7}, 0.08, {0.2f, 0.3f, 0.8f, 1});
+    scene.arrow({state_ + 0.0, 1.0}, {state_ + 0.8 * dir, 1.0}, 0.08, {0.2f, 0.3f, 0.8f, 1});
   }
 }
 

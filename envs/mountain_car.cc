@@ -64,9 +64,13 @@ void describe_mountain_car(const MountainCarParams& p, double x, double thrust, 
     const double xi = lo + (hi - lo) * i / segments;
     curve.push_back({xi, mountain_car_hill_height(p, xi)});
   }
+  // the ground continues flat past both ends and far below, so any frame aspect shows no edge
+  const double far = 4 * (hi - lo);
   std::vector<Vec2> ground = curve;
-  ground.push_back({hi, -0.6});
-  ground.push_back({lo, -0.6});
+  ground.push_back({hi + far, curve.back().y});
+  ground.push_back({hi + far, -far});
+  ground.push_back({lo - far, -far});
+  ground.push_back({lo - far, curve.front().y});
   scene.polygon(ground, {0.55f, 0.7f, 0.45f, 1});
   scene.polyline(curve, 0.012, {0.25f, 0.4f, 0.2f, 1}, false);
   // left wall
@@ -75,6 +79,7 @@ void describe_mountain_car(const MountainCarParams& p, double x, double thrust, 
   const double gy = mountain_car_hill_height(p, hi);
   scene.rect({hi, gy + 0.1}, {0.006, 0.1}, 0, {0.2f, 0.2f, 0.2f, 1});
   scene.polygon({{hi, gy + 0.2}, {hi - 0.1, gy + 0.17}, {hi, gy + 0.14}}, {0.9f, 0.75f, 0.1f, 1});
+  scene.label({hi - 0.05, gy + 0.24}, "goal", 0.035, {0.2f, 0.2f, 0.2f, 1}, 0.5);
   // car: body tangent to the hill at x, lifted by half its height along the normal
   const double slope = std::cos(p.hill_frequency * x);
   const double angle = std::atan(slope);

@@ -1,6 +1,7 @@
 #include "envs/pendulum.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace cipg {
@@ -107,13 +108,24 @@ double pendulum_force(const PendulumParams& p, int action, Rng& rng) {
 void describe_cartpole(const PendulumParams& p, const CartPoleState& s, double applied_force, Scene& scene) {
   const double pole = 2 * p.half_length;
   const double cart_w = 0.5 * pole, cart_h = 0.25 * pole;
-  const double span = 2.2 * pole;
-  scene.view_min = {s.x - span, -0.45 * pole};
-  scene.view_max = {s.x + span, 1.45 * pole};
-  // track
-  scene.rect({s.x, -0.5 * cart_h - 0.02 * pole}, {span, 0.012 * pole}, 0, {0.35f, 0.35f, 0.38f, 1});
-  for (double tick = std::floor((s.x - span) / 0.5) * 0.5; tick <= s.x + span; tick += 0.5)
-    scene.rect({tick, -0.5 * cart_h - 0.06 * pole}, {0.006 * pole, 0.03 * pole}, 0, {0.5f, 0.5f, 0.52f, 1});
+  const double span = 1.6 * pole;  // half the visible track; the view follows the cart
+  scene.view_min = {s.x - span, -0.5 * pole};
+  scene.view_max = {s.x + span, 1.2 * pole};
+  const Color ink{0.35f, 0.35f, 0.38f, 1};
+  // track with a tick every 0.5 m and the position in metres under every whole metre
+  const double track_y = -0.5 * cart_h - 0.02 * pole;
+  scene.rect({s.x, track_y}, {2 * span, 0.012 * pole}, 0, ink);
+  for (double k = std::floor((s.x - 2 * span) / 0.5); k * 0.5 <= s.x + 2 * span; k += 1) {
+    const double tick = 0.5 * k;
+    const bool metre = std::fmod(k, 2.0) == 0;
+    scene.rect({tick, track_y - 0.04 * pole}, {0.006 * pole, (metre ? 0.04 : 0.025) * pole}, 0,
+               {0.5f, 0.5f, 0.52f, 1});
+    if (metre) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", tick == 0 ? 0.0 : tick);
+      scene.label({tick, track_y - 0.2 * pole}, text, 0.07 * pole, ink, 0.5);
+    }
+  }
   // cart with wheels
   scene.rect({s.x, 0}, {cart_w / 2, cart_h / 2}, 0, {0.2f, 0.35f, 0.65f, 1});
   for (double side : {-1.0, 1.0})
@@ -123,7 +135,7 @@ void describe_cartpole(const PendulumParams& p, const CartPoleState& s, double a
   const Vec2 center{pivot.x + p.half_length * std::sin(s.theta), pivot.y + p.half_length * std::cos(s.theta)};
   scene.rect(center, {0.025 * pole, p.half_length}, -s.theta, {0.85f, 0.55f, 0.2f, 1});
   scene.circle(pivot, 0.035 * pole, {0.1f, 0.1f, 0.1f, 1});
-  // force arrow on the cart, length proportional to the force (50 N -> half a cart width)
+  // force arrow pushing on the cart's side, length proportional to the force (50 N -> half a cart width)
   if (std::fabs(applied_force) > 1e-9) {
     const double len = 0.5 * cart_w * applied_force / 50.0;
     const double y = 0;

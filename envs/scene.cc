@@ -48,12 +48,13 @@ void Scene::arrow(Vec2 tail, Vec2 head, double width, Color fill) {
   primitives.push_back(std::move(p));
 }
 
-void Scene::label(Vec2 anchor, std::string text, double height, Color fill) {
+void Scene::label(Vec2 anchor, std::string text, double height, Color fill, double align) {
   Primitive p;
   p.kind = Primitive::Kind::kText;
   p.points = {anchor};
   p.text = std::move(text);
   p.height = height;
+  p.align = align;
   p.color = fill;
   primitives.push_back(std::move(p));
 }

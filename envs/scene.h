@@ -25,7 +25,7 @@ struct Color {
 ///   kPolyline: points (open, or closed if `closed`), stroked with line `width`
 ///   kPolygon:  points of a simple polygon, filled
 ///   kArrow:    points[0] tail, points[1] head, shaft `width`, filled
-///   kText:     points[0] lower-left anchor, text, glyph `height`
+///   kText:     points[0] baseline anchor, text, capital `height`, horizontal `align`
 struct Primitive {
   enum class Kind { kRect, kCircle, kPolyline, kPolygon, kArrow, kText };
   Kind kind = Kind::kRect;
@@ -36,6 +36,7 @@ struct Primitive {
   double width = 0;
   double height = 0;
   bool closed = false;
+  double align = 0;  ///< kText: anchor at the text's left edge (0), centre (0.5) or right edge (1)
   std::string text;
   Color color;
 };
@@ -59,8 +60,8 @@ struct Scene {
   void polygon(std::vector<Vec2> points, Color fill);
   /// Appends an arrow from `tail` to `head`.
   void arrow(Vec2 tail, Vec2 head, double width, Color fill);
-  /// Appends a text label.
-  void label(Vec2 anchor, std::string text, double height, Color fill);
+  /// Appends a text label; `align` places the anchor at its left edge (0), centre (0.5) or right edge (1).
+  void label(Vec2 anchor, std::string text, double height, Color fill, double align = 0);
 };
 
 }  // namespace cipg

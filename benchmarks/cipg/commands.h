@@ -37,6 +37,26 @@ struct RolloutOptions {
 };
 int run_rollout(const RolloutOptions& o);
 
+/// `cipg render`: evaluation episodes drawn off-screen to a video (.mp4, .gif) or PNG frames.
+struct RenderOptions {
+  std::string env;
+  std::string backend = "analytic";
+  std::vector<std::string> params;  ///< key=value environment parameters
+  std::string state;                ///< start state of every episode; empty = seeded random starts
+  std::string actions;              ///< scripted action sequence, replayed in every episode
+  std::string policy;               ///< policy file (not supported yet)
+  bool greedy = false;              ///< greedy instead of stochastic policy actions
+  unsigned long long seed = 0;      ///< seed of the environment RNG (episode k continues its stream)
+  bool noise = true;
+  int episodes = 1;
+  int max_steps = -1;  ///< per episode; default: the environment's max_episode_steps
+  int width = 640, height = 480;  ///< frame size, pixels
+  int fps = 30;                   ///< video frame rate
+  bool overlay = true;            ///< draw the environment/episode/step/return text
+  std::string out;                ///< .mp4, .gif, a PNG pattern with %05d, or a folder
+};
+int run_render(const RenderOptions& o);
+
 }  // namespace cipg::cli
 
 namespace cipg::cli {

@@ -33,6 +33,28 @@ void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_rollout(o)}; });
 }
 
+void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
+  auto* cmd = app.add_subcommand("render", "Render evaluation episodes off-screen to a video (.mp4, .gif) or PNG frames");
+  cmd->add_option("--env", o.env, "Environment id (see `cipg envs`)")->required();
+  cmd->add_option("--backend", o.backend, "Backend: analytic, bullet (pendulum), box2d (mountain_car)");
+  cmd->add_option("-p,--param", o.params, "Environment parameter key=value (repeatable)");
+  cmd->add_option("--state", o.state, "Start state of every episode v1,v2,... (default: seeded random starts)");
+  cmd->add_option("--actions", o.actions, "Action sequence replayed in every episode (e.g. 2*10,0*5)");
+  cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` (not supported yet)");
+  cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
+  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start states, noise)");
+  cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
+  cmd->add_option("--episodes", o.episodes, "Number of episodes, drawn one after the other (1-1000)");
+  cmd->add_option("--max-steps", o.max_steps, "Step limit per episode (default: the environment's)");
+  cmd->add_option("--width", o.width, "Frame width in pixels (16-8192; even for .mp4)");
+  cmd->add_option("--height", o.height, "Frame height in pixels (16-8192; even for .mp4)");
+  cmd->add_option("--fps", o.fps, "Frames per second of the video (1-240; GIF 1-50)");
+  cmd->add_option("--overlay", o.overlay, "Draw the environment, episode, step and return text (true/false)");
+  cmd->add_option("-o,--out", o.out, "Output: file.mp4, file.gif, a PNG pattern frames/step_%05d.png, or a folder")
+      ->required();
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_render(o)}; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,8 +63,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "cipg 0.1.0");
   cipg::cli::EnvsOptions envs;
   cipg::cli::RolloutOptions rollout;
+  cipg::cli::RenderOptions render;
   add_envs(app, envs);
   add_rollout(app, rollout);
+  add_render(app, render);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;
     bool known = false;

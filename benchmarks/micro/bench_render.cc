@@ -1,0 +1,147 @@
+// Off-screen rendering throughput at 640x480: draw + read-back only, and draw + encode (H.264, GIF,
+// PNG). Scenes are described up front (a random-action trajectory per environment), so the
+// numbers are the renderer's and the encoder's, not the environment's.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "envs/registry.h"
+#include "render/png.h"
+#include "render/renderer.h"
+#include "render/video.h"
+
+namespace cipg {
+namespace {
+
+constexpr int kWidth = 640, kHeight = 480;
+
+// 120 consecutive scenes of `id` under uniformly random actions (episodes restart when they end).
+std::vector<Scene> trajectory_scenes(const std::string& id) {
+  auto env = make_environment(id, "analytic");
+  std::vector<double> obs(static_cast<size_t>(env->spec().observation.dim()));
+  env->reset(7, obs);
+  Rng rng(8);
+  std::vector<Scene> scenes(120);
+  for (Scene& s : scenes) {
+    if (env->step(rng.uniform_int(env->spec().num_actions()), obs).done()) env->reset(obs);
+    env->describe(s);
+  }
+  return scenes;
+}
+
+Overlay bench_overlay(const std::string& id) {
+  Overlay o;
+  o.environment = id + " / analytic";
+  o.algorithm = "scripted actions";
+  o.episode = 1;
+  o.step = 0;
+  o.episode_return = 0;
+  return o;
+}
+
+std::filesystem::path temp_path(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("cipg_bench_" + std::to_string(::getpid()) + "_" + name);
+}
+
+void BM_Render_Draw(benchmark::State& state, std::string id) {
+  const auto scenes = trajectory_scenes(id);
+  RendererOptions options;
+  options.samples = static_cast<int>(state.range(0));
+  Renderer renderer(kWidth, kHeight, options);
+  Overlay overlay = bench_overlay(id);
+  std::vector<uint8_t> rgb(static_cast<size_t>(kWidth) * kHeight * 3);
+  size_t i = 0;
+  for (auto _ : state) {
+    overlay.step = static_cast<int>(i);
+    renderer.draw(scenes[i++ % scenes.size()], overlay, rgb);
+    benchmark::DoNotOptimize(rgb.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// Draw + encode into a video; the encoder's delayed frames are flushed after the timed loop.
+void BM_Render_DrawEncode(benchmark::State& state, std::string id, std::string ext, std::string preset) {
+  const auto scenes = trajectory_scenes(id);
+  Renderer renderer(kWidth, kHeight);
+  Overlay overlay = bench_overlay(id);
+  std::vector<uint8_t> rgb(static_cast<size_t>(kWidth) * kHeight * 3);
+  const auto path = temp_path(id + ext);
+  VideoOptions options;
+  options.preset = preset;
+  {
+    VideoWriter writer(path, kWidth, kHeight, options);
+    size_t i = 0;
+    for (auto _ : state) {
+      overlay.step = static_cast<int>(i);
+      renderer.draw(scenes[i++ % scenes.size()], overlay, rgb);
+      writer.write(rgb);
+    }
+    writer.finish();
+    state.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+  }
+  std::filesystem::remove(path);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// Encode only (a fixed rendered frame sequence), to split render + encode time.
+void BM_Render_EncodeOnly(benchmark::State& state, std::string id, std::string ext, std::string preset) {
+  const auto scenes = trajectory_scenes(id);
+  Renderer renderer(kWidth, kHeight);
+  const Overlay overlay = bench_overlay(id);
+  std::vector<std::vector<uint8_t>> frames;
+  for (size_t k = 0; k < 30; ++k) {
+    const auto rgb = renderer.draw(scenes[k], overlay);
+    frames.emplace_back(rgb.begin(), rgb.end());
+  }
+  const auto path = temp_path("enc_" + id + ext);
+  VideoOptions options;
+  options.preset = preset;
+  {
+    VideoWriter writer(path, kWidth, kHeight, options);
+    size_t i = 0;
+    for (auto _ : state) writer.write(frames[i++ % frames.size()]);
+    writer.finish();
+  }
+  std::filesystem::remove(path);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_Render_DrawPng(benchmark::State& state, std::string id) {
+  const auto scenes = trajectory_scenes(id);
+  Renderer renderer(kWidth, kHeight);
+  Overlay overlay = bench_overlay(id);
+  std::vector<uint8_t> rgb(static_cast<size_t>(kWidth) * kHeight * 3);
+  PngEncoder png(state.range(0) != 0);
+  const auto path = temp_path(id + ".png");
+  size_t i = 0;
+  for (auto _ : state) {
+    renderer.draw(scenes[i++ % scenes.size()], overlay, rgb);
+    png.write(path, rgb, kWidth, kHeight);
+  }
+  std::filesystem::remove(path);
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+const bool registered = [] {
+  for (const std::string id : {"chain", "pendulum", "mountain_car"}) {
+    benchmark::RegisterBenchmark(("BM_Render_Draw/" + id).c_str(), BM_Render_Draw, id)
+        ->ArgName("samples")->Arg(1)->Arg(2)->Arg(4)->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_Render_DrawEncodeH264/" + id).c_str(), BM_Render_DrawEncode, id, ".mp4",
+                                 "ultrafast")->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_Render_DrawEncodeGif/" + id).c_str(), BM_Render_DrawEncode, id, ".gif", "")
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_Render_DrawPng/" + id).c_str(), BM_Render_DrawPng, id)
+        ->ArgName("fast")->Arg(0)->Arg(1)->UseRealTime();
+  }
+  for (const std::string preset : {"ultrafast", "superfast", "veryfast"})
+    benchmark::RegisterBenchmark(("BM_Render_EncodeOnlyH264/mountain_car/" + preset).c_str(), BM_Render_EncodeOnly,
+                                 "mountain_car", ".mp4", preset)->UseRealTime();
+  benchmark::RegisterBenchmark("BM_Render_EncodeOnlyGif/mountain_car", BM_Render_EncodeOnly, "mountain_car", ".gif", "")
+      ->UseRealTime();
+  return true;
+}();
+
+}  // namespace
+}  // namespace cipg

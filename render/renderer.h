@@ -1,0 +1,79 @@
+#pragma once
+// Off-screen rendering of a Scene into an RGB8 image, headless: OSMesa (Mesa's software OpenGL,
+// llvmpipe), a core-profile OpenGL 3.3 context, one shader pair, a multisampled framebuffer for
+// anti-aliasing, and glReadPixels. No display, GPU or window is involved. The GL and OSMesa
+// headers stay inside renderer.cc; this header exposes cipg types only.
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "envs/scene.h"
+#include "render/view.h"
+
+namespace cipg {
+
+/// Text drawn in the top-left corner of a frame; a field at its "unset" value is left out.
+struct Overlay {
+  std::string environment;  ///< e.g. "pendulum / bullet"; empty = no environment line
+  std::string algorithm;    ///< e.g. "CIPG" or "scripted actions"; empty = none
+  int iteration = -1;       ///< learning iteration of the policy; < 0 = none
+  int episode = -1;         ///< 1-based episode number; < 0 = none
+  int step = -1;            ///< step within the episode; < 0 = none
+  double episode_return = std::numeric_limits<double>::quiet_NaN();  ///< return so far; NaN = none
+  std::string status;       ///< e.g. "terminated"; empty = none
+
+  /// True when no field is set (nothing is drawn).
+  bool empty() const;
+};
+
+/// Renderer settings.
+struct RendererOptions {
+  int samples = 4;  ///< MSAA samples per pixel: 1 (off), 2 or 4 (llvmpipe's maximum)
+};
+
+/// Smallest and largest frame side the renderer accepts, pixels.
+inline constexpr int kMinFrameSide = 16;
+inline constexpr int kMaxFrameSide = 8192;
+
+/// Draws Scenes into a width x height RGB8 image (rows top-down, 3 bytes per pixel, no padding).
+/// Owns one OSMesa context; draw() makes it current on the calling thread. Not thread-safe.
+class Renderer {
+ public:
+  /// Creates the context and framebuffers; throws InputError naming the size if a side is outside
+  /// [kMinFrameSide, kMaxFrameSide] or the context cannot be made.
+  Renderer(int width, int height, RendererOptions options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Renders `scene` (and `overlay`, if not empty) into the caller's `rgb` (width*height*3 bytes).
+  void draw(const Scene& scene, const Overlay& overlay, std::span<uint8_t> rgb);
+  /// Renders into the renderer's own buffer and returns it (valid until the next draw).
+  std::span<const uint8_t> draw(const Scene& scene, const Overlay& overlay = {});
+
+  /// The last image drawn by the buffer-owning draw() (width*height*3 bytes, top-down rows).
+  const std::vector<uint8_t>& rgb() const { return rgb_; }
+  /// Frame width, pixels.
+  int width() const { return width_; }
+  /// Frame height, pixels.
+  int height() const { return height_; }
+  /// The world-to-pixel map this renderer applies to `scene`.
+  ViewTransform view(const Scene& scene) const { return fit_view(scene, width_, height_); }
+  /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6".
+  std::string gl_info() const;
+
+ private:
+  struct Impl;
+  int width_, height_;
+  std::vector<uint8_t> rgb_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Cap height (pixels) of the overlay text in a width x height frame, before shrinking to fit.
+double overlay_text_height(int width, int height);
+
+}  // namespace cipg

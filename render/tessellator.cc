@@ -1,0 +1,285 @@
+#include "render/tessellator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "render/stroke_font.h"
+
+namespace cipg {
+namespace {
+
+Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+// Twice the signed area of triangle abc (positive when a -> b -> c turns toward +cross).
+double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+
+// Unit left normal of the direction a -> b, or (0, 0) for coincident points.
+Vec2 left_normal(Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double len = norm(d);
+  if (len == 0) return {0, 0};
+  return {-d.y / len, d.x / len};
+}
+
+// p inside or on the boundary of triangle abc, given the triangle's orientation sign.
+bool in_triangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c, double sign) {
+  return sign * orient(a, b, p) >= 0 && sign * orient(b, c, p) >= 0 && sign * orient(c, a, p) >= 0;
+}
+
+bool same_point(Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }
+
+void require_points(const Primitive& p, size_t count, const char* kind) {
+  if (p.points.size() < count)
+    throw std::invalid_argument(std::string("scene primitive ") + kind + " needs at least " + std::to_string(count) +
+                                " points, has " + std::to_string(p.points.size()));
+}
+
+}  // namespace
+
+std::array<uint8_t, 4> to_rgba8(Color c) {
+  auto q = [](float v) {
+    const float clamped = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
+    return static_cast<uint8_t>(std::lround(clamped * 255.0f));
+  };
+  return {q(c.r), q(c.g), q(c.b), q(c.a)};
+}
+
+void triangulate_polygon(std::span<const Vec2> points, std::vector<std::array<int, 3>>& triangles,
+                         std::vector<int>& work) {
+  triangles.clear();
+  int n = static_cast<int>(points.size());
+  while (n > 1 && same_point(points[0], points[n - 1])) --n;  // an explicitly closed ring
+  if (n < 3) return;
+  // Doubly linked ring of the vertices still to be clipped: next = work[0, n), prev = work[n, 2n).
+  work.resize(2 * static_cast<size_t>(n));
+  int* next = work.data();
+  int* prev = work.data() + n;
+  double area2 = 0, extent = 0;
+  for (int i = 0; i < n; ++i) {
+    next[i] = (i + 1) % n;
+    prev[i] = (i + n - 1) % n;
+    area2 += cross(points[i], points[next[i]]);
+    extent = std::max({extent, std::fabs(points[i].x - points[0].x), std::fabs(points[i].y - points[0].y)});
+  }
+  if (area2 == 0 || !std::isfinite(area2)) return;
+  const double sign = area2 > 0 ? 1.0 : -1.0;
+  // Turns smaller than this (twice a triangle area, squared length units) count as collinear.
+  const double flat = 1e-12 * extent * extent;
+
+  int remaining = n, i = 0, since_progress = 0;
+  while (remaining > 3) {
+    const int a = prev[i], c = next[i];
+    const double turn = sign * orient(points[a], points[i], points[c]);
+    bool clip = false, emit = false;
+    if (std::fabs(turn) <= flat) {
+      clip = true;  // collinear or repeated vertex: drop it, the outline is unchanged
+    } else if (turn > 0) {
+      // a convex corner is an ear when no other remaining vertex lies in the triangle (a, i, c);
+      // only reflex vertices can, but testing all is simpler and cheap at scene sizes
+      emit = true;
+      for (int v = next[c]; v != a; v = next[v]) {
+        const Vec2 p = points[v];
+        if (same_point(p, points[a]) || same_point(p, points[i]) || same_point(p, points[c])) continue;
+        if (in_triangle(p, points[a], points[i], points[c], sign)) {
+          emit = false;
+          break;
+        }
+      }
+      clip = emit;
+    }
+    if (clip) {
+      if (emit) triangles.push_back({a, i, c});
+      next[a] = c;
+      prev[c] = a;
+      --remaining;
+      i = a;  // the neighbours' corners changed: look at them first
+      since_progress = 0;
+      continue;
+    }
+    i = next[i];
+    if (++since_progress > remaining) {
+      // No ear in a full turn: the outline self-intersects or is numerically degenerate. A fan
+      // over the rest keeps the output finite and covers the region approximately.
+      for (int v = next[i]; next[v] != i; v = next[v]) triangles.push_back({i, v, next[v]});
+      return;
+    }
+  }
+  if (std::fabs(orient(points[prev[i]], points[i], points[next[i]])) > flat)
+    triangles.push_back({prev[i], i, next[i]});
+}
+
+void Tessellator::triangle(Vec2 a, Vec2 b, Vec2 c, std::array<uint8_t, 4> rgba) {
+  vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), rgba});
+  vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), rgba});
+  vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), rgba});
+}
+
+void Tessellator::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color) {
+  const auto rgba = to_rgba8(color);
+  triangle(a, b, c, rgba);
+  triangle(a, c, d, rgba);
+}
+
+void Tessellator::disc(Vec2 center, double radius, Color color) {
+  if (!(radius > 0)) return;
+  // chords of about 2.5 px keep the outline round at any size
+  const int segments = std::clamp(static_cast<int>(std::ceil(2 * std::numbers::pi * radius / 2.5)), 12, 256);
+  const auto rgba = to_rgba8(color);
+  const double step = 2 * std::numbers::pi / segments;
+  const double cs = std::cos(step), sn = std::sin(step);
+  Vec2 r{radius, 0};
+  for (int k = 0; k < segments; ++k) {
+    const Vec2 r_next = k + 1 == segments ? Vec2{radius, 0} : Vec2{r.x * cs - r.y * sn, r.x * sn + r.y * cs};
+    triangle(center, center + r, center + r_next, rgba);
+    r = r_next;
+  }
+}
+
+void Tessellator::segment(Vec2 a, Vec2 b, double width, double cap, Color color) {
+  Vec2 n = left_normal(a, b);
+  Vec2 d{n.y, -n.x};  // unit direction a -> b
+  if (n.x == 0 && n.y == 0) {
+    n = {0, 1};
+    d = {1, 0};
+  }
+  const Vec2 h = (0.5 * width) * n;
+  const Vec2 a2 = a - cap * d, b2 = b + cap * d;
+  quad(a2 + h, b2 + h, b2 - h, a2 - h, color);
+}
+
+void Tessellator::stroke(std::span<const Vec2> points, double width, bool closed, Color color) {
+  // distinct consecutive points only
+  points_.clear();
+  for (const Vec2& p : points)
+    if (points_.empty() || !same_point(points_.back(), p)) points_.push_back(p);
+  if (closed && points_.size() > 2 && same_point(points_.front(), points_.back())) points_.pop_back();
+  const int n = static_cast<int>(points_.size());
+  if (n < 2 || !(width > 0)) return;
+  const double hw = 0.5 * width;
+  // offset of vertex k from the centre line to the stroke's left edge (mitred)
+  auto offset = [&](int k) -> Vec2 {
+    const bool has_prev = closed || k > 0, has_next = closed || k < n - 1;
+    const Vec2 n_in = has_prev ? left_normal(points_[(k + n - 1) % n], points_[k]) : Vec2{};
+    const Vec2 n_out = has_next ? left_normal(points_[k], points_[(k + 1) % n]) : Vec2{};
+    if (!has_prev) return hw * n_out;
+    if (!has_next) return hw * n_in;
+    const Vec2 sum = n_in + n_out;
+    const double len = norm(sum);
+    if (len < 1e-9) return hw * n_in;  // the line folds back on itself
+    const Vec2 m = (1 / len) * sum;
+    // the miter reaches hw / cos(half the turn); clamp at 2 hw for sharp corners
+    const double reach = std::min(hw / std::max(dot(m, n_in), 1e-9), 2 * hw);
+    return reach * m;
+  };
+  const auto rgba = to_rgba8(color);
+  Vec2 o0 = offset(0);
+  const int segments = closed ? n : n - 1;
+  const Vec2 o_first = o0;
+  for (int k = 0; k < segments; ++k) {
+    const int k1 = (k + 1) % n;
+    const Vec2 o1 = (closed && k1 == 0) ? o_first : offset(k1);
+    const Vec2 a = points_[k], b = points_[k1];
+    triangle(a + o0, b + o1, b - o1, rgba);
+    triangle(a + o0, b - o1, a - o0, rgba);
+    o0 = o1;
+  }
+}
+
+void Tessellator::fill_polygon(std::span<const Vec2> points, Color color) {
+  triangulate_polygon(points, triangles_, work_);
+  const auto rgba = to_rgba8(color);
+  for (const auto& t : triangles_) triangle(points[t[0]], points[t[1]], points[t[2]], rgba);
+}
+
+void Tessellator::arrow(Vec2 tail, Vec2 head, double width, Color color) {
+  const double len = norm(head - tail);
+  if (!(len > 1e-9) || !(width > 0)) return;
+  const Vec2 d = (1 / len) * (head - tail);
+  const Vec2 n{-d.y, d.x};
+  const double head_len = std::min(3 * width, 0.5 * len);
+  const double head_half = std::max(0.6 * head_len, 0.75 * width);
+  const Vec2 base = head - head_len * d;
+  const Vec2 h = (0.5 * width) * n;
+  quad(tail + h, base + h, base - h, tail - h, color);
+  triangle(base + head_half * n, head, base - head_half * n, to_rgba8(color));
+}
+
+void Tessellator::text(std::string_view text, Vec2 origin, double height, Color color) {
+  if (!(height > 0)) return;
+  const double unit = height / kFontCapHeight;
+  const double width = kFontStroke * unit;
+  for (size_t k = 0; k < text.size(); ++k) {
+    const double x0 = origin.x + 0.5 * width + kFontAdvance * unit * static_cast<double>(k);  // ink starts at origin.x
+    const std::string_view g = glyph_strokes(text[k]);
+    auto point = [&](size_t at) {
+      return Vec2{x0 + glyph_coordinate(g[at]) * unit, origin.y - glyph_coordinate(g[at + 1]) * unit};
+    };
+    size_t s = 0;
+    while (s < g.size()) {
+      size_t e = g.find(' ', s);
+      if (e == std::string_view::npos) e = g.size();
+      for (size_t p = s; p + 3 < e; p += 2) segment(point(p), point(p + 2), width, 0.5 * width, color);
+      s = e + 1;
+    }
+  }
+}
+
+void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
+  using Kind = Primitive::Kind;
+  switch (p.kind) {
+    case Kind::kRect: {
+      require_points(p, 1, "rect");
+      const double c = std::cos(p.angle), s = std::sin(p.angle);
+      auto corner = [&](double u, double v) {
+        const Vec2 local{u * p.half_size.x, v * p.half_size.y};
+        return view.to_pixel({p.points[0].x + c * local.x - s * local.y, p.points[0].y + s * local.x + c * local.y});
+      };
+      quad(corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1), p.color);
+      break;
+    }
+    case Kind::kCircle:
+      require_points(p, 1, "circle");
+      disc(view.to_pixel(p.points[0]), p.radius * view.scale, p.color);
+      break;
+    case Kind::kPolyline: {
+      require_points(p, 2, "polyline");
+      std::vector<Vec2>& px = polygon_scratch_;
+      px.clear();
+      for (const Vec2& w : p.points) px.push_back(view.to_pixel(w));
+      stroke(px, std::max(p.width * view.scale, 1.0), p.closed, p.color);  // never thinner than a pixel
+      break;
+    }
+    case Kind::kPolygon: {
+      require_points(p, 3, "polygon");
+      std::vector<Vec2>& px = polygon_scratch_;
+      px.clear();
+      for (const Vec2& w : p.points) px.push_back(view.to_pixel(w));
+      fill_polygon(px, p.color);
+      break;
+    }
+    case Kind::kArrow:
+      require_points(p, 2, "arrow");
+      arrow(view.to_pixel(p.points[0]), view.to_pixel(p.points[1]), std::max(p.width * view.scale, 1.0), p.color);
+      break;
+    case Kind::kText: {
+      require_points(p, 1, "text");
+      const Vec2 anchor = view.to_pixel(p.points[0]);
+      const double height = p.height * view.scale;
+      if (height < kMinTextHeight) break;  // an illegible smudge at this frame size
+      text(p.text, {anchor.x - p.align * text_width(p.text, height), anchor.y}, height, p.color);
+      break;
+    }
+  }
+}
+
+void Tessellator::add_scene(const Scene& scene, const ViewTransform& view) {
+  for (const Primitive& p : scene.primitives) add_primitive(p, view);
+}
+
+}  // namespace cipg

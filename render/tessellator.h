@@ -1,0 +1,73 @@
+#pragma once
+// CPU tessellation of a Scene into coloured triangles in pixel coordinates, independent of GL, so
+// the geometry (ear clipping, strokes, glyphs) is testable on its own. The renderer uploads
+// vertices() and draws them in order as one triangle list.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "envs/scene.h"
+#include "render/view.h"
+
+namespace cipg {
+
+/// One triangle corner: pixel position (x right, y down) and straight (non-premultiplied) RGBA8.
+struct PixelVertex {
+  float x = 0, y = 0;
+  std::array<uint8_t, 4> rgba{};
+};
+
+/// Triangulates the simple polygon `points` (either orientation, concave allowed, no holes) by ear
+/// clipping; writes index triples into `triangles` (cleared first, n - 2 triples for n distinct
+/// vertices; fewer if some are collinear). `work` is scratch space reused across calls.
+void triangulate_polygon(std::span<const Vec2> points, std::vector<std::array<int, 3>>& triangles,
+                         std::vector<int>& work);
+
+/// Scene text smaller than this cap height (pixels) is left out: it could not be read anyway.
+inline constexpr double kMinTextHeight = 4.0;
+
+/// Turns primitives into triangles; keeps its buffers between frames, so a steady stream of
+/// similar scenes allocates nothing after the first.
+class Tessellator {
+ public:
+  /// Drops the triangles of the previous frame (keeps capacity).
+  void clear() { vertices_.clear(); }
+  /// Appends every primitive of `scene`, mapped through `view`.
+  void add_scene(const Scene& scene, const ViewTransform& view);
+  /// Appends one primitive, mapped through `view`.
+  void add_primitive(const Primitive& p, const ViewTransform& view);
+
+  /// Appends a filled convex quadrilateral (pixel coordinates, corners in order).
+  void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color);
+  /// Appends a filled disc of `radius` pixels (segment count follows the radius).
+  void disc(Vec2 center, double radius, Color color);
+  /// Appends a polyline of `width` pixels with mitred joins (limit 2 half-widths) and butt ends.
+  void stroke(std::span<const Vec2> points, double width, bool closed, Color color);
+  /// Appends a filled simple polygon (pixel coordinates).
+  void fill_polygon(std::span<const Vec2> points, Color color);
+  /// Appends an arrow from `tail` to `head` with shaft `width` pixels and a triangular head.
+  void arrow(Vec2 tail, Vec2 head, double width, Color color);
+  /// Appends `text` with its ink's left edge and baseline at `origin` (pixels), cap height `height` px.
+  void text(std::string_view text, Vec2 origin, double height, Color color);
+
+  /// The triangles so far, three vertices each, in drawing order.
+  const std::vector<PixelVertex>& vertices() const { return vertices_; }
+
+ private:
+  void triangle(Vec2 a, Vec2 b, Vec2 c, std::array<uint8_t, 4> rgba);
+  void segment(Vec2 a, Vec2 b, double width, double cap, Color color);
+
+  std::vector<PixelVertex> vertices_;
+  std::vector<Vec2> points_;           // stroke(): distinct points
+  std::vector<Vec2> polygon_scratch_;  // add_primitive(): a primitive's points in pixels
+  std::vector<std::array<int, 3>> triangles_;
+  std::vector<int> work_;
+};
+
+/// RGBA8 of a colour (components clamped to [0, 1], rounded).
+std::array<uint8_t, 4> to_rgba8(Color c);
+
+}  // namespace cipg
