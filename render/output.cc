@@ -68,8 +68,8 @@ FramePattern parse_frame_pattern(const std::string& pattern) {
       throw InputError(error);
     }
   }
-  require_input(seen && lower(fs::path(p.suffix).extension().string()) == ".png" &&
-                    p.suffix.find('/') == std::string::npos,
+  const std::string suffix = lower(p.suffix);
+  require_input(seen && suffix.size() >= 4 && suffix.ends_with(".png") && p.suffix.find('/') == std::string::npos,
                 error);
   return p;
 }

@@ -6,9 +6,12 @@
 #include <GL/osmesa.h>
 #include <GL/glext.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -50,6 +53,16 @@ GLuint compile(GLenum type, const char* source) {
     throw std::runtime_error(std::string("renderer: shader does not compile: ") + log);
   }
   return s;
+}
+
+// llvmpipe allocates its per-frame bin and vertex memory (about a megabyte for a busy 640x480
+// frame) and frees it after each frame. With glibc's default trim threshold (128 kB) that memory
+// goes back to the kernel every frame and comes back as page faults: measured 5-6 ms instead of
+// 1.5-2 ms per frame of the text-heavy chain scene. Keeping up to 32 MB of free heap avoids it.
+// This is a process-wide malloc setting, applied once, by the first Renderer.
+void keep_freed_heap() {
+  static std::once_flag once;
+  std::call_once(once, [] { mallopt(M_TRIM_THRESHOLD, 32 << 20); });
 }
 
 std::string frame_size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
@@ -110,16 +123,29 @@ Renderer::Renderer(int width, int height, RendererOptions options)
                     std::to_string(kMinFrameSide) + ", " + std::to_string(kMaxFrameSide) + "]");
   require_input(options.samples == 1 || options.samples == 2 || options.samples == 4,
                 "renderer samples = " + std::to_string(options.samples) + " is invalid; expected 1, 2 or 4");
-  const int attributes[] = {OSMESA_FORMAT,       OSMESA_RGBA,         OSMESA_DEPTH_BITS,
-                            0,                   OSMESA_STENCIL_BITS, 0,
-                            OSMESA_PROFILE,      OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION,
-                            3,                   OSMESA_CONTEXT_MINOR_VERSION, 3,
+  require_input(options.gl_major > 3 || (options.gl_major == 3 && options.gl_minor >= 3),
+                "renderer needs OpenGL 3.3 or later; asked for " + std::to_string(options.gl_major) + "." +
+                    std::to_string(options.gl_minor));
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            0,
+                            OSMESA_STENCIL_BITS,
+                            0,
+                            OSMESA_PROFILE,
+                            OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            options.gl_major,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            options.gl_minor,
                             0};
   Impl& m = *impl_;
+  keep_freed_heap();
   m.context = OSMesaCreateContextAttribs(attributes, nullptr);
-  require_input(m.context != nullptr, "cannot create an off-screen OpenGL 3.3 core context (OSMesa) for a " +
-                                          frame_size_text(width, height) +
-                                          " frame; the renderer needs Mesa's libOSMesa (llvmpipe), no display");
+  require_input(m.context != nullptr,
+                "cannot create an off-screen OpenGL " + std::to_string(options.gl_major) + "." +
+                    std::to_string(options.gl_minor) + " core context (OSMesa) for a " + frame_size_text(width, height) +
+                    " frame; rendering needs Mesa's libOSMesa with llvmpipe (OpenGL 3.3 to 4.5), no display or GPU");
   m.make_current();
 
   GLint max_samples = 1, max_side = 0;
@@ -129,6 +155,7 @@ Renderer::Renderer(int width, int height, RendererOptions options)
                 "frame size " + frame_size_text(width, height) + " exceeds this OpenGL's limit of " +
                     std::to_string(max_side) + " pixels per side");
   m.samples = std::min(options.samples, std::max(1, max_samples));
+  m.tessellator = Tessellator(m.samples == 1);  // MSAA smooths edges itself: no fringes
 
   const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
   m.program = glCreateProgram();

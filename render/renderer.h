@@ -1,7 +1,7 @@
 #pragma once
 // Off-screen rendering of a Scene into an RGB8 image, headless: OSMesa (Mesa's software OpenGL,
-// llvmpipe), a core-profile OpenGL 3.3 context, one shader pair, a multisampled framebuffer for
-// anti-aliasing, and glReadPixels. No display, GPU or window is involved. The GL and OSMesa
+// llvmpipe), a core-profile OpenGL 3.3 context, one shader pair, a framebuffer object and
+// glReadPixels. Edges are anti-aliased analytically (tessellator.h) or, optionally, by MSAA. No display, GPU or window is involved. The GL and OSMesa
 // headers stay inside renderer.cc; this header exposes cipg types only.
 
 #include <cstdint>
@@ -32,7 +32,12 @@ struct Overlay {
 
 /// Renderer settings.
 struct RendererOptions {
-  int samples = 4;  ///< MSAA samples per pixel: 1 (off), 2 or 4 (llvmpipe's maximum)
+  /// 1: one sample per pixel with analytic edge anti-aliasing (fringes, see tessellator.h), the
+  /// default: on llvmpipe a 4x MSAA resolve alone costs about 3.5 ms per 640x480 frame.
+  /// 2 or 4: multisampling (fringes off), for comparison.
+  int samples = 1;
+  int gl_major = 3;  ///< lowest core-profile OpenGL version to ask OSMesa for (the shaders need 3.3)
+  int gl_minor = 3;
 };
 
 /// Smallest and largest frame side the renderer accepts, pixels.
@@ -41,6 +46,8 @@ inline constexpr int kMaxFrameSide = 8192;
 
 /// Draws Scenes into a width x height RGB8 image (rows top-down, 3 bytes per pixel, no padding).
 /// Owns one OSMesa context; draw() makes it current on the calling thread. Not thread-safe.
+/// The first Renderer raises glibc's malloc trim threshold to 32 MB for the process (renderer.cc
+/// says why: it triples llvmpipe's frame rate on busy scenes).
 class Renderer {
  public:
   /// Creates the context and framebuffers; throws InputError naming the size if a side is outside

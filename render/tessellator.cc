@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -120,25 +121,107 @@ void Tessellator::triangle(Vec2 a, Vec2 b, Vec2 c, std::array<uint8_t, 4> rgba) 
   vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), rgba});
 }
 
-void Tessellator::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color) {
+void Tessellator::triangle(Vec2 a, std::array<uint8_t, 4> ca, Vec2 b, std::array<uint8_t, 4> cb, Vec2 c,
+                           std::array<uint8_t, 4> cc) {
+  vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), ca});
+  vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), cb});
+  vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), cc});
+}
+
+namespace {
+
+constexpr double kMiterLimit = 3.0;  // longest miter of a fill outline, in offset distances
+constexpr double kStrokeMiterLimit = 2.0;
+
+// Opacity that keeps the integrated coverage of a shape `thickness` px across (< 1) whose fringe
+// ramps fall from the centre to thickness/2 + 1/2 on either side: a (t/2 + 1/2) = t.
+double thin_alpha(double thickness) { return thickness >= 1 ? 1.0 : 2 * thickness / (thickness + 1); }
+
+std::array<uint8_t, 4> with_alpha(std::array<uint8_t, 4> c, double scale) {
+  c[3] = static_cast<uint8_t>(std::lround(c[3] * std::clamp(scale, 0.0, 1.0)));
+  return c;
+}
+
+}  // namespace
+
+void Tessellator::fill_ring(bool is_convex, double thickness, Color color) {
+  const int n = static_cast<int>(ring_.size());
+  if (n < 3) return;
+  double area2 = 0;
+  for (int i = 0; i < n; ++i) area2 += cross(ring_[i], ring_[(i + 1) % n]);
+  if (area2 == 0 || !std::isfinite(area2)) return;
   const auto rgba = to_rgba8(color);
-  triangle(a, b, c, rgba);
-  triangle(a, c, d, rgba);
+  auto emit_interior = [&](const std::vector<Vec2>& ring, std::array<uint8_t, 4> c) {
+    if (is_convex) {
+      for (int i = 1; i + 1 < n; ++i) triangle(ring[0], ring[i], ring[i + 1], c);
+    } else {
+      triangulate_polygon(ring, triangles_, work_);
+      for (const auto& t : triangles_) triangle(ring[t[0]], ring[t[1]], ring[t[2]], c);
+    }
+  };
+  if (!antialias_) {
+    emit_interior(ring_, rgba);
+    return;
+  }
+  // Outward miter directions, scaled so that moving a vertex by d * m moves both of its edges by d.
+  // With positive area (counter-clockwise in the ring's own axes) the interior is left of each
+  // edge, so the outward normal of edge e is (e.y, -e.x) / |e|; negative area flips it.
+  const double sign = area2 > 0 ? 1.0 : -1.0;
+  auto outward = [&](Vec2 a, Vec2 b) {
+    const Vec2 l = left_normal(a, b);
+    return Vec2{-sign * l.x, -sign * l.y};
+  };
+  const double inset = thickness >= 1 ? 0.5 : 0.5 * std::max(thickness, 0.0), outset = 0.5;
+  inner_.resize(ring_.size());
+  outer_.resize(ring_.size());
+  for (int i = 0; i < n; ++i) {
+    const Vec2 p = ring_[i];
+    const Vec2 na = outward(ring_[(i + n - 1) % n], p), nb = outward(p, ring_[(i + 1) % n]);
+    const Vec2 sum = na + nb;
+    const double len = norm(sum);
+    Vec2 m = na;
+    if (len > 1e-9) {
+      m = (1 / len) * sum;
+      m = std::min(1 / std::max(dot(m, na), 1e-9), kMiterLimit) * m;
+    }
+    inner_[i] = p - inset * m;
+    outer_[i] = p + outset * m;
+  }
+  const auto solid = with_alpha(rgba, thin_alpha(thickness)), clear = with_alpha(rgba, 0);
+  emit_interior(inner_, solid);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    triangle(inner_[i], solid, inner_[j], solid, outer_[j], clear);
+    triangle(inner_[i], solid, outer_[j], clear, outer_[i], clear);
+  }
+}
+
+void Tessellator::convex(std::span<const Vec2> ring, double thickness, Color color) {
+  ring_.clear();
+  for (const Vec2& p : ring)
+    if (ring_.empty() || !same_point(ring_.back(), p)) ring_.push_back(p);
+  while (ring_.size() > 1 && same_point(ring_.front(), ring_.back())) ring_.pop_back();
+  fill_ring(true, thickness, color);
+}
+
+void Tessellator::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color) {
+  const Vec2 ring[4] = {a, b, c, d};
+  convex(ring, std::min(norm(b - a), norm(c - b)), color);
 }
 
 void Tessellator::disc(Vec2 center, double radius, Color color) {
   if (!(radius > 0)) return;
   // chords of about 2.5 px keep the outline round at any size
   const int segments = std::clamp(static_cast<int>(std::ceil(2 * std::numbers::pi * radius / 2.5)), 12, 256);
-  const auto rgba = to_rgba8(color);
   const double step = 2 * std::numbers::pi / segments;
   const double cs = std::cos(step), sn = std::sin(step);
+  ring_.clear();
   Vec2 r{radius, 0};
   for (int k = 0; k < segments; ++k) {
-    const Vec2 r_next = k + 1 == segments ? Vec2{radius, 0} : Vec2{r.x * cs - r.y * sn, r.x * sn + r.y * cs};
-    triangle(center, center + r, center + r_next, rgba);
-    r = r_next;
+    ring_.push_back(center + r);
+    r = {r.x * cs - r.y * sn, r.x * sn + r.y * cs};
   }
+  fill_ring(true, 2 * radius, color);
 }
 
 void Tessellator::segment(Vec2 a, Vec2 b, double width, double cap, Color color) {
@@ -150,51 +233,90 @@ void Tessellator::segment(Vec2 a, Vec2 b, double width, double cap, Color color)
   }
   const Vec2 h = (0.5 * width) * n;
   const Vec2 a2 = a - cap * d, b2 = b + cap * d;
-  quad(a2 + h, b2 + h, b2 - h, a2 - h, color);
+  ring_.assign({a2 + h, b2 + h, b2 - h, a2 - h});
+  fill_ring(true, width, color);
 }
 
 void Tessellator::stroke(std::span<const Vec2> points, double width, bool closed, Color color) {
-  // distinct consecutive points only
   points_.clear();
   for (const Vec2& p : points)
     if (points_.empty() || !same_point(points_.back(), p)) points_.push_back(p);
   if (closed && points_.size() > 2 && same_point(points_.front(), points_.back())) points_.pop_back();
   const int n = static_cast<int>(points_.size());
   if (n < 2 || !(width > 0)) return;
-  const double hw = 0.5 * width;
-  // offset of vertex k from the centre line to the stroke's left edge (mitred)
-  auto offset = [&](int k) -> Vec2 {
+  if (closed && n < 3) closed = false;
+  // per vertex: left offset for a half-width of 1, mitred (clamped at kStrokeMiterLimit)
+  offsets_.resize(points_.size());
+  for (int k = 0; k < n; ++k) {
     const bool has_prev = closed || k > 0, has_next = closed || k < n - 1;
     const Vec2 n_in = has_prev ? left_normal(points_[(k + n - 1) % n], points_[k]) : Vec2{};
     const Vec2 n_out = has_next ? left_normal(points_[k], points_[(k + 1) % n]) : Vec2{};
-    if (!has_prev) return hw * n_out;
-    if (!has_next) return hw * n_in;
-    const Vec2 sum = n_in + n_out;
-    const double len = norm(sum);
-    if (len < 1e-9) return hw * n_in;  // the line folds back on itself
-    const Vec2 m = (1 / len) * sum;
-    // the miter reaches hw / cos(half the turn); clamp at 2 hw for sharp corners
-    const double reach = std::min(hw / std::max(dot(m, n_in), 1e-9), 2 * hw);
-    return reach * m;
-  };
+    if (!has_prev) {
+      offsets_[k] = n_out;
+    } else if (!has_next) {
+      offsets_[k] = n_in;
+    } else {
+      const Vec2 sum = n_in + n_out;
+      const double len = norm(sum);
+      if (len < 1e-9) {
+        offsets_[k] = n_in;  // the line folds back on itself
+      } else {
+        const Vec2 m = (1 / len) * sum;
+        offsets_[k] = std::min(1 / std::max(dot(m, n_in), 1e-9), kStrokeMiterLimit) * m;
+      }
+    }
+  }
   const auto rgba = to_rgba8(color);
-  Vec2 o0 = offset(0);
   const int segments = closed ? n : n - 1;
-  const Vec2 o_first = o0;
+  const double hw = 0.5 * width;
+  if (!antialias_) {
+    for (int k = 0; k < segments; ++k) {
+      const int k1 = (k + 1) % n;
+      const Vec2 a = points_[k], b = points_[k1], oa = hw * offsets_[k], ob = hw * offsets_[k1];
+      triangle(a + oa, b + ob, b - ob, rgba);
+      triangle(a + oa, b - ob, a - oa, rgba);
+    }
+    return;
+  }
+  // bands across the line: fringe [hw_in, hw_out] on each side around a solid core [-hw_in, hw_in]
+  const double hw_in = std::max(hw - 0.5, 0.0), hw_out = hw + 0.5;
+  const auto solid = with_alpha(rgba, thin_alpha(width)), clear = with_alpha(rgba, 0);
   for (int k = 0; k < segments; ++k) {
     const int k1 = (k + 1) % n;
-    const Vec2 o1 = (closed && k1 == 0) ? o_first : offset(k1);
-    const Vec2 a = points_[k], b = points_[k1];
-    triangle(a + o0, b + o1, b - o1, rgba);
-    triangle(a + o0, b - o1, a - o0, rgba);
-    o0 = o1;
+    const Vec2 a = points_[k], b = points_[k1], ua = offsets_[k], ub = offsets_[k1];
+    if (hw_in > 0) {
+      triangle(a + hw_in * ua, b + hw_in * ub, b - hw_in * ub, solid);
+      triangle(a + hw_in * ua, b - hw_in * ub, a - hw_in * ua, solid);
+    }
+    for (double side : {1.0, -1.0}) {
+      const Vec2 a_in = a + (side * hw_in) * ua, b_in = b + (side * hw_in) * ub;
+      const Vec2 a_out = a + (side * hw_out) * ua, b_out = b + (side * hw_out) * ub;
+      triangle(a_in, solid, b_in, solid, b_out, clear);
+      triangle(a_in, solid, b_out, clear, a_out, clear);
+    }
+  }
+  if (closed) return;
+  // butt ends: a half-pixel ramp beyond each end, joined to the side fringes by corner triangles
+  for (int end = 0; end < 2; ++end) {
+    const int k = end == 0 ? 0 : n - 1, k_in = end == 0 ? 1 : n - 2;
+    const Vec2 p = points_[k], u = offsets_[k];
+    // unit direction from the line out past this end
+    const Vec2 dir = (1 / std::max(norm(p - points_[k_in]), 1e-12)) * (p - points_[k_in]);
+    const Vec2 l_in = p + hw_in * u, r_in = p - hw_in * u;
+    const Vec2 l_far = l_in + 0.5 * dir, r_far = r_in + 0.5 * dir;
+    triangle(l_in, solid, r_in, solid, r_far, clear);
+    triangle(l_in, solid, r_far, clear, l_far, clear);
+    triangle(l_in, solid, l_far, clear, p + hw_out * u, clear);
+    triangle(r_in, solid, p - hw_out * u, clear, r_far, clear);
   }
 }
 
 void Tessellator::fill_polygon(std::span<const Vec2> points, Color color) {
-  triangulate_polygon(points, triangles_, work_);
-  const auto rgba = to_rgba8(color);
-  for (const auto& t : triangles_) triangle(points[t[0]], points[t[1]], points[t[2]], rgba);
+  ring_.clear();
+  for (const Vec2& p : points)
+    if (ring_.empty() || !same_point(ring_.back(), p)) ring_.push_back(p);
+  while (ring_.size() > 1 && same_point(ring_.front(), ring_.back())) ring_.pop_back();
+  fill_ring(false, std::numeric_limits<double>::infinity(), color);
 }
 
 void Tessellator::arrow(Vec2 tail, Vec2 head, double width, Color color) {
@@ -205,9 +327,10 @@ void Tessellator::arrow(Vec2 tail, Vec2 head, double width, Color color) {
   const double head_len = std::min(3 * width, 0.5 * len);
   const double head_half = std::max(0.6 * head_len, 0.75 * width);
   const Vec2 base = head - head_len * d;
-  const Vec2 h = (0.5 * width) * n;
-  quad(tail + h, base + h, base - h, tail - h, color);
-  triangle(base + head_half * n, head, base - head_half * n, to_rgba8(color));
+  const Vec2 h = (0.5 * width) * n, hh = head_half * n;
+  // one outline (concave at the shoulders), so the fringe runs round the whole arrow
+  ring_.assign({tail - h, base - h, base - hh, head, base + hh, base + h, tail + h});
+  fill_ring(false, width, color);
 }
 
 void Tessellator::text(std::string_view text, Vec2 origin, double height, Color color) {
@@ -240,7 +363,8 @@ void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
         const Vec2 local{u * p.half_size.x, v * p.half_size.y};
         return view.to_pixel({p.points[0].x + c * local.x - s * local.y, p.points[0].y + s * local.x + c * local.y});
       };
-      quad(corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1), p.color);
+      const Vec2 ring[4] = {corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1)};
+      convex(ring, 2 * std::min(std::fabs(p.half_size.x), std::fabs(p.half_size.y)) * view.scale, p.color);
       break;
     }
     case Kind::kCircle:
@@ -252,7 +376,7 @@ void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
       std::vector<Vec2>& px = polygon_scratch_;
       px.clear();
       for (const Vec2& w : p.points) px.push_back(view.to_pixel(w));
-      stroke(px, std::max(p.width * view.scale, 1.0), p.closed, p.color);  // never thinner than a pixel
+      stroke(px, p.width * view.scale, p.closed, p.color);
       break;
     }
     case Kind::kPolygon: {
@@ -265,7 +389,7 @@ void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
     }
     case Kind::kArrow:
       require_points(p, 2, "arrow");
-      arrow(view.to_pixel(p.points[0]), view.to_pixel(p.points[1]), std::max(p.width * view.scale, 1.0), p.color);
+      arrow(view.to_pixel(p.points[0]), view.to_pixel(p.points[1]), p.width * view.scale, p.color);
       break;
     case Kind::kText: {
       require_points(p, 1, "text");

@@ -1,7 +1,13 @@
 #pragma once
 // CPU tessellation of a Scene into coloured triangles in pixel coordinates, independent of GL, so
-// the geometry (ear clipping, strokes, glyphs) is testable on its own. The renderer uploads
-// vertices() and draws them in order as one triangle list.
+// the geometry (ear clipping, strokes, glyphs, edge anti-aliasing) is testable on its own. The
+// renderer uploads vertices() and draws them in order as one triangle list.
+//
+// Anti-aliasing is analytic ("fringes", as in NanoVG): every outline is moved half a pixel inward
+// for the solid interior and gets a one-pixel strip centred on the true edge whose alpha falls
+// linearly from the colour's alpha to 0. For a straight edge that is exactly the pixel coverage of
+// a box filter; it costs a few extra triangles instead of the 4x fill and resolve of MSAA.
+// Shapes thinner than a pixel keep their one-pixel fringe and scale alpha by their thickness.
 
 #include <array>
 #include <cstdint>
@@ -33,6 +39,9 @@ inline constexpr double kMinTextHeight = 4.0;
 /// similar scenes allocates nothing after the first.
 class Tessellator {
  public:
+  /// `antialias` adds the edge fringes (turn it off when the target is multisampled).
+  explicit Tessellator(bool antialias = true) : antialias_(antialias) {}
+
   /// Drops the triangles of the previous frame (keeps capacity).
   void clear() { vertices_.clear(); }
   /// Appends every primitive of `scene`, mapped through `view`.
@@ -40,13 +49,16 @@ class Tessellator {
   /// Appends one primitive, mapped through `view`.
   void add_primitive(const Primitive& p, const ViewTransform& view);
 
-  /// Appends a filled convex quadrilateral (pixel coordinates, corners in order).
+  /// Appends a filled convex polygon (pixel coordinates, either orientation); `thickness` is its
+  /// smallest width in pixels (alpha is scaled below one pixel).
+  void convex(std::span<const Vec2> ring, double thickness, Color color);
+  /// Appends a filled axis-free quadrilateral a-b-c-d (convex, pixels).
   void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color);
   /// Appends a filled disc of `radius` pixels (segment count follows the radius).
   void disc(Vec2 center, double radius, Color color);
   /// Appends a polyline of `width` pixels with mitred joins (limit 2 half-widths) and butt ends.
   void stroke(std::span<const Vec2> points, double width, bool closed, Color color);
-  /// Appends a filled simple polygon (pixel coordinates).
+  /// Appends a filled simple polygon (pixel coordinates, concave allowed).
   void fill_polygon(std::span<const Vec2> points, Color color);
   /// Appends an arrow from `tail` to `head` with shaft `width` pixels and a triangular head.
   void arrow(Vec2 tail, Vec2 head, double width, Color color);
@@ -58,11 +70,18 @@ class Tessellator {
 
  private:
   void triangle(Vec2 a, Vec2 b, Vec2 c, std::array<uint8_t, 4> rgba);
+  void triangle(Vec2 a, std::array<uint8_t, 4> ca, Vec2 b, std::array<uint8_t, 4> cb, Vec2 c,
+                std::array<uint8_t, 4> cc);
+  // fills the closed ring ring_ (distinct points) with fringes; convex rings skip ear clipping
+  void fill_ring(bool convex, double thickness, Color color);
   void segment(Vec2 a, Vec2 b, double width, double cap, Color color);
 
+  bool antialias_;
   std::vector<PixelVertex> vertices_;
-  std::vector<Vec2> points_;           // stroke(): distinct points
-  std::vector<Vec2> polygon_scratch_;  // add_primitive(): a primitive's points in pixels
+  std::vector<Vec2> ring_, inner_, outer_;  // fill_ring(): outline, inset and outset
+  std::vector<Vec2> points_;                // stroke(): distinct points
+  std::vector<Vec2> offsets_;               // stroke(): unit miter offsets
+  std::vector<Vec2> polygon_scratch_;       // add_primitive(): a primitive's points in pixels
   std::vector<std::array<int, 3>> triangles_;
   std::vector<int> work_;
 };

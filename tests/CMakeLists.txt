@@ -16,3 +16,5 @@ cipg_test(test_envs SOURCES test_env_contract.cc test_chain_walk.cc test_pendulu
           LIBS cipg_envs)
 cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
+cipg_test(test_render SOURCES test_render.cc test_cli_render.cc cli_harness.cc LIBS cipg_render PkgConfig::FFMPEG)
+add_dependencies(test_render cipg)

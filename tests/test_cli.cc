@@ -96,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unwritable_output", {"rollout", "--env", "chain", "--actions", "0", "-o", "/nonexistent/dir/t.csv"}, "folder '/nonexistent/dir' does not exist"},
         BadInput{"no_actions", {"rollout", "--env", "chain"}, "give exactly one of --actions or --policy"},
         BadInput{"missing_env", {"rollout", "--actions", "0"}, "--env is required"},
-        BadInput{"unknown_command", {"frobnicate"}, "unknown command 'frobnicate'; valid commands: envs, rollout"}),
+        BadInput{"unknown_command", {"frobnicate"}, "unknown command 'frobnicate'; valid commands: envs, rollout, render"}),
     [](const ::testing::TestParamInfo<BadInput>& param_info) { return param_info.param.name; });
 
 TEST(CliEnvs, ListsEveryEnvironmentWithDefaults) {
@@ -108,7 +108,7 @@ TEST(CliEnvs, ListsEveryEnvironmentWithDefaults) {
 }
 
 TEST(CliHelp, EverySubcommandHasHelp) {
-  for (const char* cmd : {"envs", "rollout"}) {
+  for (const char* cmd : {"envs", "rollout", "render"}) {
     const auto r = run_cipg({cmd, "--help"});
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;

@@ -1,0 +1,681 @@
+// Off-screen rendering: geometry at the pixels where the physics puts it, golden images, the edge
+// anti-aliasing's coverage, PNG and video round trips, and failures that leave no file behind.
+#include <gtest/gtest.h>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libswscale/swscale.h>
+}
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+
+#include "core/error.h"
+#include "envs/mountain_car.h"
+#include "envs/pendulum.h"
+#include "envs/registry.h"
+#include "render/output.h"
+#include "render/png.h"
+#include "render/renderer.h"
+#include "render/tessellator.h"
+#include "render/video.h"
+#include "tests/cli_harness.h"
+
+namespace cipg {
+namespace {
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// helpers
+
+struct Rgb {
+  int r = 0, g = 0, b = 0;
+};
+
+Rgb pixel(std::span<const uint8_t> rgb, int width, Vec2 p) {
+  const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
+  const size_t at = (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 3;
+  return {rgb[at], rgb[at + 1], rgb[at + 2]};
+}
+
+Rgb rgb8(Color c) {
+  const auto q = to_rgba8(c);
+  return {q[0], q[1], q[2]};
+}
+
+// Largest channel difference.
+int distance(Rgb a, Rgb b) { return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)}); }
+
+// Root mean square difference over every channel of two equal-size RGB8 images, in 8-bit levels.
+double rms(std::span<const uint8_t> a, std::span<const uint8_t> b) {
+  EXPECT_EQ(a.size(), b.size());
+  double sum = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    const double d = double(a[i]) - double(b[i]);
+    sum += d * d;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<size_t>(a.size(), 1)));
+}
+
+// Records a measured value in the test report (and prints it, for re-deriving tolerances).
+void report(const std::string& key, double value) {
+  ::testing::Test::RecordProperty(key, std::to_string(value));
+  std::printf("[ measured ] %s = %.4f\n", key.c_str(), value);
+}
+
+double psnr(double rms_levels) { return 20 * std::log10(255.0 / std::max(rms_levels, 1e-9)); }
+
+std::vector<std::string> folder_listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// The scene of environment `id` placed in `state` (set_state: no last action drawn).
+Scene env_scene(const std::string& id, std::vector<double> state) {
+  auto env = make_environment(id);
+  env->set_state(state);
+  Scene scene;
+  env->describe(scene);
+  return scene;
+}
+
+// Colours of the describe functions (envs/pendulum.cc, mountain_car.cc, chain_walk.cc).
+const Rgb kPole = rgb8({0.85f, 0.55f, 0.2f, 1});
+const Rgb kCart = rgb8({0.2f, 0.35f, 0.65f, 1});
+const Rgb kCarBody = rgb8({0.8f, 0.15f, 0.15f, 1});
+const Rgb kGround = rgb8({0.55f, 0.7f, 0.45f, 1});
+const Rgb kSky = rgb8({0.93f, 0.96f, 1.0f, 1});
+const Rgb kWhite{255, 255, 255};
+const Rgb kAgent = rgb8({0.85f, 0.2f, 0.2f, 1});
+const Rgb kState = rgb8({0.8f, 0.82f, 0.86f, 1});
+const Rgb kReward = rgb8({0.95f, 0.75f, 0.15f, 1});
+
+// Interiors are drawn opaque and exact: only edges (fringes) carry intermediate values.
+constexpr int kInteriorTolerance = 1;
+
+// ---------------------------------------------------------------------------------------------
+// view transform
+
+TEST(View, FitsTheRectangleCentredAndKeepsTheAspect) {
+  // a 4 x 1 world rectangle in a 640 x 480 frame: width-limited, 160 px per unit
+  const ViewTransform t = fit_view({-2, 0}, {2, 1}, 640, 480);
+  EXPECT_DOUBLE_EQ(t.scale, 160);
+  EXPECT_DOUBLE_EQ(t.to_pixel({-2, 0.5}).x, 0);
+  EXPECT_DOUBLE_EQ(t.to_pixel({2, 0.5}).x, 640);
+  EXPECT_DOUBLE_EQ(t.to_pixel({0, 0.5}).y, 240);  // vertical centre
+  EXPECT_LT(t.to_pixel({0, 1}).y, t.to_pixel({0, 0}).y);  // y up in the world is up in the image
+  const Vec2 back = t.to_world(t.to_pixel({0.3, 0.7}));
+  EXPECT_NEAR(back.x, 0.3, 1e-12);
+  EXPECT_NEAR(back.y, 0.7, 1e-12);
+  EXPECT_THROW(fit_view({0, 0}, {0, 1}, 640, 480), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// triangulation
+
+double signed_area(std::span<const Vec2> p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) a += p[i].x * p[(i + 1) % p.size()].y - p[(i + 1) % p.size()].x * p[i].y;
+  return a / 2;
+}
+
+bool inside(std::span<const Vec2> poly, Vec2 q) {  // even-odd rule
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > q.y) != (poly[j].y > q.y) &&
+        q.x < (poly[j].x - poly[i].x) * (q.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+// Ear clipping covers a concave polygon exactly: n - 2 triangles whose areas sum to the polygon's
+// and whose centroids all lie inside it (a triangle across a notch would have its centroid outside).
+TEST(Triangulate, ConcavePolygonsAreCoveredExactly) {
+  std::vector<Vec2> comb = {{0, 0}, {10, 0}, {10, 6}, {8, 6}, {8, 2}, {6, 2}, {6, 6}, {4, 6}, {4, 2}, {2, 2}, {2, 6}, {0, 6}};
+  std::vector<Vec2> star;
+  for (int k = 0; k < 10; ++k) {
+    const double r = k % 2 ? 1.0 : 2.5, a = k * std::numbers::pi / 5;
+    star.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  for (auto poly : {comb, star}) {
+    for (int orientation = 0; orientation < 2; ++orientation) {
+      if (orientation) std::reverse(poly.begin(), poly.end());
+      std::vector<std::array<int, 3>> tris;
+      std::vector<int> work;
+      triangulate_polygon(poly, tris, work);
+      ASSERT_EQ(tris.size(), poly.size() - 2);
+      double area = 0;
+      for (const auto& t : tris) {
+        const Vec2 pts[3] = {poly[t[0]], poly[t[1]], poly[t[2]]};
+        area += std::fabs(signed_area(pts));
+        EXPECT_TRUE(inside(poly, {(pts[0].x + pts[1].x + pts[2].x) / 3, (pts[0].y + pts[1].y + pts[2].y) / 3}));
+      }
+      EXPECT_NEAR(area, std::fabs(signed_area(poly)), 1e-9);
+    }
+  }
+}
+
+TEST(Triangulate, DropsCollinearAndRepeatedVertices) {
+  const std::vector<Vec2> square = {{0, 0}, {1, 0}, {2, 0}, {2, 0}, {2, 2}, {0, 2}, {0, 0}};
+  std::vector<std::array<int, 3>> tris;
+  std::vector<int> work;
+  triangulate_polygon(square, tris, work);
+  double area = 0;
+  for (const auto& t : tris) {
+    const Vec2 pts[3] = {square[t[0]], square[t[1]], square[t[2]]};
+    area += std::fabs(signed_area(pts));
+  }
+  EXPECT_NEAR(area, 4, 1e-12);
+  EXPECT_LE(tris.size(), 3u);  // 4 distinct corners plus one collinear point
+}
+
+// ---------------------------------------------------------------------------------------------
+// renderer: pixels
+
+// A pixel-aligned test scene: 1 world unit = 1 pixel, y flipped (world y = -pixel y).
+Scene pixel_scene(int width, int height) {
+  Scene s;
+  s.view_min = {0, -double(height)};
+  s.view_max = {double(width), 0};
+  return s;
+}
+
+// Box-filter coverage: a black rect from x = 10.25 to 20.75 on white covers pixel 10 by 0.75 and
+// pixel 20 by 0.75; the fringe ramp reproduces it. Tolerance: 8-bit rounding (1) plus the fringe's
+// linear approximation at the corner rows (not sampled: the row is mid-height).
+TEST(Renderer, EdgesAreAntialiasedByCoverage) {
+  Renderer r(64, 32);
+  Scene s = pixel_scene(64, 32);
+  s.rect({15.5, -16}, {5.25, 10}, 0, {0, 0, 0, 1});
+  const auto rgb = r.draw(s);
+  EXPECT_EQ(pixel(rgb, 64, {9.5, 16.5}).r, 255);
+  EXPECT_NEAR(pixel(rgb, 64, {10.5, 16.5}).r, 255 * 0.25, 2);
+  EXPECT_EQ(pixel(rgb, 64, {15.5, 16.5}).r, 0);
+  EXPECT_NEAR(pixel(rgb, 64, {20.5, 16.5}).r, 255 * 0.25, 2);
+  EXPECT_EQ(pixel(rgb, 64, {21.5, 16.5}).r, 255);
+}
+
+// A line half a pixel wide darkens each row it crosses by half a pixel's worth in total.
+TEST(Renderer, ThinLinesKeepTheirInk) {
+  Renderer r(64, 32);
+  Scene s = pixel_scene(64, 32);
+  s.polyline({{30.3, -4}, {30.3, -28}}, 0.5, {0, 0, 0, 1});
+  const auto rgb = r.draw(s);
+  double ink = 0;
+  for (int x = 26; x < 35; ++x) ink += (255 - pixel(rgb, 64, {x + 0.5, 16.5}).r) / 255.0;
+  EXPECT_NEAR(ink, 0.5, 0.02);
+}
+
+// A concave polygon (a "U") leaves its notch empty and fills its arms.
+TEST(Renderer, ConcavePolygonsLeaveTheirNotchesEmpty) {
+  Renderer r(64, 48);
+  Scene s = pixel_scene(64, 48);
+  s.polygon({{8, -40}, {56, -40}, {56, -8}, {44, -8}, {44, -28}, {20, -28}, {20, -8}, {8, -8}}, {0, 0, 1, 1});
+  const auto rgb = r.draw(s);
+  EXPECT_LE(distance(pixel(rgb, 64, {32, 16}), kWhite), kInteriorTolerance);     // notch
+  EXPECT_LE(distance(pixel(rgb, 64, {14, 16}), {0, 0, 255}), kInteriorTolerance);  // left arm
+  EXPECT_LE(distance(pixel(rgb, 64, {50, 16}), {0, 0, 255}), kInteriorTolerance);  // right arm
+  EXPECT_LE(distance(pixel(rgb, 64, {32, 34}), {0, 0, 255}), kInteriorTolerance);  // base
+}
+
+// The pole's tip is where theta puts it: pole colour 10% short of the tip, background 10% past it
+// and beside the pole; the mirror-image angle does not colour the same pixel.
+TEST(Renderer, CartPolePoleIsAtItsAngle) {
+  const PendulumParams p;
+  const double pole = 2 * p.half_length, cart_h = 0.25 * pole;
+  for (double theta : {0.4, -0.9}) {
+    const double x = 0.3;
+    const Scene scene = env_scene("pendulum", {theta, 0, x, 0});
+    Renderer r(320, 240);
+    const auto rgb = r.draw(scene);
+    const ViewTransform view = r.view(scene);
+    const Vec2 pivot{x, cart_h / 2}, dir{std::sin(theta), std::cos(theta)};
+    auto along = [&](double s, double side = 0) {
+      return view.to_pixel({pivot.x + s * dir.x + side * dir.y, pivot.y + s * dir.y - side * dir.x});
+    };
+    EXPECT_LE(distance(pixel(rgb, 320, along(0.9 * pole)), kPole), kInteriorTolerance) << theta;
+    EXPECT_LE(distance(pixel(rgb, 320, along(0.5 * pole)), kPole), kInteriorTolerance) << theta;
+    EXPECT_LE(distance(pixel(rgb, 320, along(1.1 * pole)), kWhite), kInteriorTolerance) << theta;
+    EXPECT_LE(distance(pixel(rgb, 320, along(0.7 * pole, 0.1 * pole)), kWhite), kInteriorTolerance) << theta;
+    const Vec2 mirror = view.to_pixel({pivot.x - 0.9 * pole * dir.x, pivot.y + 0.9 * pole * dir.y});
+    EXPECT_LE(distance(pixel(rgb, 320, mirror), kWhite), kInteriorTolerance) << theta;
+    // the cart body at x, right of the pivot disc
+    EXPECT_LE(distance(pixel(rgb, 320, view.to_pixel({x + 0.15 * pole, 0})), kCart), kInteriorTolerance);
+  }
+}
+
+// The car sits on the hill at its x: body colour at the body centre (tangent to h(x) = sin(3x)/3,
+// lifted along the normal), ground a little below the curve, sky above the car.
+TEST(Renderer, MountainCarSitsOnTheCurveAtItsX) {
+  const MountainCarParams p;
+  for (double x : {-1.0, -0.52, 0.1, 0.4}) {
+    const Scene scene = env_scene("mountain_car", {x, 0});
+    Renderer r(320, 240);
+    const auto rgb = r.draw(scene);
+    const ViewTransform view = r.view(scene);
+    const double h = std::sin(3 * x) / 3, angle = std::atan(std::cos(3 * x));
+    const Vec2 normal{-std::sin(angle), std::cos(angle)};
+    const double lift = 0.018 + 0.02;  // wheel radius + half the body height (describe_mountain_car)
+    const Vec2 body{x + normal.x * lift, h + normal.y * lift};
+    EXPECT_LE(distance(pixel(rgb, 320, view.to_pixel(body)), kCarBody), kInteriorTolerance) << x;
+    EXPECT_LE(distance(pixel(rgb, 320, view.to_pixel({x, h - 0.1})), kGround), kInteriorTolerance) << x;
+    EXPECT_LE(distance(pixel(rgb, 320, view.to_pixel({body.x + 0.12 * normal.x, body.y + 0.12 * normal.y})), kSky),
+              kInteriorTolerance)
+        << x;
+    EXPECT_NEAR(mountain_car_hill_height(p, x), h, 1e-15);
+  }
+}
+
+// The agent is drawn on its state's circle; the two rewarding ends are marked.
+TEST(Renderer, ChainAgentIsAtItsState) {
+  for (int s : {1, 7, 20}) {
+    const Scene scene = env_scene("chain", {double(s)});
+    Renderer r(320, 240);
+    const auto rgb = r.draw(scene);
+    const ViewTransform view = r.view(scene);
+    EXPECT_LE(distance(pixel(rgb, 320, view.to_pixel({double(s), 0})), kAgent), kInteriorTolerance) << s;
+    for (int other : {1, 2, 13, 20}) {
+      if (other == s) continue;
+      const Rgb want = (other == 1 || other == 20) ? kReward : kState;
+      EXPECT_LE(distance(pixel(rgb, 320, view.to_pixel({double(other), 0})), want), kInteriorTolerance) << other;
+    }
+  }
+}
+
+TEST(Renderer, OverlayDrawsTextInTheTopLeftCorner) {
+  const Scene scene = env_scene("chain", {10});
+  Renderer r(320, 240);
+  const std::vector<uint8_t> plain(r.draw(scene).begin(), r.draw(scene).end());
+  Overlay o;
+  o.environment = "chain / analytic";
+  o.step = 12;
+  o.episode_return = 1;
+  const auto with = r.draw(scene, o);
+  double changed_top_left = 0, changed_elsewhere = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const size_t at = (size_t(y) * 320 + size_t(x)) * 3;
+      const bool differs = with[at] != plain[at] || with[at + 1] != plain[at + 1] || with[at + 2] != plain[at + 2];
+      (x < 200 && y < 60 ? changed_top_left : changed_elsewhere) += differs;
+    }
+  EXPECT_GT(changed_top_left, 300);
+  EXPECT_EQ(changed_elsewhere, 0);
+}
+
+TEST(Renderer, CallerOwnedBufferMatchesTheOwnBuffer) {
+  const Scene scene = env_scene("pendulum", {0.2, 0, 0, 0});
+  Renderer r(96, 64);
+  std::vector<uint8_t> mine(96 * 64 * 3);
+  r.draw(scene, {}, mine);
+  const auto own = r.draw(scene);
+  EXPECT_TRUE(std::equal(mine.begin(), mine.end(), own.begin(), own.end()));
+  std::vector<uint8_t> wrong(10);
+  EXPECT_THROW(r.draw(scene, {}, wrong), std::invalid_argument);
+}
+
+TEST(Renderer, RejectsBadSizesAndImpossibleContexts) {
+  for (auto [w, h] : {std::pair{0, 480}, {640, 0}, {15, 480}, {100000, 480}, {640, -3}}) {
+    try {
+      Renderer r(w, h);
+      ADD_FAILURE() << w << "x" << h;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("must be integers in [16, 8192]"), std::string::npos) << e.what();
+    }
+  }
+  RendererOptions impossible;
+  impossible.gl_major = 9;
+  impossible.gl_minor = 9;
+  try {
+    Renderer r(64, 64, impossible);
+    ADD_FAILURE() << "a 9.9 context";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create an off-screen OpenGL 9.9 core context"), std::string::npos)
+        << e.what();
+  }
+  RendererOptions samples;
+  samples.samples = 3;
+  EXPECT_THROW(Renderer(64, 64, samples), InputError);
+}
+
+TEST(Renderer, MultisamplingAgreesWithFringes) {
+  // Two anti-aliasing methods of the same scene differ only along edges: RMS well below the
+  // golden tolerance's scale of change (see kGoldenRms below). Measured 2.5-3.1 levels.
+  const Scene scene = env_scene("mountain_car", {-0.5, 0});
+  RendererOptions msaa;
+  msaa.samples = 4;
+  Renderer a(160, 120), b(160, 120, msaa);
+  const std::vector<uint8_t> fringe(a.draw(scene).begin(), a.draw(scene).end());
+  const double d = rms(fringe, b.draw(scene));
+  report("msaa_vs_fringe_rms", d);
+  EXPECT_LT(d, 6.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// golden images
+
+// RMS tolerance of the golden comparisons, 8-bit levels. Measured RMS against the committed
+// goldens: 0 between runs and between LP_NUM_THREADS = 1, 2 (llvmpipe is deterministic), <= 0.03
+// between the release and the sanitizer build (float rounding of a few fringe vertices); a real
+// change is far larger: pole angle +0.02 rad gives 2.6, car x +0.01 gives 1.9, chain agent one
+// state over gives 9.0 (TEST GoldenSensitivity). 0.3 is 10x above the build-to-build residual
+// and below every meaningful change.
+constexpr double kGoldenRms = 0.3;
+
+const fs::path kGoldenDir = fs::path(CIPG_SOURCE_DIR) / "tests" / "golden";
+
+struct GoldenCase {
+  std::string name, env;
+  std::vector<double> state;
+};
+
+const std::vector<GoldenCase> kGoldenCases = {
+    {"cartpole", "pendulum", {0.35, 0, 0.4, 0}},
+    {"mountain_car", "mountain_car", {-0.9, 0.01}},
+    {"chain", "chain", {7}},
+};
+
+Image render_case(const GoldenCase& c, int width = 160, int height = 120) {
+  Renderer r(width, height);
+  const auto rgb = r.draw(env_scene(c.env, c.state));
+  return {width, height, std::vector<uint8_t>(rgb.begin(), rgb.end())};
+}
+
+// A primitive of every kind, with text, in one frame.
+Image render_primitives() {
+  Scene s;
+  s.view_min = {0, 0};
+  s.view_max = {4, 3};
+  s.background = {0.97f, 0.97f, 0.95f, 1};
+  s.polygon({{0.2, 0.2}, {1.6, 0.2}, {1.6, 1.4}, {1.2, 1.4}, {1.2, 0.6}, {0.6, 0.6}, {0.6, 1.4}, {0.2, 1.4}},
+            {0.3f, 0.6f, 0.3f, 1});
+  s.rect({2.5, 0.8}, {0.5, 0.25}, 0.5, {0.2f, 0.35f, 0.65f, 1});
+  s.circle({3.4, 0.6}, 0.35, {0.9f, 0.3f, 0.2f, 0.8f});
+  s.polyline({{0.3, 2.0}, {1.0, 2.6}, {1.7, 2.0}, {2.4, 2.6}}, 0.06, {0.1f, 0.1f, 0.1f, 1});
+  s.polyline({{2.9, 1.7}, {3.7, 1.7}, {3.7, 2.5}, {2.9, 2.5}}, 0.03, {0.6f, 0.2f, 0.6f, 1}, true);
+  s.arrow({0.3, 1.7}, {1.5, 1.7}, 0.06, {0.8f, 0.15f, 0.15f, 1});
+  s.label({2.0, 1.25}, "CIPG 0.5 +-=%", 0.18, {0, 0, 0, 1}, 0.5);
+  Renderer r(160, 120);
+  const auto rgb = r.draw(s);
+  return {160, 120, std::vector<uint8_t>(rgb.begin(), rgb.end())};
+}
+
+void check_golden(const std::string& name, const Image& image) {
+  const fs::path path = kGoldenDir / (name + ".png");
+  if (std::getenv("CIPG_UPDATE_GOLDEN")) {
+    write_png(path, image);
+    GTEST_SKIP() << "wrote " << path;
+  }
+  const Image golden = read_png(path);
+  ASSERT_EQ(golden.width, image.width);
+  ASSERT_EQ(golden.height, image.height);
+  const double d = rms(image.rgb, golden.rgb);
+  report(name + "_rms", d);
+  EXPECT_LT(d, kGoldenRms) << name << ": RMS " << d << " against " << path
+                           << " (regenerate with CIPG_UPDATE_GOLDEN=1 after a deliberate change)";
+}
+
+TEST(Golden, EnvironmentsMatchTheCommittedImages) {
+  for (const auto& c : kGoldenCases) check_golden(c.name, render_case(c));
+}
+
+TEST(Golden, PrimitivesMatchTheCommittedImage) { check_golden("primitives", render_primitives()); }
+
+// The tolerance is not so loose that a small real change passes.
+TEST(GoldenSensitivity, SmallStateChangesExceedTheTolerance) {
+  const std::vector<std::pair<GoldenCase, GoldenCase>> pairs = {
+      {kGoldenCases[0], {"cartpole", "pendulum", {0.37, 0, 0.4, 0}}},
+      {kGoldenCases[1], {"mountain_car", "mountain_car", {-0.89, 0.01}}},
+      {kGoldenCases[2], {"chain", "chain", {8}}},
+  };
+  for (const auto& [a, b] : pairs) {
+    const double d = rms(render_case(a).rgb, render_case(b).rgb);
+    report(a.name + "_change_rms", d);
+    EXPECT_GT(d, 3 * kGoldenRms) << a.name;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// PNG
+
+TEST(Png, RoundTripsExactly) {
+  const fs::path dir = testing::make_temp_dir("png");
+  const Image image = render_case(kGoldenCases[0], 96, 64);
+  write_png(dir / "a.png", image);
+  const Image back = read_png(dir / "a.png");
+  EXPECT_EQ(back.width, 96);
+  EXPECT_EQ(back.height, 64);
+  EXPECT_EQ(back.rgb, image.rgb);
+  EXPECT_EQ(folder_listing(dir), std::vector<std::string>{"a.png"});  // no temporary left
+  EXPECT_THROW(read_png(dir / "missing.png"), InputError);
+  EXPECT_THROW(write_png("/nonexistent/dir/a.png", image), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Png, FramePatterns) {
+  EXPECT_EQ(parse_frame_pattern("out/f_%05d.png").name(42), "out/f_00042.png");
+  EXPECT_EQ(parse_frame_pattern("%d.png").name(7), "7.png");
+  EXPECT_EQ(parse_frame_pattern("a%%b_%03d.PNG").name(5), "a%b_005.PNG");
+  for (const char* bad : {"f.png", "f_%d_%d.png", "f_%s.png", "f_%05d.jpg", "f_%x.png", "%05d/f.png"})
+    EXPECT_THROW(parse_frame_pattern(bad), InputError) << bad;
+}
+
+TEST(Png, SequenceRemovesItsFramesUnlessFinished) {
+  const fs::path dir = testing::make_temp_dir("pngseq");
+  const Image image = render_case(kGoldenCases[2], 32, 24);
+  {
+    PngSequence seq(parse_frame_pattern((dir / "f_%02d.png").string()), 32, 24);
+    for (int k = 0; k < 3; ++k) seq.write(image.rgb);
+    EXPECT_EQ(folder_listing(dir).size(), 3u);
+  }
+  EXPECT_TRUE(folder_listing(dir).empty());
+  {
+    PngSequence seq(parse_frame_pattern((dir / "f_%02d.png").string()), 32, 24);
+    for (int k = 0; k < 3; ++k) seq.write(image.rgb);
+    seq.finish();
+  }
+  EXPECT_EQ(folder_listing(dir), (std::vector<std::string>{"f_00.png", "f_01.png", "f_02.png"}));
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------------------
+// video
+
+struct DecodedVideo {
+  int width = 0, height = 0;
+  double fps = 0;
+  std::vector<std::vector<uint8_t>> frames;  // RGB8, top-down
+};
+
+// Decodes every frame of a video file with libavformat/libavcodec and converts it to RGB8 with the
+// colour matrix and range the stream is tagged with.
+DecodedVideo decode_video(const fs::path& path) {
+  DecodedVideo out;
+  AVFormatContext* fmt = nullptr;
+  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) throw std::runtime_error("cannot open");
+  avformat_find_stream_info(fmt, nullptr);
+  const AVCodec* codec = nullptr;
+  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
+  if (si < 0) throw std::runtime_error("no video stream");
+  AVCodecContext* dec = avcodec_alloc_context3(codec);
+  avcodec_parameters_to_context(dec, fmt->streams[si]->codecpar);
+  avcodec_open2(dec, codec, nullptr);
+  out.width = dec->width;
+  out.height = dec->height;
+  out.fps = av_q2d(fmt->streams[si]->avg_frame_rate);
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* frame = av_frame_alloc();
+  SwsContext* sws = nullptr;
+  auto drain = [&] {
+    while (avcodec_receive_frame(dec, frame) == 0) {
+      if (!sws) {
+        sws = sws_getContext(frame->width, frame->height, AVPixelFormat(frame->format), frame->width, frame->height,
+                             AV_PIX_FMT_RGB24, SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr,
+                             nullptr);
+        const int* coefficients =
+            sws_getCoefficients(frame->colorspace == AVCOL_SPC_BT709 ? SWS_CS_ITU709 : SWS_CS_DEFAULT);
+        sws_setColorspaceDetails(sws, coefficients, frame->color_range == AVCOL_RANGE_JPEG, coefficients, 1, 0,
+                                 1 << 16, 1 << 16);
+      }
+      std::vector<uint8_t> rgb(size_t(frame->width) * size_t(frame->height) * 3);
+      uint8_t* dst[1] = {rgb.data()};
+      const int stride[1] = {3 * frame->width};
+      sws_scale(sws, frame->data, frame->linesize, 0, frame->height, dst, stride);
+      out.frames.push_back(std::move(rgb));
+    }
+  };
+  while (av_read_frame(fmt, pkt) >= 0) {
+    if (pkt->stream_index == si) {
+      avcodec_send_packet(dec, pkt);
+      drain();
+    }
+    av_packet_unref(pkt);
+  }
+  avcodec_send_packet(dec, nullptr);
+  drain();
+  sws_freeContext(sws);
+  av_frame_free(&frame);
+  av_packet_free(&pkt);
+  avcodec_free_context(&dec);
+  avformat_close_input(&fmt);
+  return out;
+}
+
+// A swinging cart-pole, one frame per state.
+std::vector<std::vector<uint8_t>> swing_frames(int count, int width, int height) {
+  Renderer r(width, height);
+  std::vector<std::vector<uint8_t>> frames;
+  for (int k = 0; k < count; ++k) {
+    const double theta = 0.8 * std::sin(0.3 * k), x = 0.05 * k;
+    Overlay o;
+    o.environment = "pendulum / analytic";
+    o.step = k;
+    const auto rgb = r.draw(env_scene("pendulum", {theta, 0, x, 0}), o);
+    frames.emplace_back(rgb.begin(), rgb.end());
+  }
+  return frames;
+}
+
+// H.264 at crf 20 (yuv420p) is lossy: frames come back within an RMS derived from measurement.
+// Measured on these frames: RMS 3.0-3.6 levels (PSNR 37-38.5 dB), dominated by chroma subsampling
+// at the coloured edges. Tolerance: RMS 6 (PSNR > 32.5 dB), 2x the worst frame (a 10x margin on
+// PSNR's scale would admit anything: a blank frame scores RMS ~20 against these).
+TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
+  const fs::path dir = testing::make_temp_dir("mp4");
+  const int w = 320, h = 240, n = 12;
+  const auto frames = swing_frames(n, w, h);
+  VideoOptions options;
+  options.fps = 25;
+  {
+    VideoWriter v(dir / "swing.mp4", w, h, options);
+    EXPECT_EQ(v.format(), VideoFormat::kMp4H264);
+    for (const auto& f : frames) v.write(f);
+    EXPECT_EQ(v.frames(), n);
+    EXPECT_TRUE(folder_listing(dir).size() == 1 && folder_listing(dir)[0].starts_with(".swing.mp4.tmp."));
+    v.finish();
+  }
+  EXPECT_EQ(folder_listing(dir), std::vector<std::string>{"swing.mp4"});
+  const DecodedVideo d = decode_video(dir / "swing.mp4");
+  EXPECT_EQ(d.width, w);
+  EXPECT_EQ(d.height, h);
+  EXPECT_DOUBLE_EQ(d.fps, 25);
+  ASSERT_EQ(d.frames.size(), size_t(n));
+  double worst = 0;
+  for (int k = 0; k < n; ++k) worst = std::max(worst, rms(d.frames[k], frames[k]));
+  report("mp4_worst_rms", worst);
+  report("mp4_worst_psnr_db", psnr(worst));
+  EXPECT_LT(worst, 6.0);
+  // and each decoded frame is closest to its own source frame (order and timing preserved)
+  double nearest_other = 1e9;
+  for (int k = 1; k < n; ++k) {
+    EXPECT_LT(rms(d.frames[k], frames[k]), rms(d.frames[k], frames[k - 1])) << k;
+    nearest_other = std::min(nearest_other, rms(frames[k], frames[k - 1]));
+  }
+  report("mp4_neighbour_frame_rms", nearest_other);
+  fs::remove_all(dir);
+}
+
+// GIF: one palette per video, from the first frame. Flat colours map exactly; edge pixels go to
+// the nearest palette colour. Measured RMS 0.9-1.6 levels; tolerance 4.
+TEST(Video, GifRoundTripsFramesWithinThePaletteError) {
+  const fs::path dir = testing::make_temp_dir("gif");
+  const int w = 160, h = 120, n = 8;
+  const auto frames = swing_frames(n, w, h);
+  VideoOptions options;
+  options.fps = 20;
+  {
+    VideoWriter v(dir / "swing.gif", w, h, options);
+    for (const auto& f : frames) v.write(f);
+    v.finish();
+  }
+  const DecodedVideo d = decode_video(dir / "swing.gif");
+  EXPECT_EQ(d.width, w);
+  EXPECT_EQ(d.height, h);
+  ASSERT_EQ(d.frames.size(), size_t(n));
+  double worst = 0;
+  double nearest_other = 1e9;
+  for (int k = 0; k < n; ++k) worst = std::max(worst, rms(d.frames[k], frames[k]));
+  for (int k = 1; k < n; ++k) nearest_other = std::min(nearest_other, rms(frames[k], frames[k - 1]));
+  report("gif_worst_rms", worst);
+  report("gif_neighbour_frame_rms", nearest_other);
+  EXPECT_LT(worst, 4.0);
+  fs::remove_all(dir);
+}
+
+TEST(Video, AnUnfinishedVideoLeavesNoFile) {
+  const fs::path dir = testing::make_temp_dir("unfinished");
+  const auto frames = swing_frames(3, 64, 48);
+  for (const char* name : {"a.mp4", "a.gif"}) {
+    VideoWriter v(dir / name, 64, 48);
+    for (const auto& f : frames) v.write(f);
+  }
+  EXPECT_TRUE(folder_listing(dir).empty());
+  fs::remove_all(dir);
+}
+
+TEST(Video, RejectsBadOutputsWithClearMessages) {
+  const fs::path dir = testing::make_temp_dir("badvideo");
+  auto message = [&](const fs::path& p, int w, int h, VideoOptions o = {}) -> std::string {
+    try {
+      VideoWriter v(p, w, h, o);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_NE(message(dir / "a.avi", 64, 48).find("unknown extension '.avi'; valid: .mp4 (H.264), .gif"), std::string::npos);
+  EXPECT_NE(message("/nonexistent/dir/a.mp4", 64, 48).find("folder '/nonexistent/dir' does not exist"), std::string::npos);
+  EXPECT_NE(message(dir / "a.mp4", 65, 48).find("needs an even width and height; got 65x48"), std::string::npos);
+  EXPECT_NE(message(dir / "a.mp4", 0, 48).find("must be integers in [16, 8192]"), std::string::npos);
+  VideoOptions fast;
+  fast.fps = 60;
+  EXPECT_NE(message(dir / "a.gif", 64, 48, fast).find("fps 60 is invalid; expected an integer in [1, 50]"), std::string::npos);
+  VideoOptions preset;
+  preset.preset = "warp9";
+  EXPECT_NE(message(dir / "a.mp4", 64, 48, preset).find("the encoder rejects the settings (preset 'warp9'"), std::string::npos);
+  EXPECT_NE(message("/proc/a.mp4", 64, 48).find("cannot write in folder '/proc'"), std::string::npos);
+  EXPECT_TRUE(folder_listing(dir).empty());
+  fs::remove_all(dir);
+}
+
+TEST(Output, SinksFollowTheOutputName) {
+  const fs::path dir = testing::make_temp_dir("sinks");
+  EXPECT_EQ(open_frame_sink((dir / "v.mp4").string(), 64, 48)->description(), (dir / "v.mp4").string());
+  EXPECT_EQ(open_frame_sink((dir / "v.GIF").string(), 64, 48)->description(), (dir / "v.GIF").string());
+  EXPECT_EQ(open_frame_sink((dir / "p_%03d.png").string(), 64, 48)->description(), (dir / "p_%03d.png").string());
+  EXPECT_EQ(open_frame_sink((dir / "frames").string(), 64, 48)->description(), (dir / "frames" / "frame_%05d.png").string());
+  EXPECT_TRUE(fs::is_directory(dir / "frames"));
+  EXPECT_THROW(open_frame_sink((dir / "v.webm").string(), 64, 48), InputError);
+  EXPECT_THROW(open_frame_sink((dir / "v.png").string(), 64, 48), InputError);
+  EXPECT_THROW(open_frame_sink((dir / "missing" / "deeper" / "frames").string(), 64, 48), InputError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cipg
