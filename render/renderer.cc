@@ -69,6 +69,13 @@ std::string frame_size_text(int width, int height) { return std::to_string(width
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// OSMesaMakeCurrent keeps its framebuffer records in a global list that Mesa 22 never frees (a
+// bounded, one-per-format allocation). Tell LeakSanitizer, so sanitizer builds of every program
+// that renders stay clean without a suppressions file.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 bool Overlay::empty() const {
   return environment.empty() && algorithm.empty() && iteration < 0 && episode < 0 && step < 0 &&
          std::isnan(episode_return) && status.empty();

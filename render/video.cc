@@ -92,6 +92,9 @@ struct VideoWriter::Impl {
     for (AVFrame*& f : frames) av_frame_free(&f);
     avcodec_free_context(&encoder);
     if (muxer) {
+      // an abandoned file still gets its trailer: some muxers (GIF) free their queued packet only
+      // there; the file is deleted below anyway
+      if (header_written && !finished) av_write_trailer(muxer);
       if (muxer->pb) avio_closep(&muxer->pb);
       avformat_free_context(muxer);
     }

@@ -2,8 +2,14 @@
 // with code 2, name the input, and leave no file behind.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "render/png.h"
 #include "tests/cli_harness.h"
@@ -60,6 +66,41 @@ TEST(CliRender, PendulumToAGifAndAPngPattern) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"cp.gif", "cp_000.png", "cp_001.png", "cp_002.png"}));
   fs::remove_all(dir);
+}
+
+// SIGINT or SIGTERM during a render: exit code 130, the temporary video removed, no output file.
+TEST(CliRender, AnInterruptedRenderLeavesNoFile) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const fs::path dir = testing::make_temp_dir("render_interrupt");
+    const std::string out = (dir / "long.mp4").string();
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
+      std::string exe = CIPG_EXE;
+      std::vector<std::string> args = {exe, "render", "--env", "mountain_car", "--state", "-0.5,0",
+                                       "--actions", "1*5000", "--out", out};
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(exe.c_str(), argv.data());
+      _exit(127);
+    }
+    // wait until the render is under way (its temporary file exists), then interrupt it
+    bool started = false;
+    for (int k = 0; k < 1000 && !started; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      for (const auto& name : listing(dir)) started = started || name.starts_with(".long.mp4.tmp.");
+    }
+    EXPECT_TRUE(started);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status)) << sig;
+    EXPECT_EQ(WEXITSTATUS(status), 130) << sig;
+    EXPECT_TRUE(listing(dir).empty()) << listing(dir).front();
+    fs::remove_all(dir);
+  }
 }
 
 TEST(CliRender, HelpListsTheOptions) {
