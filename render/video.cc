@@ -45,16 +45,130 @@ std::string lower(std::string s) {
   return s;
 }
 
-// GIF palette: 191 entries from the first frame's most common colours (5 bits per channel bins,
-// each entry the mean colour of its bin, so flat fills are exact), 64 of a uniform 4x4x4 cube as
-// a fallback for colours that appear later, and entry 255 fully transparent: the GIF encoder uses
-// it to skip pixels that did not change since the previous frame.
+// GIF palette: 191 entries from a frame's most common colours (5 bits per channel bins, each
+// entry the mean colour of its bin, so flat fills are exact), 64 of a uniform 4x4x4 cube for
+// anything else, and entry 255 fully transparent: the GIF encoder uses it to skip pixels that did
+// not change since the previous frame. The palette is built from the first frame and rebuilt (as
+// a local palette) when a later frame shows a new flat colour, e.g. an arrow that appears after
+// the first step: enough pixels of one bin (new_colour_pixels) mapped more than kPoorError away.
 constexpr int kBins = 1 << 15;
 constexpr int kPopularEntries = 191;
 constexpr int kTransparentIndex = 255;
 static_assert(kPopularEntries + 64 == kTransparentIndex, "the cube fills the entries up to the transparent one");
+constexpr int kPoorError = 24;         // max channel difference, 8-bit levels
+// pixels of one badly mapped bin that trigger a new palette: 1/2000 of the frame, at least 8 (long
+// anti-aliased edges spread their blends over many bins and stay below it)
+int new_colour_pixels(int width, int height) { return std::max(8, width * height / 2000); }
+// Rebuilds (about 10 ms each at 640x480) are rationed: a budget of up to 4, refilled by 1/8 per
+// frame, so a video whose colours keep changing spends at most an eighth of its frames on them.
+constexpr double kRebuildBudget = 4, kRebuildRefill = 1.0 / 8;
 
 int bin_of(const uint8_t* p) { return ((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3); }
+
+// The adaptive GIF palette and its bin -> index lookup; all tables are allocated once.
+class GifPalette {
+ public:
+  GifPalette() : count_(kBins), sum_(3 * static_cast<size_t>(kBins)), order_(kBins), lut_(kBins), poor_(kBins),
+                 poor_count_(kBins) {
+    colours_.reserve(256);
+    touched_.reserve(kBins);
+  }
+
+  /// Writes the palette indices of `rgb` (width x height) into `out` (row stride `stride`) and the
+  /// palette into `palette`; returns true when the palette changed with this frame.
+  bool quantise(std::span<const uint8_t> rgb, int width, int height, uint8_t* out, int stride, uint32_t* palette) {
+    bool rebuilt = false;
+    if (frames_ == 0) {
+      build(rgb);
+      rebuilt = true;
+    }
+    map(rgb, width, height, out, stride);
+    budget_ = std::min(kRebuildBudget, budget_ + kRebuildRefill);
+    if (!rebuilt && new_colour_seen_ && budget_ >= 1) {
+      budget_ -= 1;
+      build(rgb);
+      map(rgb, width, height, out, stride);
+      rebuilt = true;
+    }
+    ++frames_;
+    std::copy(palette_.begin(), palette_.end(), palette);
+    return rebuilt;
+  }
+
+ private:
+  void map(std::span<const uint8_t> rgb, int width, int height, uint8_t* out, int stride) {
+    new_colour_seen_ = false;
+    const int threshold = new_colour_pixels(width, height);
+    for (int y = 0; y < height; ++y) {
+      const uint8_t* row = rgb.data() + static_cast<size_t>(y) * 3 * static_cast<size_t>(width);
+      uint8_t* dst = out + static_cast<ptrdiff_t>(y) * stride;
+      for (int x = 0; x < width; ++x) {
+        const int b = bin_of(row + 3 * x);
+        dst[x] = lut_[static_cast<size_t>(b)];
+        if (poor_[static_cast<size_t>(b)]) {
+          uint16_t& c = poor_count_[static_cast<size_t>(b)];
+          if (c == 0) touched_.push_back(b);
+          if (c < UINT16_MAX) ++c;
+          new_colour_seen_ = new_colour_seen_ || c >= threshold;
+        }
+      }
+    }
+    for (int b : touched_) poor_count_[static_cast<size_t>(b)] = 0;
+    touched_.clear();
+  }
+
+  void build(std::span<const uint8_t> rgb) {
+    std::fill(count_.begin(), count_.end(), 0u);
+    std::fill(sum_.begin(), sum_.end(), 0u);
+    for (size_t p = 0; p < rgb.size(); p += 3) {
+      const size_t b = static_cast<size_t>(bin_of(&rgb[p]));
+      ++count_[b];
+      for (size_t c = 0; c < 3; ++c) sum_[3 * b + c] += rgb[p + c];
+    }
+    std::iota(order_.begin(), order_.end(), 0);
+    std::partial_sort(order_.begin(), order_.begin() + kPopularEntries, order_.end(),
+                      [&](int a, int b) { return count_[a] != count_[b] ? count_[a] > count_[b] : a < b; });
+    colours_.clear();
+    for (int k = 0; k < kPopularEntries && count_[order_[k]] > 0; ++k) {
+      const size_t b = static_cast<size_t>(order_[k]);
+      std::array<int, 3> c{};
+      for (size_t ch = 0; ch < 3; ++ch) c[ch] = static_cast<int>((sum_[3 * b + ch] + count_[b] / 2) / count_[b]);
+      colours_.push_back(c);
+    }
+    for (int r = 0; r < 4; ++r)
+      for (int g = 0; g < 4; ++g)
+        for (int b = 0; b < 4; ++b) colours_.push_back({85 * r, 85 * g, 85 * b});
+    palette_.fill(0);  // unused entries and the transparent one: alpha 0
+    for (size_t k = 0; k < colours_.size(); ++k)
+      palette_[k] = 0xFF000000u | (static_cast<uint32_t>(colours_[k][0]) << 16) |
+                    (static_cast<uint32_t>(colours_[k][1]) << 8) | static_cast<uint32_t>(colours_[k][2]);
+    // nearest entry for every bin centre, and whether even that is a poor match
+    for (int b = 0; b < kBins; ++b) {
+      const int r = ((b >> 10) & 31) * 8 + 4, g = ((b >> 5) & 31) * 8 + 4, bl = (b & 31) * 8 + 4;
+      int best = 0, best_d = 1 << 30;
+      for (size_t k = 0; k < colours_.size(); ++k) {
+        const int dr = colours_[k][0] - r, dg = colours_[k][1] - g, db = colours_[k][2] - bl;
+        const int d = dr * dr + dg * dg + db * db;
+        if (d < best_d) best_d = d, best = static_cast<int>(k);
+      }
+      lut_[static_cast<size_t>(b)] = static_cast<uint8_t>(best);
+      const auto& c = colours_[static_cast<size_t>(best)];
+      poor_[static_cast<size_t>(b)] =
+          std::max({std::abs(c[0] - r), std::abs(c[1] - g), std::abs(c[2] - bl)}) > kPoorError;
+    }
+  }
+
+  std::vector<uint32_t> count_, sum_;
+  std::vector<int> order_;
+  std::vector<std::array<int, 3>> colours_;
+  std::array<uint32_t, 256> palette_{};
+  std::vector<uint8_t> lut_, poor_;
+  std::vector<uint16_t> poor_count_;
+  std::vector<int> touched_;
+  int frames_ = 0;
+  double budget_ = kRebuildBudget;
+  bool new_colour_seen_ = false;
+};
 
 }  // namespace
 
@@ -78,10 +192,7 @@ struct VideoWriter::Impl {
   SwsContext* sws = nullptr;
   int64_t next_pts = 0;
   bool header_written = false, finished = false;
-  // GIF quantiser
-  std::array<uint32_t, 256> palette{};
-  std::vector<uint8_t> lut;  // bin -> palette index
-  bool palette_ready = false;
+  std::unique_ptr<GifPalette> gif;  // GIF only
 
   Impl() = default;
   Impl(const Impl&) = delete;
@@ -115,45 +226,6 @@ struct VideoWriter::Impl {
       packet->stream_index = stream->index;
       check_av(av_interleaved_write_frame(muxer, packet), "writing a packet");
     }
-  }
-
-  void build_palette(std::span<const uint8_t> rgb) {
-    std::vector<uint32_t> count(kBins), sum(3 * static_cast<size_t>(kBins));
-    for (size_t p = 0; p < rgb.size(); p += 3) {
-      const int b = bin_of(&rgb[p]);
-      ++count[b];
-      for (int c = 0; c < 3; ++c) sum[3 * static_cast<size_t>(b) + c] += rgb[p + c];
-    }
-    std::vector<int> order(kBins);
-    std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + kPopularEntries, order.end(),
-                      [&](int a, int b) { return count[a] != count[b] ? count[a] > count[b] : a < b; });
-    std::vector<std::array<int, 3>> colours;
-    for (int k = 0; k < kPopularEntries && count[order[k]] > 0; ++k) {
-      const size_t b = static_cast<size_t>(order[k]);
-      std::array<int, 3> c{};
-      for (int ch = 0; ch < 3; ++ch) c[ch] = static_cast<int>((sum[3 * b + ch] + count[b] / 2) / count[b]);
-      colours.push_back(c);
-    }
-    for (int r = 0; r < 4; ++r)
-      for (int g = 0; g < 4; ++g)
-        for (int b = 0; b < 4; ++b) colours.push_back({85 * r, 85 * g, 85 * b});
-    palette.fill(0);  // unused entries and the transparent one: alpha 0
-    for (size_t k = 0; k < colours.size(); ++k)
-      palette[k] = 0xFF000000u | (static_cast<uint32_t>(colours[k][0]) << 16) |
-                   (static_cast<uint32_t>(colours[k][1]) << 8) | static_cast<uint32_t>(colours[k][2]);
-    lut.assign(kBins, 0);
-    for (int b = 0; b < kBins; ++b) {
-      const int r = ((b >> 10) & 31) * 8 + 4, g = ((b >> 5) & 31) * 8 + 4, bl = (b & 31) * 8 + 4;
-      int best = 0, best_d = 1 << 30;
-      for (size_t k = 0; k < colours.size(); ++k) {
-        const int dr = colours[k][0] - r, dg = colours[k][1] - g, db = colours[k][2] - bl;
-        const int d = dr * dr + dg * dg + db * db;
-        if (d < best_d) best_d = d, best = static_cast<int>(k);
-      }
-      lut[static_cast<size_t>(b)] = static_cast<uint8_t>(best);
-    }
-    palette_ready = true;
   }
 };
 
@@ -235,6 +307,7 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
   }
   m.packet = av_packet_alloc();
   if (!m.packet) throw std::bad_alloc();
+  if (gif) m.gif = std::make_unique<GifPalette>();
   if (!gif) {
     m.sws = sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr,
                            nullptr, nullptr);
@@ -272,13 +345,7 @@ void VideoWriter::write(std::span<const uint8_t> rgb) {
     const int src_stride[1] = {3 * m.width};
     sws_scale(m.sws, src, src_stride, 0, m.height, f->data, f->linesize);
   } else {
-    if (!m.palette_ready) m.build_palette(rgb);
-    for (int y = 0; y < m.height; ++y) {
-      const uint8_t* row = rgb.data() + static_cast<size_t>(y) * 3 * static_cast<size_t>(m.width);
-      uint8_t* out = f->data[0] + static_cast<ptrdiff_t>(y) * f->linesize[0];
-      for (int x = 0; x < m.width; ++x) out[x] = m.lut[static_cast<size_t>(bin_of(row + 3 * x))];
-    }
-    std::copy(m.palette.begin(), m.palette.end(), reinterpret_cast<uint32_t*>(f->data[1]));
+    m.gif->quantise(rgb, m.width, m.height, f->data[0], f->linesize[0], reinterpret_cast<uint32_t*>(f->data[1]));
   }
   f->pts = m.next_pts++;
   m.encode(f);

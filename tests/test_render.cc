@@ -345,8 +345,9 @@ TEST(Renderer, RejectsBadSizesAndImpossibleContexts) {
 }
 
 TEST(Renderer, MultisamplingAgreesWithFringes) {
-  // Two anti-aliasing methods of the same scene differ only along edges: RMS well below the
-  // golden tolerance's scale of change (see kGoldenRms below). Measured 2.5-3.1 levels.
+  // Two anti-aliasing methods of the same 160x120 scene differ only along edges. Measured RMS
+  // 2.10 levels; tolerance 4, about 2x: this is a cross-check of two methods, not an oracle (the
+  // coverage itself is checked in EdgesAreAntialiasedByCoverage).
   const Scene scene = env_scene("mountain_car", {-0.5, 0});
   RendererOptions msaa;
   msaa.samples = 4;
@@ -354,18 +355,20 @@ TEST(Renderer, MultisamplingAgreesWithFringes) {
   const std::vector<uint8_t> fringe(a.draw(scene).begin(), a.draw(scene).end());
   const double d = rms(fringe, b.draw(scene));
   report("msaa_vs_fringe_rms", d);
-  EXPECT_LT(d, 6.0);
+  EXPECT_LT(d, 4.0);
 }
 
 // ---------------------------------------------------------------------------------------------
 // golden images
 
-// RMS tolerance of the golden comparisons, 8-bit levels. Measured RMS against the committed
-// goldens: 0 between runs and between LP_NUM_THREADS = 1, 2 (llvmpipe is deterministic), <= 0.03
-// between the release and the sanitizer build (float rounding of a few fringe vertices); a real
-// change is far larger: pole angle +0.02 rad gives 2.6, car x +0.01 gives 1.9, chain agent one
-// state over gives 9.0 (TEST GoldenSensitivity). 0.3 is 10x above the build-to-build residual
-// and below every meaningful change.
+// RMS tolerance of the golden comparisons, 8-bit levels over all channels of a 160x120 frame.
+// Measured residual against the committed goldens: exactly 0 between runs, between
+// LP_NUM_THREADS = 0, 1, 2 and between the release (-O3) and sanitizer (-O1, ASan) builds: llvmpipe
+// is deterministic. A zero residual has no "10x above", so the tolerance is anchored on both
+// sides instead: 0.3 admits about one edge pixel changed by 64 levels (sqrt(64^2 / 57600) = 0.27;
+// e.g. another Mesa build rounding one fringe differently), and is a tenth of the smallest real
+// change measured (GoldenSensitivity: pole angle +0.02 rad 4.9, car x +0.01 3.7, chain agent one
+// state over 4.3).
 constexpr double kGoldenRms = 0.3;
 
 const fs::path kGoldenDir = fs::path(CIPG_SOURCE_DIR) / "tests" / "golden";
@@ -563,9 +566,10 @@ std::vector<std::vector<uint8_t>> swing_frames(int count, int width, int height)
 }
 
 // H.264 at crf 20 (yuv420p) is lossy: frames come back within an RMS derived from measurement.
-// Measured on these frames: RMS 3.0-3.6 levels (PSNR 37-38.5 dB), dominated by chroma subsampling
-// at the coloured edges. Tolerance: RMS 6 (PSNR > 32.5 dB), 2x the worst frame (a 10x margin on
-// PSNR's scale would admit anything: a blank frame scores RMS ~20 against these).
+// Measured on these 320x240 frames: worst RMS 1.48 levels (PSNR 44.8 dB), mostly chroma
+// subsampling at coloured edges; consecutive source frames differ by at least 8.4. Tolerance 4
+// (PSNR > 36 dB): 2.7x the residual, because 10x (15) would pass a decoded frame that is off by
+// one; the ordering check below covers that case too.
 TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
   const fs::path dir = testing::make_temp_dir("mp4");
   const int w = 320, h = 240, n = 12;
@@ -590,7 +594,7 @@ TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
   for (int k = 0; k < n; ++k) worst = std::max(worst, rms(d.frames[k], frames[k]));
   report("mp4_worst_rms", worst);
   report("mp4_worst_psnr_db", psnr(worst));
-  EXPECT_LT(worst, 6.0);
+  EXPECT_LT(worst, 4.0);
   // and each decoded frame is closest to its own source frame (order and timing preserved)
   double nearest_other = 1e9;
   for (int k = 1; k < n; ++k) {
@@ -601,8 +605,9 @@ TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
   fs::remove_all(dir);
 }
 
-// GIF: one palette per video, from the first frame. Flat colours map exactly; edge pixels go to
-// the nearest palette colour. Measured RMS 0.9-1.6 levels; tolerance 4.
+// GIF: flat colours map exactly; edge pixels go to the nearest palette colour. Measured worst RMS
+// 0.97 levels on these 160x120 frames, consecutive frames differ by at least 6.4: tolerance 3
+// (3x the residual, below half the frame-to-frame difference).
 TEST(Video, GifRoundTripsFramesWithinThePaletteError) {
   const fs::path dir = testing::make_temp_dir("gif");
   const int w = 160, h = 120, n = 8;
@@ -624,7 +629,47 @@ TEST(Video, GifRoundTripsFramesWithinThePaletteError) {
   for (int k = 1; k < n; ++k) nearest_other = std::min(nearest_other, rms(frames[k], frames[k - 1]));
   report("gif_worst_rms", worst);
   report("gif_neighbour_frame_rms", nearest_other);
-  EXPECT_LT(worst, 4.0);
+  EXPECT_LT(worst, 3.0);
+  fs::remove_all(dir);
+}
+
+// A colour that first appears after frame 0 (the force arrow of the first step) gets a palette
+// entry of its own: its pixels come back within 4 levels instead of the cube's up to 42.
+TEST(Video, GifPaletteAdaptsToColoursThatAppearLater) {
+  const fs::path dir = testing::make_temp_dir("gifnew");
+  const int w = 160, h = 120;
+  auto env = make_environment("pendulum", "analytic", {{"noise_amplitude", "0"}});
+  std::vector<double> obs(2);
+  env->reset(1, obs);
+  env->set_state(std::vector<double>{0.05, 0, 0, 0});
+  Renderer r(w, h);
+  std::vector<std::vector<uint8_t>> frames;
+  Scene scene;
+  for (int k = 0; k < 4; ++k) {
+    if (k > 0) env->step(2, obs);
+    scene.clear();
+    env->describe(scene);
+    const auto rgb = r.draw(scene);
+    frames.emplace_back(rgb.begin(), rgb.end());
+  }
+  {
+    VideoWriter v(dir / "arrow.gif", w, h);
+    for (const auto& f : frames) v.write(f);
+    v.finish();
+  }
+  const DecodedVideo d = decode_video(dir / "arrow.gif");
+  ASSERT_EQ(d.frames.size(), frames.size());
+  const Rgb arrow = rgb8({0.8f, 0.15f, 0.15f, 1});
+  int arrow_pixels = 0, worst = 0;
+  for (size_t k = 1; k < frames.size(); ++k)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (distance(pixel(frames[k], w, {x + 0.5, y + 0.5}), arrow) == 0) {
+          ++arrow_pixels;
+          worst = std::max(worst, distance(pixel(d.frames[k], w, {x + 0.5, y + 0.5}), arrow));
+        }
+  EXPECT_GT(arrow_pixels, 30);
+  EXPECT_LE(worst, 4);
   fs::remove_all(dir);
 }
 
