@@ -103,6 +103,7 @@ std::string PngSequence::description() const {
 
 std::unique_ptr<FrameSink> open_frame_sink(const std::string& out, int width, int height, const VideoOptions& options) {
   require_input(!out.empty(), std::string("output is empty; ") + kValidOutputs);
+  require_input(out != "-", std::string("output '-': frames cannot go to standard output; ") + kValidOutputs);
   const fs::path path(out);
   if (out.find('%') != std::string::npos) return std::make_unique<PngSequence>(parse_frame_pattern(out), width, height);
   std::error_code ec;

@@ -158,6 +158,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"no_actions", {"render", "--env", "chain", "--out", "DIR/x.mp4"}, "render: give exactly one of --actions or --policy"},
         BadRender{"bad_state", chain({"--state", "0", "--out", "DIR/x.mp4"}), "component 's' = 0 is outside"},
         BadRender{"unknown_env", {"render", "--env", "cartpole", "--actions", "0", "--out", "DIR/x.mp4"}, "unknown environment 'cartpole'"},
+        BadRender{"stdout", chain({"--out", "-"}), "output '-': frames cannot go to standard output"},
         BadRender{"missing_out", kChain, "--out is required"}),
     [](const ::testing::TestParamInfo<BadRender>& param_info) { return param_info.param.name; });
 
