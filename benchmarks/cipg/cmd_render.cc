@@ -124,8 +124,8 @@ int run_render(const RenderOptions& o) {
     return 130;
   }
   sink->finish();
-  std::cerr << "render: " << sink->frames() << " frames (" << o.episodes << (o.episodes == 1 ? " episode" : " episodes")
-            << ", " << o.width << "x" << o.height << ") to " << sink->description() << '\n';
+  std::cerr << "render: " << sink->frames() << (sink->frames() == 1 ? " frame (" : " frames (") << o.episodes
+            << (o.episodes == 1 ? " episode" : " episodes") << ", " << o.width << "x" << o.height << ") to " << sink->description() << '\n';
   return 0;
 }
 
