@@ -115,6 +115,43 @@ void triangulate_polygon(std::span<const Vec2> points, std::vector<std::array<in
     triangles.push_back({prev[i], i, next[i]});
 }
 
+namespace {
+// Distance from p to the segment a-b.
+double segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double len2 = dot(d, d);
+  const double t = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+  return norm(p - (a + t * d));
+}
+}  // namespace
+
+void simplify_path(std::span<const Vec2> points, double tolerance, std::vector<Vec2>& out) {
+  out.clear();
+  const size_t n = points.size();
+  if (n <= 2) {
+    out.assign(points.begin(), points.end());
+    return;
+  }
+  // Greedy: extend the chord from the last kept vertex while every skipped vertex stays within
+  // `tolerance` of it; a chord spans at most 64 vertices, so the cost stays linear.
+  constexpr size_t kMaxSpan = 64;
+  size_t anchor = 0;
+  out.push_back(points[0]);
+  size_t end = 1;
+  while (end + 1 < n) {
+    const size_t next = end + 1;
+    bool fits = next - anchor <= kMaxSpan;
+    for (size_t k = anchor + 1; fits && k < next; ++k)
+      fits = segment_distance(points[k], points[anchor], points[next]) <= tolerance;
+    if (!fits) {
+      out.push_back(points[end]);
+      anchor = end;
+    }
+    end = next;
+  }
+  out.push_back(points[n - 1]);
+}
+
 void Tessellator::triangle(Vec2 a, Vec2 b, Vec2 c, std::array<uint8_t, 4> rgba) {
   vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), rgba});
   vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), rgba});
@@ -376,7 +413,8 @@ void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
       std::vector<Vec2>& px = polygon_scratch_;
       px.clear();
       for (const Vec2& w : p.points) px.push_back(view.to_pixel(w));
-      stroke(px, p.width * view.scale, p.closed, p.color);
+      simplify_path(px, kSimplifyTolerance, simplified_);
+      stroke(simplified_, p.width * view.scale, p.closed, p.color);
       break;
     }
     case Kind::kPolygon: {
@@ -384,7 +422,8 @@ void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
       std::vector<Vec2>& px = polygon_scratch_;
       px.clear();
       for (const Vec2& w : p.points) px.push_back(view.to_pixel(w));
-      fill_polygon(px, p.color);
+      simplify_path(px, kSimplifyTolerance, simplified_);
+      fill_polygon(simplified_, p.color);
       break;
     }
     case Kind::kArrow:

@@ -176,6 +176,31 @@ TEST(Triangulate, DropsCollinearAndRepeatedVertices) {
   EXPECT_LE(tris.size(), 3u);  // 4 distinct corners plus one collinear point
 }
 
+// Simplification keeps every dropped vertex within the tolerance of the kept path, keeps corners
+// and ends, and removes most vertices of a densely sampled smooth curve.
+TEST(Simplify, DropsOnlyVerticesWithinTheTolerance) {
+  std::vector<Vec2> arc, out;
+  for (int k = 0; k <= 1000; ++k) arc.push_back({200 * std::cos(k * 0.001), 200 * std::sin(k * 0.001)});
+  simplify_path(arc, 0.1, out);
+  EXPECT_LT(out.size(), 30u);  // sag of a chord L: L^2 / (8 r) <= 0.1 -> L <= 12.6 over an arc of 200
+  EXPECT_EQ(out.front().x, arc.front().x);
+  EXPECT_EQ(out.back().y, arc.back().y);
+  for (const Vec2& p : arc) {
+    double nearest = 1e9;
+    for (size_t i = 0; i + 1 < out.size(); ++i) {
+      const Vec2 a = out[i], b = out[i + 1], d{b.x - a.x, b.y - a.y};
+      const double t = std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / (d.x * d.x + d.y * d.y), 0.0, 1.0);
+      nearest = std::min(nearest, std::hypot(p.x - a.x - t * d.x, p.y - a.y - t * d.y));
+    }
+    EXPECT_LE(nearest, 0.1 + 1e-12);
+  }
+  const std::vector<Vec2> corner = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}};
+  simplify_path(corner, 0.1, out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[1].x, 3);
+  EXPECT_EQ(out[1].y, 0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // renderer: pixels
 
