@@ -59,8 +59,8 @@ constexpr int kPoorError = 24;         // max channel difference, 8-bit levels
 // pixels of one badly mapped bin that trigger a new palette: 1/2000 of the frame, at least 8 (long
 // anti-aliased edges spread their blends over many bins and stay below it)
 int new_colour_pixels(int width, int height) { return std::max(8, width * height / 2000); }
-// Rebuilds (about 10 ms each at 640x480) are rationed: a budget of up to 4, refilled by 1/8 per
-// frame, so a video whose colours keep changing spends at most an eighth of its frames on them.
+// Rebuilds are rationed: a budget of up to 4, refilled by 1/8 per frame, so a video whose colours
+// keep changing spends at most an eighth of its frames on them.
 constexpr double kRebuildBudget = 4, kRebuildRefill = 1.0 / 8;
 
 int bin_of(const uint8_t* p) { return ((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3); }
@@ -104,7 +104,8 @@ class GifPalette {
       uint8_t* dst = out + static_cast<ptrdiff_t>(y) * stride;
       for (int x = 0; x < width; ++x) {
         const int b = bin_of(row + 3 * x);
-        dst[x] = lut_[static_cast<size_t>(b)];
+        if (lut_[static_cast<size_t>(b)] == kUnknown) resolve(b);
+        dst[x] = static_cast<uint8_t>(lut_[static_cast<size_t>(b)]);
         if (poor_[static_cast<size_t>(b)]) {
           uint16_t& c = poor_count_[static_cast<size_t>(b)];
           if (c == 0) touched_.push_back(b);
@@ -142,27 +143,31 @@ class GifPalette {
     for (size_t k = 0; k < colours_.size(); ++k)
       palette_[k] = 0xFF000000u | (static_cast<uint32_t>(colours_[k][0]) << 16) |
                     (static_cast<uint32_t>(colours_[k][1]) << 8) | static_cast<uint32_t>(colours_[k][2]);
-    // nearest entry for every bin centre, and whether even that is a poor match
-    for (int b = 0; b < kBins; ++b) {
-      const int r = ((b >> 10) & 31) * 8 + 4, g = ((b >> 5) & 31) * 8 + 4, bl = (b & 31) * 8 + 4;
-      int best = 0, best_d = 1 << 30;
-      for (size_t k = 0; k < colours_.size(); ++k) {
-        const int dr = colours_[k][0] - r, dg = colours_[k][1] - g, db = colours_[k][2] - bl;
-        const int d = dr * dr + dg * dg + db * db;
-        if (d < best_d) best_d = d, best = static_cast<int>(k);
-      }
-      lut_[static_cast<size_t>(b)] = static_cast<uint8_t>(best);
-      const auto& c = colours_[static_cast<size_t>(best)];
-      poor_[static_cast<size_t>(b)] =
-          std::max({std::abs(c[0] - r), std::abs(c[1] - g), std::abs(c[2] - bl)}) > kPoorError;
-    }
+    // nearest entries are found on first use (a frame touches a few hundred of the 32768 bins)
+    std::fill(lut_.begin(), lut_.end(), kUnknown);
   }
 
+  // Nearest palette entry of bin b's centre colour, and whether even that is a poor match.
+  void resolve(int b) {
+    const int r = ((b >> 10) & 31) * 8 + 4, g = ((b >> 5) & 31) * 8 + 4, bl = (b & 31) * 8 + 4;
+    int best = 0, best_d = 1 << 30;
+    for (size_t k = 0; k < colours_.size(); ++k) {
+      const int dr = colours_[k][0] - r, dg = colours_[k][1] - g, db = colours_[k][2] - bl;
+      const int d = dr * dr + dg * dg + db * db;
+      if (d < best_d) best_d = d, best = static_cast<int>(k);
+    }
+    lut_[static_cast<size_t>(b)] = static_cast<uint16_t>(best);
+    const auto& c = colours_[static_cast<size_t>(best)];
+    poor_[static_cast<size_t>(b)] = std::max({std::abs(c[0] - r), std::abs(c[1] - g), std::abs(c[2] - bl)}) > kPoorError;
+  }
+
+  static constexpr uint16_t kUnknown = 0xFFFF;
   std::vector<uint32_t> count_, sum_;
   std::vector<int> order_;
   std::vector<std::array<int, 3>> colours_;
   std::array<uint32_t, 256> palette_{};
-  std::vector<uint8_t> lut_, poor_;
+  std::vector<uint16_t> lut_;  // bin -> palette index, kUnknown until first used
+  std::vector<uint8_t> poor_;
   std::vector<uint16_t> poor_count_;
   std::vector<int> touched_;
   int frames_ = 0;
