@@ -254,7 +254,7 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
   require_input(options.fps >= 1 && options.fps <= max_fps,
                 name + ": fps " + std::to_string(options.fps) + " is invalid; expected an integer in [1, " +
                     std::to_string(max_fps) + "]" + (gif ? " (GIF frame delays are in 1/100 s)" : ""));
-  require_input(options.crf >= 0 && options.crf <= 51,
+  require_input(gif || (options.crf >= 0 && options.crf <= 51),
                 name + ": crf " + std::to_string(options.crf) + " is invalid; expected 0 to 51");
   const fs::path dir = m.path.parent_path().empty() ? fs::path(".") : m.path.parent_path();
   std::error_code ec;

@@ -107,7 +107,7 @@ TEST(CliRender, HelpListsTheOptions) {
   const auto r = run_cipg({"render", "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* option : {"--env", "--backend", "--state", "--seed", "--episodes", "--actions", "--policy", "--width",
-                             "--height", "--fps", "--max-steps", "--out"})
+                             "--height", "--fps", "--max-steps", "--preset", "--crf", "--out"})
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
 }
 
@@ -158,6 +158,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"no_actions", {"render", "--env", "chain", "--out", "DIR/x.mp4"}, "render: give exactly one of --actions or --policy"},
         BadRender{"bad_state", chain({"--state", "0", "--out", "DIR/x.mp4"}), "component 's' = 0 is outside"},
         BadRender{"unknown_env", {"render", "--env", "cartpole", "--actions", "0", "--out", "DIR/x.mp4"}, "unknown environment 'cartpole'"},
+        BadRender{"bad_preset", chain({"--preset", "warp9", "--out", "DIR/x.mp4"}), "the encoder rejects the settings (preset 'warp9'"},
+        BadRender{"bad_crf", chain({"--crf", "60", "--out", "DIR/x.mp4"}), "crf 60 is invalid; expected 0 to 51"},
         BadRender{"stdout", chain({"--out", "-"}), "output '-': frames cannot go to standard output"},
         BadRender{"missing_out", kChain, "--out is required"}),
     [](const ::testing::TestParamInfo<BadRender>& param_info) { return param_info.param.name; });

@@ -76,6 +76,8 @@ int run_render(const RenderOptions& o) {
   Renderer renderer(o.width, o.height);  // before any file exists: a context failure leaves nothing
   VideoOptions video;
   video.fps = o.fps;
+  video.preset = o.preset;
+  video.crf = o.crf;
   std::unique_ptr<FrameSink> sink = open_frame_sink(o.out, o.width, o.height, video);
 
   std::vector<double> obs(static_cast<size_t>(spec.observation.dim()));

@@ -52,6 +52,8 @@ struct RenderOptions {
   int max_steps = -1;  ///< per episode; default: the environment's max_episode_steps
   int width = 640, height = 480;  ///< frame size, pixels
   int fps = 30;                   ///< video frame rate
+  std::string preset = "ultrafast";  ///< x264 preset (.mp4 only)
+  int crf = 20;                      ///< x264 constant rate factor (.mp4 only)
   bool overlay = true;            ///< draw the environment/episode/step/return text
   std::string out;                ///< .mp4, .gif, a PNG pattern with %05d, or a folder
 };

@@ -49,6 +49,8 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
   cmd->add_option("--width", o.width, "Frame width in pixels (16-8192; even for .mp4)");
   cmd->add_option("--height", o.height, "Frame height in pixels (16-8192; even for .mp4)");
   cmd->add_option("--fps", o.fps, "Frames per second of the video (1-240; GIF 1-50)");
+  cmd->add_option("--preset", o.preset, "x264 speed preset for .mp4: ultrafast (default), superfast, veryfast, ...");
+  cmd->add_option("--crf", o.crf, "x264 constant rate factor for .mp4, 0-51 (default 20; lower is better)");
   cmd->add_option("--overlay", o.overlay, "Draw the environment, episode, step and return text (true/false)");
   cmd->add_option("-o,--out", o.out, "Output: file.mp4, file.gif, a PNG pattern frames/step_%05d.png, or a folder")
       ->required();

@@ -79,7 +79,8 @@ void BM_Render_DrawEncode(benchmark::State& state, std::string id, std::string e
       writer.write(rgb);
     }
     writer.finish();
-    state.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+    state.counters["kB/frame"] =
+        static_cast<double>(std::filesystem::file_size(path)) / 1e3 / static_cast<double>(state.iterations());
   }
   std::filesystem::remove(path);
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
@@ -103,6 +104,8 @@ void BM_Render_EncodeOnly(benchmark::State& state, std::string id, std::string e
     size_t i = 0;
     for (auto _ : state) writer.write(frames[i++ % frames.size()]);
     writer.finish();
+    state.counters["kB/frame"] =
+        static_cast<double>(std::filesystem::file_size(path)) / 1e3 / static_cast<double>(state.iterations());
   }
   std::filesystem::remove(path);
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
