@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <mutex>
 #include <stdexcept>
@@ -27,18 +28,39 @@ namespace {
 constexpr const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec2 position;  // pixels
 layout(location = 1) in vec4 color;
+layout(location = 2) in vec2 local;     // the corner in its shape's frame, pixels
+layout(location = 3) in vec3 shape;     // box half-extents (u, v), disc radius (0: a box)
 uniform vec2 pixel_to_ndc;              // (2 / width, 2 / height)
 out vec4 v_color;
+out vec2 v_local;
+flat out vec3 v_shape;
 void main() {
   gl_Position = vec4(position * pixel_to_ndc - 1.0, 0.0, 1.0);
   v_color = color;
+  v_local = local;
+  v_shape = shape;
 }
 )";
 
+// Coverage of the pixel by its shape under a one-pixel box filter (tessellator.h): per axis, the
+// length of [x - 1/2, x + 1/2] inside [-h, h]; for a disc, a one-pixel ramp across its rim. A ramp
+// centred on radius c integrates to pi (c^2 + 1/12), so it is centred on c = sqrt(r^2 - 1/12) to
+// keep the disc's area pi r^2; discs smaller than a pixel are scaled down further.
 constexpr const char* kFragmentShader = R"(#version 330 core
 in vec4 v_color;
+in vec2 v_local;
+flat in vec3 v_shape;
 out vec4 frag_color;
-void main() { frag_color = v_color; }
+float span(float x, float h) { return clamp(min(x + 0.5, h) - max(x - 0.5, -h), 0.0, 1.0); }
+void main() {
+  float coverage;
+  if (v_shape.z > 0.0)
+    coverage = clamp(sqrt(max(v_shape.z * v_shape.z - 1.0 / 12.0, 0.0)) + 0.5 - length(v_local), 0.0, 1.0) *
+               min(1.0, 1.5707963 * v_shape.z);
+  else
+    coverage = span(v_local.x, v_shape.x) * span(v_local.y, v_shape.y);
+  frag_color = vec4(v_color.rgb, v_color.a * coverage);
+}
 )";
 
 GLuint compile(GLenum type, const char* source) {
@@ -180,11 +202,17 @@ Renderer::Renderer(int width, int height, RendererOptions options)
   glBindVertexArray(m.vao);
   glGenBuffers(1, &m.vbo);
   glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-  static_assert(sizeof(PixelVertex) == 12, "PixelVertex is two floats and four bytes");
+  static_assert(sizeof(PixelVertex) == 32, "PixelVertex: 2 floats, 4 bytes, 5 floats");
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex), reinterpret_cast<void*>(0));
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex), reinterpret_cast<void*>(offsetof(PixelVertex, x)));
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(PixelVertex), reinterpret_cast<void*>(8));
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(PixelVertex),
+                        reinterpret_cast<void*>(offsetof(PixelVertex, rgba)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex), reinterpret_cast<void*>(offsetof(PixelVertex, u)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(PixelVertex),
+                        reinterpret_cast<void*>(offsetof(PixelVertex, half_u)));
 
   auto make_target = [&](GLuint& fbo, GLuint& rb, int samples) {
     glGenRenderbuffers(1, &rb);
@@ -256,7 +284,7 @@ void Renderer::Impl::add_overlay(const Overlay& o, int width, int height) {
   const double x0 = pad, y0 = pad;
   const double x1 = std::min(x0 + text_w + 2 * pad, static_cast<double>(width));
   const double y1 = y0 + 2 * pad + (count - 1) * pitch + h;
-  tessellator.quad({x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {1, 1, 1, 0.78f});
+  tessellator.box({0.5 * (x0 + x1), 0.5 * (y0 + y1)}, {1, 0}, 0.5 * (x1 - x0), 0.5 * (y1 - y0), {1, 1, 1, 0.78f});
   for (int k = 0; k < count; ++k)
     tessellator.text(lines[k], {x0 + pad, y0 + pad + h + k * pitch}, h,
                      {0.1f, 0.1f, 0.13f, 1});

@@ -153,16 +153,16 @@ void simplify_path(std::span<const Vec2> points, double tolerance, std::vector<V
 }
 
 void Tessellator::triangle(Vec2 a, Vec2 b, Vec2 c, std::array<uint8_t, 4> rgba) {
-  vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), rgba});
-  vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), rgba});
-  vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), rgba});
+  vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), rgba, 0, 0, kNoEdge, kNoEdge, 0});
+  vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), rgba, 0, 0, kNoEdge, kNoEdge, 0});
+  vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), rgba, 0, 0, kNoEdge, kNoEdge, 0});
 }
 
 void Tessellator::triangle(Vec2 a, std::array<uint8_t, 4> ca, Vec2 b, std::array<uint8_t, 4> cb, Vec2 c,
                            std::array<uint8_t, 4> cc) {
-  vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), ca});
-  vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), cb});
-  vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), cc});
+  vertices_.push_back({static_cast<float>(a.x), static_cast<float>(a.y), ca, 0, 0, kNoEdge, kNoEdge, 0});
+  vertices_.push_back({static_cast<float>(b.x), static_cast<float>(b.y), cb, 0, 0, kNoEdge, kNoEdge, 0});
+  vertices_.push_back({static_cast<float>(c.x), static_cast<float>(c.y), cc, 0, 0, kNoEdge, kNoEdge, 0});
 }
 
 namespace {
@@ -246,9 +246,42 @@ void Tessellator::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color) {
   convex(ring, std::min(norm(b - a), norm(c - b)), color);
 }
 
+void Tessellator::box(Vec2 center, Vec2 axis, double half_u, double half_v, Color color) {
+  if (!(half_u > 0) || !(half_v > 0)) return;
+  const double len = norm(axis);
+  const Vec2 a = len > 0 ? (1 / len) * axis : Vec2{1, 0};
+  const Vec2 b{-a.y, a.x};
+  const auto rgba = to_rgba8(color);
+  // With analytic coverage the quad reaches half a pixel past the edges, where coverage ends.
+  const double grow = antialias_ ? 0.5 : 0.0;
+  const double eu = half_u + grow, ev = half_v + grow;
+  const float hu = antialias_ ? static_cast<float>(half_u) : kNoEdge;
+  const float hv = antialias_ ? static_cast<float>(half_v) : kNoEdge;
+  auto corner = [&](double su, double sv) {
+    const Vec2 p = center + (su * eu) * a + (sv * ev) * b;
+    return PixelVertex{static_cast<float>(p.x), static_cast<float>(p.y), rgba, static_cast<float>(su * eu),
+                       static_cast<float>(sv * ev), hu, hv, 0.0f};
+  };
+  const PixelVertex c0 = corner(-1, -1), c1 = corner(1, -1), c2 = corner(1, 1), c3 = corner(-1, 1);
+  vertices_.insert(vertices_.end(), {c0, c1, c2, c0, c2, c3});
+}
+
 void Tessellator::disc(Vec2 center, double radius, Color color) {
   if (!(radius > 0)) return;
-  // chords of about 2.5 px keep the outline round at any size
+  if (antialias_) {
+    // one square, the shader cuts the disc out of it
+    const auto rgba = to_rgba8(color);
+    const double e = radius + 0.5;
+    auto corner = [&](double su, double sv) {
+      return PixelVertex{static_cast<float>(center.x + su * e), static_cast<float>(center.y + sv * e), rgba,
+                         static_cast<float>(su * e), static_cast<float>(sv * e), kNoEdge, kNoEdge,
+                         static_cast<float>(radius)};
+    };
+    const PixelVertex c0 = corner(-1, -1), c1 = corner(1, -1), c2 = corner(1, 1), c3 = corner(-1, 1);
+    vertices_.insert(vertices_.end(), {c0, c1, c2, c0, c2, c3});
+    return;
+  }
+  // chords of about 2.5 px keep the outline round at any size (multisampled targets)
   const int segments = std::clamp(static_cast<int>(std::ceil(2 * std::numbers::pi * radius / 2.5)), 12, 256);
   const double step = 2 * std::numbers::pi / segments;
   const double cs = std::cos(step), sn = std::sin(step);
@@ -262,16 +295,9 @@ void Tessellator::disc(Vec2 center, double radius, Color color) {
 }
 
 void Tessellator::segment(Vec2 a, Vec2 b, double width, double cap, Color color) {
-  Vec2 n = left_normal(a, b);
-  Vec2 d{n.y, -n.x};  // unit direction a -> b
-  if (n.x == 0 && n.y == 0) {
-    n = {0, 1};
-    d = {1, 0};
-  }
-  const Vec2 h = (0.5 * width) * n;
-  const Vec2 a2 = a - cap * d, b2 = b + cap * d;
-  ring_.assign({a2 + h, b2 + h, b2 - h, a2 - h});
-  fill_ring(true, width, color);
+  const double len = norm(b - a);
+  const Vec2 axis = len > 0 ? (1 / len) * (b - a) : Vec2{1, 0};
+  box(0.5 * (a + b), axis, 0.5 * len + cap, 0.5 * width, color);
 }
 
 void Tessellator::stroke(std::span<const Vec2> points, double width, bool closed, Color color) {
@@ -395,13 +421,10 @@ void Tessellator::add_primitive(const Primitive& p, const ViewTransform& view) {
   switch (p.kind) {
     case Kind::kRect: {
       require_points(p, 1, "rect");
-      const double c = std::cos(p.angle), s = std::sin(p.angle);
-      auto corner = [&](double u, double v) {
-        const Vec2 local{u * p.half_size.x, v * p.half_size.y};
-        return view.to_pixel({p.points[0].x + c * local.x - s * local.y, p.points[0].y + s * local.x + c * local.y});
-      };
-      const Vec2 ring[4] = {corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1)};
-      convex(ring, 2 * std::min(std::fabs(p.half_size.x), std::fabs(p.half_size.y)) * view.scale, p.color);
+      // the world x axis rotated by angle (counter-clockwise), in pixels (y down)
+      const Vec2 axis{std::cos(p.angle), -std::sin(p.angle)};
+      box(view.to_pixel(p.points[0]), axis, std::fabs(p.half_size.x) * view.scale,
+          std::fabs(p.half_size.y) * view.scale, p.color);
       break;
     }
     case Kind::kCircle:

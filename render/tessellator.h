@@ -3,11 +3,17 @@
 // the geometry (ear clipping, strokes, glyphs, edge anti-aliasing) is testable on its own. The
 // renderer uploads vertices() and draws them in order as one triangle list.
 //
-// Anti-aliasing is analytic ("fringes", as in NanoVG): every outline is moved half a pixel inward
-// for the solid interior and gets a one-pixel strip centred on the true edge whose alpha falls
-// linearly from the colour's alpha to 0. For a straight edge that is exactly the pixel coverage of
-// a box filter; it costs a few extra triangles instead of the 4x fill and resolve of MSAA.
-// Shapes thinner than a pixel keep their one-pixel fringe and scale alpha by their thickness.
+// Anti-aliasing is analytic, in two forms:
+//  - Boxes (rectangles, text strokes) and discs are one quad, half a pixel larger than the shape,
+//    whose vertices carry the shape's own coordinates; the fragment shader computes the coverage
+//    of a one-pixel box filter: per axis min(x + 1/2, h) - max(x - 1/2, -h) for a box of
+//    half-extent h (exact for axis-aligned edges, and for bars thinner than a pixel), and
+//    r + 1/2 - |p| for a disc of radius r.
+//  - Other outlines (polygons, polylines, arrows) get "fringes", as in NanoVG: the outline is moved
+//    half a pixel inward for the solid interior and a one-pixel strip centred on the true edge has
+//    alpha falling linearly to 0, the box-filter coverage of a straight edge. Shapes thinner than
+//    a pixel scale their alpha so they keep their ink.
+// Either costs a few triangles, instead of the 4x fill and resolve of MSAA.
 
 #include <array>
 #include <cstdint>
@@ -20,10 +26,17 @@
 
 namespace cipg {
 
-/// One triangle corner: pixel position (x right, y down) and straight (non-premultiplied) RGBA8.
+/// Half-extent meaning "no edge": the box coverage is 1 on that axis.
+inline constexpr float kNoEdge = 1e6f;
+
+/// One triangle corner: pixel position (x right, y down), straight (non-premultiplied) RGBA8 and
+/// the analytic-coverage shape it belongs to (see the file comment); plain triangles have none.
 struct PixelVertex {
   float x = 0, y = 0;
   std::array<uint8_t, 4> rgba{};
+  float u = 0, v = 0;                          ///< this corner in the shape's frame, pixels
+  float half_u = kNoEdge, half_v = kNoEdge;    ///< box half-extents along u and v, pixels
+  float radius = 0;                            ///< > 0: a disc of this radius around (u, v) = 0
 };
 
 /// Triangulates the simple polygon `points` (either orientation, concave allowed, no holes) by ear
@@ -63,6 +76,9 @@ class Tessellator {
   void convex(std::span<const Vec2> ring, double thickness, Color color);
   /// Appends a filled axis-free quadrilateral a-b-c-d (convex, pixels).
   void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Color color);
+  /// Appends a filled rectangle centred at `center` with unit direction `axis` for its u side and
+  /// half-extents `half_u`, `half_v` (pixels).
+  void box(Vec2 center, Vec2 axis, double half_u, double half_v, Color color);
   /// Appends a filled disc of `radius` pixels (segment count follows the radius).
   void disc(Vec2 center, double radius, Color color);
   /// Appends a polyline of `width` pixels with mitred joins (limit 2 half-widths) and butt ends.

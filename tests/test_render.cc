@@ -14,6 +14,7 @@ extern "C" {
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <tuple>
 
 #include "core/error.h"
 #include "envs/mountain_car.h"
@@ -225,6 +226,32 @@ TEST(Renderer, EdgesAreAntialiasedByCoverage) {
   EXPECT_EQ(pixel(rgb, 64, {15.5, 16.5}).r, 0);
   EXPECT_NEAR(pixel(rgb, 64, {20.5, 16.5}).r, 255 * 0.25, 2);
   EXPECT_EQ(pixel(rgb, 64, {21.5, 16.5}).r, 255);
+}
+
+// Total ink equals the shape's area: the box-filter coverage integrates to it. The remaining error
+// is systematic (per-axis coverage of a rotated box; 8-bit rounding): measured at most 0.04% for
+// discs and wide boxes, 0.7% for a 0.4 px bar at 63 degrees. Tolerance 2%.
+TEST(Renderer, AnalyticCoverageKeepsAreas) {
+  auto ink = [](std::span<const uint8_t> rgb) {
+    double sum = 0;
+    for (size_t i = 0; i < rgb.size(); i += 3) sum += (255.0 - rgb[i]) / 255.0;
+    return sum;
+  };
+  Renderer r(64, 64);
+  for (double radius : {2.3, 5.3, 11.7}) {
+    Scene s = pixel_scene(64, 64);
+    s.circle({31.7, -32.2}, radius, {0, 0, 0, 1});
+    const double area = std::numbers::pi * radius * radius, got = ink(r.draw(s));
+    report("disc_area_error_r" + std::to_string(radius), got / area - 1);
+    EXPECT_NEAR(got, area, 0.02 * area) << radius;
+  }
+  for (auto [hx, hy, angle] : {std::tuple{10.0, 3.0, 0.52}, {12.0, 0.2, 1.1}, {6.3, 6.3, 0.0}}) {
+    Scene s = pixel_scene(64, 64);
+    s.rect({32.3, -31.6}, {hx, hy}, angle, {0, 0, 0, 1});
+    const double area = 4 * hx * hy, got = ink(r.draw(s));
+    report("box_area_error_" + std::to_string(hy), got / area - 1);
+    EXPECT_NEAR(got, area, 0.02 * area) << hx << "x" << hy;
+  }
 }
 
 // A line half a pixel wide darkens each row it crosses by half a pixel's worth in total.
