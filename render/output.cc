@@ -26,7 +26,8 @@ void require_folder(const fs::path& file, const std::string& out) {
   const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   std::error_code ec;
   require_input(fs::is_directory(dir, ec), "output '" + out + "': folder '" + dir.string() + "' does not exist");
-  require_input(::access(dir.c_str(), W_OK) == 0, "output '" + out + "': folder '" + dir.string() + "' is not writable");
+  require_input(::access(dir.c_str(), W_OK) == 0,
+                "output '" + out + "': folder '" + dir.string() + "' is not writable");
 }
 
 }  // namespace

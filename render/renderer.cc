@@ -3,9 +3,9 @@
 // All GL entry points come from libOSMesa itself (it exports the whole GL API); libGL must not be
 // linked as well, or glGetString returns NULL. GL_GLEXT_PROTOTYPES declares the 3.x functions.
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
+#include <GL/osmesa.h>  // includes GL/gl.h, which glext.h needs first
+// (kept apart so that include sorting cannot swap them)
 #include <GL/glext.h>
-
 #include <malloc.h>
 
 #include <algorithm>
@@ -138,8 +138,7 @@ struct Renderer::Impl {
   }
 
   void make_current() {
-    if (OSMesaGetCurrentContext() != context &&
-        !OSMesaMakeCurrent(context, default_buffer, GL_UNSIGNED_BYTE, 1, 1))
+    if (OSMesaGetCurrentContext() != context && !OSMesaMakeCurrent(context, default_buffer, GL_UNSIGNED_BYTE, 1, 1))
       throw std::runtime_error("renderer: OSMesaMakeCurrent failed");
   }
   void add_overlay(const Overlay& o, int width, int height);
@@ -173,16 +172,17 @@ Renderer::Renderer(int width, int height, RendererOptions options)
   m.context = OSMesaCreateContextAttribs(attributes, nullptr);
   require_input(m.context != nullptr,
                 "cannot create an off-screen OpenGL " + std::to_string(options.gl_major) + "." +
-                    std::to_string(options.gl_minor) + " core context (OSMesa) for a " + frame_size_text(width, height) +
+                    std::to_string(options.gl_minor) + " core context (OSMesa) for a " +
+                    frame_size_text(width, height) +
                     " frame; rendering needs Mesa's libOSMesa with llvmpipe (OpenGL 3.3 to 4.5), no display or GPU");
   m.make_current();
 
   GLint max_samples = 1, max_side = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_side);
-  require_input(width <= max_side && height <= max_side,
-                "frame size " + frame_size_text(width, height) + " exceeds this OpenGL's limit of " +
-                    std::to_string(max_side) + " pixels per side");
+  require_input(width <= max_side && height <= max_side, "frame size " + frame_size_text(width, height) +
+                                                             " exceeds this OpenGL's limit of " +
+                                                             std::to_string(max_side) + " pixels per side");
   m.samples = std::min(options.samples, std::max(1, max_samples));
   m.tessellator = Tessellator(m.samples == 1);  // MSAA smooths edges itself: no fringes
 
@@ -204,12 +204,14 @@ Renderer::Renderer(int width, int height, RendererOptions options)
   glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
   static_assert(sizeof(PixelVertex) == 32, "PixelVertex: 2 floats, 4 bytes, 5 floats");
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex), reinterpret_cast<void*>(offsetof(PixelVertex, x)));
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex),
+                        reinterpret_cast<void*>(offsetof(PixelVertex, x)));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(PixelVertex),
                         reinterpret_cast<void*>(offsetof(PixelVertex, rgba)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex), reinterpret_cast<void*>(offsetof(PixelVertex, u)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(PixelVertex),
+                        reinterpret_cast<void*>(offsetof(PixelVertex, u)));
   glEnableVertexAttribArray(3);
   glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, sizeof(PixelVertex),
                         reinterpret_cast<void*>(offsetof(PixelVertex, half_u)));
@@ -286,16 +288,14 @@ void Renderer::Impl::add_overlay(const Overlay& o, int width, int height) {
   const double y1 = y0 + 2 * pad + (count - 1) * pitch + h;
   tessellator.box({0.5 * (x0 + x1), 0.5 * (y0 + y1)}, {1, 0}, 0.5 * (x1 - x0), 0.5 * (y1 - y0), {1, 1, 1, 0.78f});
   for (int k = 0; k < count; ++k)
-    tessellator.text(lines[k], {x0 + pad, y0 + pad + h + k * pitch}, h,
-                     {0.1f, 0.1f, 0.13f, 1});
+    tessellator.text(lines[k], {x0 + pad, y0 + pad + h + k * pitch}, h, {0.1f, 0.1f, 0.13f, 1});
 }
 
 void Renderer::draw(const Scene& scene, const Overlay& overlay, std::span<uint8_t> rgb) {
   const size_t bytes = static_cast<size_t>(width_) * static_cast<size_t>(height_) * 3;
   if (rgb.size() != bytes)
-    throw std::invalid_argument("Renderer::draw: output buffer has " + std::to_string(rgb.size()) +
-                                " bytes; a " + frame_size_text(width_, height_) + " RGB frame needs " +
-                                std::to_string(bytes));
+    throw std::invalid_argument("Renderer::draw: output buffer has " + std::to_string(rgb.size()) + " bytes; a " +
+                                frame_size_text(width_, height_) + " RGB frame needs " + std::to_string(bytes));
   Impl& m = *impl_;
   m.make_current();
   m.tessellator.clear();

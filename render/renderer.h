@@ -1,8 +1,8 @@
 #pragma once
 // Off-screen rendering of a Scene into an RGB8 image, headless: OSMesa (Mesa's software OpenGL,
 // llvmpipe), a core-profile OpenGL 3.3 context, one shader pair, a framebuffer object and
-// glReadPixels. Edges are anti-aliased analytically (tessellator.h) or, optionally, by MSAA. No display, GPU or window is involved. The GL and OSMesa
-// headers stay inside renderer.cc; this header exposes cipg types only.
+// glReadPixels. Edges are anti-aliased analytically (tessellator.h) or, optionally, by MSAA. No display, GPU or window
+// is involved. The GL and OSMesa headers stay inside renderer.cc; this header exposes cipg types only.
 
 #include <cstdint>
 #include <limits>
@@ -23,8 +23,9 @@ struct Overlay {
   int iteration = -1;       ///< learning iteration of the policy; < 0 = none
   int episode = -1;         ///< 1-based episode number; < 0 = none
   int step = -1;            ///< step within the episode; < 0 = none
-  double episode_return = std::numeric_limits<double>::quiet_NaN();  ///< return so far; NaN = none
-  std::string status;       ///< e.g. "terminated"; empty = none
+  /// return so far; NaN = none
+  double episode_return = std::numeric_limits<double>::quiet_NaN();
+  std::string status;  ///< e.g. "terminated"; empty = none
 
   /// True when no field is set (nothing is drawn).
   bool empty() const;
@@ -70,7 +71,8 @@ class Renderer {
   int height() const { return height_; }
   /// The world-to-pixel map this renderer applies to `scene`.
   ViewTransform view(const Scene& scene) const { return fit_view(scene, width_, height_); }
-  /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6".
+  /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile)
+  /// Mesa 22.3.6".
   std::string gl_info() const;
 
  private:

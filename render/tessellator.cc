@@ -111,8 +111,7 @@ void triangulate_polygon(std::span<const Vec2> points, std::vector<std::array<in
       return;
     }
   }
-  if (std::fabs(orient(points[prev[i]], points[i], points[next[i]])) > flat)
-    triangles.push_back({prev[i], i, next[i]});
+  if (std::fabs(orient(points[prev[i]], points[i], points[next[i]])) > flat) triangles.push_back({prev[i], i, next[i]});
 }
 
 namespace {
@@ -259,8 +258,14 @@ void Tessellator::box(Vec2 center, Vec2 axis, double half_u, double half_v, Colo
   const float hv = antialias_ ? static_cast<float>(half_v) : kNoEdge;
   auto corner = [&](double su, double sv) {
     const Vec2 p = center + (su * eu) * a + (sv * ev) * b;
-    return PixelVertex{static_cast<float>(p.x), static_cast<float>(p.y), rgba, static_cast<float>(su * eu),
-                       static_cast<float>(sv * ev), hu, hv, 0.0f};
+    return PixelVertex{static_cast<float>(p.x),
+                       static_cast<float>(p.y),
+                       rgba,
+                       static_cast<float>(su * eu),
+                       static_cast<float>(sv * ev),
+                       hu,
+                       hv,
+                       0.0f};
   };
   const PixelVertex c0 = corner(-1, -1), c1 = corner(1, -1), c2 = corner(1, 1), c3 = corner(-1, 1);
   vertices_.insert(vertices_.end(), {c0, c1, c2, c0, c2, c3});
@@ -273,8 +278,13 @@ void Tessellator::disc(Vec2 center, double radius, Color color) {
     const auto rgba = to_rgba8(color);
     const double e = radius + 0.5;
     auto corner = [&](double su, double sv) {
-      return PixelVertex{static_cast<float>(center.x + su * e), static_cast<float>(center.y + sv * e), rgba,
-                         static_cast<float>(su * e), static_cast<float>(sv * e), kNoEdge, kNoEdge,
+      return PixelVertex{static_cast<float>(center.x + su * e),
+                         static_cast<float>(center.y + sv * e),
+                         rgba,
+                         static_cast<float>(su * e),
+                         static_cast<float>(sv * e),
+                         kNoEdge,
+                         kNoEdge,
                          static_cast<float>(radius)};
     };
     const PixelVertex c0 = corner(-1, -1), c1 = corner(1, -1), c2 = corner(1, 1), c3 = corner(-1, 1);

@@ -34,9 +34,9 @@ inline constexpr float kNoEdge = 1e6f;
 struct PixelVertex {
   float x = 0, y = 0;
   std::array<uint8_t, 4> rgba{};
-  float u = 0, v = 0;                          ///< this corner in the shape's frame, pixels
-  float half_u = kNoEdge, half_v = kNoEdge;    ///< box half-extents along u and v, pixels
-  float radius = 0;                            ///< > 0: a disc of this radius around (u, v) = 0
+  float u = 0, v = 0;                        ///< this corner in the shape's frame, pixels
+  float half_u = kNoEdge, half_v = kNoEdge;  ///< box half-extents along u and v, pixels
+  float radius = 0;                          ///< > 0: a disc of this radius around (u, v) = 0
 };
 
 /// Triangulates the simple polygon `points` (either orientation, concave allowed, no holes) by ear

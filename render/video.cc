@@ -55,7 +55,7 @@ constexpr int kBins = 1 << 15;
 constexpr int kPopularEntries = 191;
 constexpr int kTransparentIndex = 255;
 static_assert(kPopularEntries + 64 == kTransparentIndex, "the cube fills the entries up to the transparent one");
-constexpr int kPoorError = 24;         // max channel difference, 8-bit levels
+constexpr int kPoorError = 24;  // max channel difference, 8-bit levels
 // pixels of one badly mapped bin that trigger a new palette: 1/2000 of the frame, at least 8 (long
 // anti-aliased edges spread their blends over many bins and stay below it)
 int new_colour_pixels(int width, int height) { return std::max(8, width * height / 2000); }
@@ -68,8 +68,13 @@ int bin_of(const uint8_t* p) { return ((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) |
 // The adaptive GIF palette and its bin -> index lookup; all tables are allocated once.
 class GifPalette {
  public:
-  GifPalette() : count_(kBins), sum_(3 * static_cast<size_t>(kBins)), order_(kBins), lut_(kBins), poor_(kBins),
-                 poor_count_(kBins) {
+  GifPalette()
+      : count_(kBins),
+        sum_(3 * static_cast<size_t>(kBins)),
+        order_(kBins),
+        lut_(kBins),
+        poor_(kBins),
+        poor_count_(kBins) {
     colours_.reserve(256);
     touched_.reserve(kBins);
   }
@@ -158,7 +163,8 @@ class GifPalette {
     }
     lut_[static_cast<size_t>(b)] = static_cast<uint16_t>(best);
     const auto& c = colours_[static_cast<size_t>(best)];
-    poor_[static_cast<size_t>(b)] = std::max({std::abs(c[0] - r), std::abs(c[1] - g), std::abs(c[2] - bl)}) > kPoorError;
+    poor_[static_cast<size_t>(b)] =
+        std::max({std::abs(c[0] - r), std::abs(c[1] - g), std::abs(c[2] - bl)}) > kPoorError;
   }
 
   static constexpr uint16_t kUnknown = 0xFFFF;
@@ -258,7 +264,8 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
                 name + ": crf " + std::to_string(options.crf) + " is invalid; expected 0 to 51");
   const fs::path dir = m.path.parent_path().empty() ? fs::path(".") : m.path.parent_path();
   std::error_code ec;
-  require_input(fs::is_directory(dir, ec), "output '" + m.path.string() + "': folder '" + dir.string() + "' does not exist");
+  require_input(fs::is_directory(dir, ec),
+                "output '" + m.path.string() + "': folder '" + dir.string() + "' does not exist");
   m.temp = dir / ("." + m.path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
                   std::to_string(temp_counter++));
 
@@ -365,7 +372,9 @@ void VideoWriter::finish() {
   check_av(closed, "closing the file");
   std::error_code ec;
   fs::rename(m.temp, m.path, ec);
-  if (ec) throw std::runtime_error("video: cannot rename '" + m.temp.string() + "' to '" + m.path.string() + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("video: cannot rename '" + m.temp.string() + "' to '" + m.path.string() +
+                             "': " + ec.message());
   m.finished = true;
 }
 

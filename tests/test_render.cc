@@ -398,7 +398,7 @@ TEST(Renderer, RejectsBadSizesAndImpossibleContexts) {
 
 TEST(Renderer, MultisamplingAgreesWithFringes) {
   // Two anti-aliasing methods of the same 160x120 scene differ only along edges. Measured RMS
-  // 2.10 levels; tolerance 4, about 2x: this is a cross-check of two methods, not an oracle (the
+  // 2.03 levels; tolerance 4, about 2x: this is a cross-check of two methods, not an oracle (the
   // coverage itself is checked in EdgesAreAntialiasedByCoverage).
   const Scene scene = env_scene("mountain_car", {-0.5, 0});
   RendererOptions msaa;
@@ -419,8 +419,8 @@ TEST(Renderer, MultisamplingAgreesWithFringes) {
 // is deterministic. A zero residual has no "10x above", so the tolerance is anchored on both
 // sides instead: 0.3 admits about one edge pixel changed by 64 levels (sqrt(64^2 / 57600) = 0.27;
 // e.g. another Mesa build rounding one fringe differently), and is a tenth of the smallest real
-// change measured (GoldenSensitivity: pole angle +0.02 rad 4.9, car x +0.01 3.7, chain agent one
-// state over 4.3).
+// change measured (GoldenSensitivity: pole angle +0.02 rad 4.9, car x +0.01 3.6, chain agent one
+// state over 4.4).
 constexpr double kGoldenRms = 0.3;
 
 const fs::path kGoldenDir = fs::path(CIPG_SOURCE_DIR) / "tests" / "golden";
@@ -618,8 +618,8 @@ std::vector<std::vector<uint8_t>> swing_frames(int count, int width, int height)
 }
 
 // H.264 at crf 20 (yuv420p) is lossy: frames come back within an RMS derived from measurement.
-// Measured on these 320x240 frames: worst RMS 1.48 levels (PSNR 44.8 dB), mostly chroma
-// subsampling at coloured edges; consecutive source frames differ by at least 8.4. Tolerance 4
+// Measured on these 320x240 frames: worst RMS 1.48 levels (PSNR 44.7 dB), mostly chroma
+// subsampling at coloured edges; consecutive source frames differ by at least 8.3. Tolerance 4
 // (PSNR > 36 dB): 2.7x the residual, because 10x (15) would pass a decoded frame that is off by
 // one; the ordering check below covers that case too.
 TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
@@ -658,7 +658,7 @@ TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
 }
 
 // GIF: flat colours map exactly; edge pixels go to the nearest palette colour. Measured worst RMS
-// 0.97 levels on these 160x120 frames, consecutive frames differ by at least 6.4: tolerance 3
+// 0.97 levels on these 160x120 frames, consecutive frames differ by at least 6.1: tolerance 3
 // (3x the residual, below half the frame-to-frame difference).
 TEST(Video, GifRoundTripsFramesWithinThePaletteError) {
   const fs::path dir = testing::make_temp_dir("gif");

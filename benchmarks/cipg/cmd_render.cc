@@ -51,8 +51,8 @@ int run_render(const RenderOptions& o) {
   require_range(o.height, kMinFrameSide, kMaxFrameSide, "--height");
   require_range(o.fps, 1, 240, "--fps");
   require_range(o.episodes, 1, 1000, "--episodes");
-  require_input(o.max_steps >= -1, "render: --max-steps " + std::to_string(o.max_steps) +
-                                       " is invalid; expected a step count >= 0");
+  require_input(o.max_steps >= -1,
+                "render: --max-steps " + std::to_string(o.max_steps) + " is invalid; expected a step count >= 0");
 
   const EnvironmentEntry& entry = find_environment(o.env, o.backend);
   ParamMap params = parse_assignments(o.params, "--param");
@@ -68,8 +68,8 @@ int run_render(const RenderOptions& o) {
   const std::vector<int> actions = parse_actions(spec, o.actions);
   // The action source of every episode; a policy's ActionSource plugs in here.
   const ActionSource source = scripted_actions(actions);
-  const int step_limit = std::min(o.max_steps < 0 ? spec.max_episode_steps : o.max_steps,
-                                  static_cast<int>(actions.size()));
+  const int step_limit =
+      std::min(o.max_steps < 0 ? spec.max_episode_steps : o.max_steps, static_cast<int>(actions.size()));
   std::vector<double> start;
   if (!o.state.empty()) start = parse_state(spec, o.state);
 
@@ -127,7 +127,8 @@ int run_render(const RenderOptions& o) {
   }
   sink->finish();
   std::cerr << "render: " << sink->frames() << (sink->frames() == 1 ? " frame (" : " frames (") << o.episodes
-            << (o.episodes == 1 ? " episode" : " episodes") << ", " << o.width << "x" << o.height << ") to " << sink->description() << '\n';
+            << (o.episodes == 1 ? " episode" : " episodes") << ", " << o.width << "x" << o.height << ") to "
+            << sink->description() << '\n';
   return 0;
 }
 

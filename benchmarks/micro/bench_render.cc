@@ -2,10 +2,10 @@
 // PNG). Scenes are described up front (a random-action trajectory per environment), so the
 // numbers are the renderer's and the encoder's, not the environment's.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "envs/registry.h"
 #include "render/png.h"
@@ -130,17 +130,29 @@ void BM_Render_DrawPng(benchmark::State& state, std::string id) {
 const bool registered = [] {
   for (const std::string id : {"chain", "pendulum", "mountain_car"}) {
     benchmark::RegisterBenchmark(("BM_Render_Draw/" + id).c_str(), BM_Render_Draw, id)
-        ->ArgName("samples")->Arg(1)->Arg(2)->Arg(4)->UseRealTime();
+        ->ArgName("samples")
+        ->Arg(1)
+        ->Arg(2)
+        ->Arg(4)
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_Render_DrawEncodeH264/" + id).c_str(), BM_Render_DrawEncode, id, ".mp4",
-                                 "ultrafast")->UseRealTime();
+                                 "ultrafast")
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_Render_DrawEncodeGif/" + id).c_str(), BM_Render_DrawEncode, id, ".gif", "")
         ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_Render_DrawPng/" + id).c_str(), BM_Render_DrawPng, id)
-        ->ArgName("fast")->Arg(0)->Arg(1)->UseRealTime();
+        ->ArgName("fast")
+        ->Arg(0)
+        ->Arg(1)
+        ->UseRealTime();
   }
+  benchmark::RegisterBenchmark("BM_Render_DrawEncodeH264/mountain_car/veryfast", BM_Render_DrawEncode, "mountain_car",
+                               ".mp4", "veryfast")
+      ->UseRealTime();
   for (const std::string preset : {"ultrafast", "superfast", "veryfast"})
     benchmark::RegisterBenchmark(("BM_Render_EncodeOnlyH264/mountain_car/" + preset).c_str(), BM_Render_EncodeOnly,
-                                 "mountain_car", ".mp4", preset)->UseRealTime();
+                                 "mountain_car", ".mp4", preset)
+        ->UseRealTime();
   benchmark::RegisterBenchmark("BM_Render_EncodeOnlyGif/mountain_car", BM_Render_EncodeOnly, "mountain_car", ".gif", "")
       ->UseRealTime();
   return true;
