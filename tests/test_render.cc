@@ -657,6 +657,37 @@ TEST(Video, Mp4RoundTripsFramesSizeAndRate) {
   fs::remove_all(dir);
 }
 
+// The colour conversion matches the stream's BT.709 limited-range tag: flat colours through
+// lossless H.264 (crf 0) come back within the 8-bit YUV round trip (measured at most 1 level;
+// tolerance 2). A BT.601 matrix by mistake would move saturated red by about 15 levels.
+TEST(Video, Mp4ColoursFollowTheTaggedMatrix) {
+  const fs::path dir = testing::make_temp_dir("mp4colour");
+  const std::vector<Rgb> colours = {{204, 38, 38}, {38, 77, 204}, {140, 179, 115}, {255, 255, 255}, {0, 0, 0}, {237, 245, 255}};
+  const int w = 64, h = 64;
+  std::vector<std::vector<uint8_t>> frames;
+  for (const Rgb& c : colours) {
+    std::vector<uint8_t> f(size_t(w) * h * 3);
+    for (size_t i = 0; i < f.size(); i += 3) {
+      f[i] = uint8_t(c.r);
+      f[i + 1] = uint8_t(c.g);
+      f[i + 2] = uint8_t(c.b);
+    }
+    frames.push_back(std::move(f));
+  }
+  VideoOptions lossless;
+  lossless.crf = 0;
+  {
+    VideoWriter v(dir / "flat.mp4", w, h, lossless);
+    for (const auto& f : frames) v.write(f);
+    v.finish();
+  }
+  const DecodedVideo d = decode_video(dir / "flat.mp4");
+  ASSERT_EQ(d.frames.size(), colours.size());
+  for (size_t k = 0; k < colours.size(); ++k)
+    EXPECT_LE(distance(pixel(d.frames[k], w, {32.5, 32.5}), colours[k]), 2) << k;
+  fs::remove_all(dir);
+}
+
 // GIF: flat colours map exactly; edge pixels go to the nearest palette colour. Measured worst RMS
 // 0.97 levels on these 160x120 frames, consecutive frames differ by at least 6.1: tolerance 3
 // (3x the residual, below half the frame-to-frame difference).
