@@ -62,7 +62,7 @@ class PngSequence final : public FrameSink {
  private:
   FramePattern pattern_;
   int width_, height_;
-  PngEncoder encoder_;
+  PngEncoder encoder_{true};  // fast zlib: 2-3x the frame rate, files within +-50% (docs/rendering.md)
   std::vector<std::filesystem::path> written_;
   bool finished_ = false;
 };
