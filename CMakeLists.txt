@@ -25,6 +25,7 @@ add_subdirectory(core)
 add_subdirectory(envs)
 add_subdirectory(algorithms)
 add_subdirectory(experiments)
+add_subdirectory(render)
 add_subdirectory(benchmarks)
 
 if(CIPG_BUILD_TESTS)

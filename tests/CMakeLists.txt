@@ -26,3 +26,6 @@ cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_
 add_dependencies(test_reliability cipg)
 cipg_test(test_sweep SOURCES test_sweep.cc cli_harness.cc LIBS cipg_sweep)
 add_dependencies(test_sweep cipg)
+cipg_test(test_render SOURCES test_render.cc test_cli_render.cc cli_harness.cc LIBS cipg_render PkgConfig::FFMPEG)
+add_dependencies(test_render cipg)
+cipg_test(test_render_alloc SOURCES test_render_alloc.cc cli_harness.cc LIBS cipg_render)

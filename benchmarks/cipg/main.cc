@@ -99,26 +99,53 @@ void add_sweep(CLI::App& app, cipg::cli::SweepCliOptions& o, cipg::cli::SweepMer
   });
 }
 
+void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
+  auto* cmd = app.add_subcommand("render", "Render evaluation episodes off-screen to a video (.mp4, .gif) or PNG frames");
+  cmd->add_option("--env", o.env, "Environment id (see `cipg envs`)")->required();
+  cmd->add_option("--backend", o.backend, "Backend: analytic, bullet (pendulum), box2d (mountain_car)");
+  cmd->add_option("-p,--param", o.params, "Environment parameter key=value (repeatable)");
+  cmd->add_option("--state", o.state, "Start state of every episode v1,v2,... (default: seeded random starts)");
+  cmd->add_option("--actions", o.actions, "Action sequence replayed in every episode (e.g. 2*10,0*5)");
+  cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` (not supported yet)");
+  cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
+  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start states, noise)");
+  cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
+  cmd->add_option("--episodes", o.episodes, "Number of episodes, drawn one after the other (1-1000)");
+  cmd->add_option("--max-steps", o.max_steps, "Step limit per episode (default: the environment's)");
+  cmd->add_option("--width", o.width, "Frame width in pixels (16-8192; even for .mp4)");
+  cmd->add_option("--height", o.height, "Frame height in pixels (16-8192; even for .mp4)");
+  cmd->add_option("--fps", o.fps, "Frames per second of the video (1-240; GIF 1-50)");
+  cmd->add_option("--preset", o.preset, "x264 speed preset for .mp4: ultrafast (default), superfast, veryfast, ...");
+  cmd->add_option("--crf", o.crf, "x264 constant rate factor for .mp4, 0-51 (default 20; lower is better)");
+  cmd->add_option("--overlay", o.overlay, "Draw the environment, episode, step and return text (true/false)");
+  cmd->add_option("-o,--out", o.out, "Output: file.mp4, file.gif, a PNG pattern frames/step_%05d.png, or a folder")
+      ->required();
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_render(o)}; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cipg 0.1.0");
-  cipg::cli::EnvsOptions envs;
-  cipg::cli::RolloutOptions rollout;
-  add_envs(app, envs);
-  add_rollout(app, rollout);
-  cipg::cli::RunOptions run;
-  add_run(app, run);
-  cipg::cli::FigureOptions figure;
-  add_figure(app, figure);
+  // listed in --help in this order: the main job first
   cipg::cli::ReproduceCliOptions reproduce;
   for (int i = 0; i < argc; ++i) reproduce.command_line += (i ? " " : "") + std::string(argv[i]);
   add_reproduce(app, reproduce);
+  cipg::cli::RunOptions run;
+  add_run(app, run);
   cipg::cli::SweepCliOptions sweep;
   cipg::cli::SweepMergeOptions sweep_merge;
   add_sweep(app, sweep, sweep_merge);
+  cipg::cli::FigureOptions figure;
+  add_figure(app, figure);
+  cipg::cli::RenderOptions render;
+  add_render(app, render);
+  cipg::cli::RolloutOptions rollout;
+  add_rollout(app, rollout);
+  cipg::cli::EnvsOptions envs;
+  add_envs(app, envs);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;
     bool known = false;
