@@ -507,6 +507,11 @@ void write_report(const ReportContext& ctx) {
   if (ctx.options.backend == "physics")
     for (const char* stem : {"fig6-bullet", "fig7-bullet", "fig9-box2d", "fig10-box2d"})
       md << "![" << stem << "](figures/" << stem << ".png)\n\n";
+  if (!ctx.videos.empty()) {
+    md << "Videos of final policies (one evaluation episode each, run 0):\n\n";
+    for (const auto& [title, path] : ctx.videos) md << "- [" << title << "](" << path << ")\n";
+    md << "\n";
+  }
   md << "Every figure is also an SVG, with its data (.dat) and gnuplot script (.gp) beside it. Per-run raw results "
         "are in each experiment folder (raw.csv, runs.csv, summary.csv, runs/*.json, policies/*.json).\n\n";
   md << "## Fig. 2 numbers\n\n| critic | xi | ||theta|| at " << k_early << " | at " << k_mid << " | at " << k_end

@@ -46,6 +46,7 @@ struct ReportContext {
   double wall_seconds = 0;
   size_t computed = 0, reused = 0;
   std::vector<std::string> warnings;
+  std::vector<std::pair<std::string, std::string>> videos;  ///< (title, relative path)
 };
 
 /// Draws figures/fig3, fig4-*, fig6, fig7, fig9, fig10 (PNG and SVG); returns warnings.

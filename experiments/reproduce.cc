@@ -184,6 +184,13 @@ int reproduce(const ReproduceOptions& o) {
   ctx.computed = outcome.computed;
   ctx.reused = outcome.reused;
   for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
+  if (o.make_videos) {
+    try {
+      ctx.videos = o.make_videos(out);
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string("videos were not rendered: ") + e.what());
+    }
+  }
   ctx.warnings = warnings;
   write_report(ctx);
   write_file_atomic(out / "STATUS", "complete\n");

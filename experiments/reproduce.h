@@ -4,7 +4,9 @@
 // every headline number of the paper beside ours with a verdict.
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/params.h"
@@ -40,6 +42,9 @@ struct ReproduceOptions {
   bool progress = true;
   unsigned long long seed = 1;
   std::string command_line;  ///< recorded in REPORT.md
+  /// Renders videos of final policies into the output folder once every run is done; returns
+  /// (title, path relative to the folder) for REPORT.md. Supplied by the executable (render/).
+  std::function<std::vector<std::pair<std::string, std::string>>(const std::filesystem::path& out)> make_videos;
 };
 
 /// Runs the reproduction; returns the process exit code (0 complete, 130 interrupted).

@@ -5,6 +5,6 @@ find_package(PNG REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libswscale libavutil)
 
-add_library(cipg_render STATIC view.cc stroke_font.cc tessellator.cc renderer.cc png.cc video.cc output.cc)
+add_library(cipg_render STATIC view.cc stroke_font.cc tessellator.cc renderer.cc png.cc video.cc output.cc episodes.cc)
 # OSMesa only, never OpenGL::GL: libOSMesa exports the GL API itself (docs/rendering.md)
 target_link_libraries(cipg_render PUBLIC cipg_envs PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)

@@ -38,6 +38,26 @@ TEST(CliRender, ScriptedChainEpisodeToMp4) {
 }
 
 // Two episodes of 3 steps each (the mountain car does not reach the goal): 2 x (1 + 3) frames.
+// A policy written by `cipg run` drives the rendered episodes (greedy: deterministic frame count).
+TEST(CliRender, PolicyFileEpisodeToAGif) {
+  const std::string dir = testing::make_temp_dir("render_policy");
+  ASSERT_EQ(run_cipg({"run", "--env", "mountain_car", "--algorithm", "rlstd-pg", "--runs", "1", "--iterations", "2",
+                      "-s", "eval_episodes=1", "--no-progress", "-o", dir + "/run"})
+                .exit_code,
+            0);
+  const auto r = run_cipg({"render", "--env", "mountain_car", "--policy", dir + "/run/policies/run_000.json", "--max-steps",
+                           "20", "--width", "160", "--height", "120", "--out", dir + "/car.gif"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("render: 21 frames (1 episode, 160x120)"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/car.gif"));
+  const auto wrong = run_cipg({"render", "--env", "chain", "--policy", dir + "/run/policies/run_000.json", "--out",
+                               dir + "/chain.gif"});
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.err.find("learned on 'mountain_car'"), std::string::npos) << wrong.err;
+  EXPECT_FALSE(fs::exists(dir + "/chain.gif"));
+  fs::remove_all(dir);
+}
+
 TEST(CliRender, EpisodesToAPngFolder) {
   const fs::path dir = testing::make_temp_dir("render_png");
   const auto r = run_cipg({"render", "--env", "mountain_car", "--state", "-0.5,0", "--actions", "2*3", "--episodes",
@@ -154,7 +174,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"fps_zero", chain({"--fps", "0", "--out", "DIR/x.mp4"}), "render: --fps 0 is invalid; expected an integer in [1, 240]"},
         BadRender{"gif_fps", chain({"--fps", "60", "--out", "DIR/x.gif"}), "fps 60 is invalid; expected an integer in [1, 50] (GIF frame delays are in 1/100 s)"},
         BadRender{"episodes_zero", chain({"--episodes", "0", "--out", "DIR/x.mp4"}), "render: --episodes 0 is invalid"},
-        BadRender{"policy", {"render", "--env", "chain", "--policy", "p.json", "--out", "DIR/x.mp4"}, "render: --policy 'p.json' is not supported yet"},
+        BadRender{"missing_policy", {"render", "--env", "chain", "--policy", "p.json", "--out", "DIR/x.mp4"}, "policy file 'p.json' cannot be read"},
         BadRender{"no_actions", {"render", "--env", "chain", "--out", "DIR/x.mp4"}, "render: give exactly one of --actions or --policy"},
         BadRender{"bad_state", chain({"--state", "0", "--out", "DIR/x.mp4"}), "component 's' = 0 is outside"},
         BadRender{"unknown_env", {"render", "--env", "cartpole", "--actions", "0", "--out", "DIR/x.mp4"}, "unknown environment 'cartpole'"},

@@ -201,12 +201,13 @@ TEST(Reproduce, TinyProfileWritesEveryArtefact) {
                         "figures/fig6.png", "figures/fig7.svg", "figures/fig9.png", "figures/fig10.png",
                         "chain-analytic-cipg-rrc/raw.csv", "pendulum-analytic-c-pg/summary.csv",
                         "mountain_car-analytic-rlstd-pg/policies/run_001.json",
-                        "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv"})
+                        "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv", "videos/chain-analytic-cipg-rrc.mp4",
+                        "videos/pendulum-analytic-cipg-rrc.mp4", "videos/mountain_car-analytic-cipg-rrc.mp4"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string report = slurp(out / "REPORT.md");
   for (const char* needle : {"## Verdicts", "| figure | paper's claim | paper | ours | verdict |", "Fig. 2", "Fig. 3",
                              "Fig. 4", "Fig. 6", "Fig. 7", "Figs. 9-10", "## Table I", "## OPEN choices used",
-                             "## Ablations", "## Diverged runs"})
+                             "## Ablations", "## Diverged runs", "Videos of final policies"})
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
   EXPECT_EQ(slurp(out / "STATUS"), "complete\n");
   fs::remove_all(dir);

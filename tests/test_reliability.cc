@@ -93,7 +93,8 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
   std::string hashes[2];
   for (int attempt = 0; attempt < 2; ++attempt) {
     const std::string out = dir + "/r" + std::to_string(attempt);
-    const auto r = run_cipg({"reproduce", "--profile", "tiny", "--no-progress", "-j", attempt == 0 ? "1" : "2", "-o", out});
+    const auto r = run_cipg(
+        {"reproduce", "--profile", "tiny", "--no-progress", "--no-videos", "-j", attempt == 0 ? "1" : "2", "-o", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(out))

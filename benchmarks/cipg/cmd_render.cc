@@ -6,7 +6,9 @@
 #include "core/error.h"
 #include "envs/env_text.h"
 #include "envs/registry.h"
+#include "experiments/results_io.h"
 #include "experiments/rollout.h"
+#include "render/episodes.h"
 #include "render/output.h"
 #include "render/renderer.h"
 
@@ -62,16 +64,25 @@ int run_render(const RenderOptions& o) {
   const EnvSpec& spec = env->spec();
 
   require_input(o.actions.empty() != o.policy.empty(), "render: give exactly one of --actions or --policy");
-  require_input(o.policy.empty(), "render: --policy '" + o.policy +
-                                      "' is not supported yet (policy files arrive with the actor-critic module); "
-                                      "use --actions");
-  const std::vector<int> actions = parse_actions(spec, o.actions);
-  // The action source of every episode; a policy's ActionSource plugs in here.
-  const ActionSource source = scripted_actions(actions);
-  const int step_limit =
-      std::min(o.max_steps < 0 ? spec.max_episode_steps : o.max_steps, static_cast<int>(actions.size()));
-  std::vector<double> start;
-  if (!o.state.empty()) start = parse_state(spec, o.state);
+  EpisodeRenderOptions options;
+  options.episodes = o.episodes;
+  options.max_steps = o.max_steps;
+  options.seed = o.seed;
+  if (!o.state.empty()) options.start_state = parse_state(spec, o.state);
+  options.overlay = o.overlay;
+  options.environment_label = o.env + " / " + o.backend;
+  ActionSource source;
+  if (!o.policy.empty()) {
+    const PolicyFile policy = read_policy_file(o.policy);
+    source = policy_actions(policy, spec, o.greedy, derive_seed(o.seed, 7));
+    options.algorithm_label = policy.spec.algorithm + (o.greedy ? " (greedy)" : "") + ", run " + std::to_string(policy.run);
+    options.iteration = policy.iterations;
+  } else {
+    const std::vector<int> actions = parse_actions(spec, o.actions);
+    options.max_steps = std::min(o.max_steps < 0 ? spec.max_episode_steps : o.max_steps, static_cast<int>(actions.size()));
+    source = scripted_actions(actions);
+    options.algorithm_label = "scripted actions";
+  }
 
   Renderer renderer(o.width, o.height);  // before any file exists: a context failure leaves nothing
   VideoOptions video;
@@ -80,47 +91,9 @@ int run_render(const RenderOptions& o) {
   video.crf = o.crf;
   std::unique_ptr<FrameSink> sink = open_frame_sink(o.out, o.width, o.height, video);
 
-  std::vector<double> obs(static_cast<size_t>(spec.observation.dim()));
-  std::vector<uint8_t> rgb(static_cast<size_t>(o.width) * static_cast<size_t>(o.height) * 3);
-  Scene scene;
-  Overlay overlay;
-  if (o.overlay) {
-    overlay.environment = o.env + " / " + o.backend;
-    overlay.algorithm = "scripted actions";
-  }
-  auto frame = [&](int step, double ret, const char* status) {
-    scene.clear();
-    env->describe(scene);
-    if (o.overlay) {
-      overlay.step = step;
-      overlay.episode_return = ret;
-      overlay.status = status;
-    }
-    renderer.draw(scene, overlay, rgb);
-    sink->write(rgb);
-  };
-
   InterruptGuard guard;
-  for (int episode = 0; episode < o.episodes && !g_interrupted; ++episode) {
-    if (episode == 0)
-      env->reset(o.seed, obs);
-    else
-      env->reset(obs);
-    if (!start.empty()) {
-      env->set_state(start);
-      env->observe(obs);
-    }
-    overlay.episode = o.overlay ? episode + 1 : -1;
-    double ret = 0;
-    frame(0, ret, "");
-    for (int t = 0; t < step_limit && !g_interrupted; ++t) {
-      const StepResult r = env->step(source(obs, t), obs);
-      ret += r.reward;
-      frame(t + 1, ret, r.terminated ? "terminated" : r.truncated ? "truncated" : "");
-      if (r.done()) break;
-    }
-  }
-  if (g_interrupted) {
+  const bool complete = render_episodes(*env, source, options, renderer, *sink, [] { return g_interrupted == 0; });
+  if (!complete || g_interrupted) {
     sink.reset();  // discards the temporary video or the frames written so far
     std::cerr << "render: interrupted; no output written\n";
     return 130;

@@ -72,6 +72,7 @@ struct ReproduceCliOptions {
   bool resume = false;
   long long seed = 1;
   bool progress = true;
+  bool videos = true;
   std::string command_line;
 };
 int run_reproduce(const ReproduceCliOptions& o);

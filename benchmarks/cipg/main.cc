@@ -72,6 +72,7 @@ void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
   cmd->add_option("--seed", o.seed, "Master seed (default 1)");
   cmd->add_flag("--resume", o.resume, "Finish an interrupted reproduction in --out, computing only missing runs");
+  cmd->add_flag("!--no-videos", o.videos, "Do not render videos of the final policies (OSMesa)");
   cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_reproduce(o)}; });
 }
@@ -106,7 +107,7 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
   cmd->add_option("-p,--param", o.params, "Environment parameter key=value (repeatable)");
   cmd->add_option("--state", o.state, "Start state of every episode v1,v2,... (default: seeded random starts)");
   cmd->add_option("--actions", o.actions, "Action sequence replayed in every episode (e.g. 2*10,0*5)");
-  cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` (not supported yet)");
+  cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` or `cipg reproduce` (policies/run_NNN.json)");
   cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
   cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start states, noise)");
   cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
