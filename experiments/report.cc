@@ -375,10 +375,13 @@ void write_report(const ReportContext& ctx) {
     const double rl = metric_mean_over(pend("rlstd-pg"), 15, its, &IterationMetrics::mean_steps);
     const double fr = metric_mean_over(pend("cipg-frrc"), 15, its, &IterationMetrics::mean_steps);
     const double cp = metric_mean_over(pend("c-pg"), 15, its, &IterationMetrics::mean_steps);
+    // "better" needs a margin: at least 10% more balancing steps than RLSTD-PG
     claims.push_back({"Fig. 6" + tag, "CIPG-FRRC and c-PG perform better than RLSTD-PG after 15 iterations",
-                      "better", "mean steps over iterations 15-" + std::to_string(its) + ": cipg-frrc " + fmt(fr, 4) +
-                                    ", c-pg " + fmt(cp, 4) + ", rlstd-pg " + fmt(rl, 4),
-                      its < 15 ? not_comparable(short_profile) : ((fr > rl && cp > rl) ? kReproduced : kNotReproduced)});
+                      "better (we require at least 10% more steps)",
+                      "mean steps over iterations 15-" + std::to_string(its) + ": cipg-frrc " + fmt(fr, 4) + ", c-pg " +
+                          fmt(cp, 4) + ", rlstd-pg " + fmt(rl, 4),
+                      its < 15 ? not_comparable(short_profile)
+                               : ((fr > 1.1 * rl && cp > 1.1 * rl) ? kReproduced : kNotReproduced)});
   }
   for (const char* backend : {"analytic", "box2d"}) {
     auto car = [&](const char* a) { return find_job(ctx, "", "mountain_car", backend, a); };
