@@ -143,6 +143,8 @@ std::vector<AblationVariant> ablation_variants() {
        {{"beta_clock", "iteration"}}},
       {"car-greedy", "mountain car, greedy evaluation policy (default: stochastic)", "mountain_car", all, {},
        {{"eval_greedy", "true"}}},
+      {"car-rrc-xi1e-6", "mountain car, CIPG-RRC with xi = 1e-6 (default 1e-4): a weaker sustained ridge",
+       "mountain_car", {"cipg-rrc"}, {}, {{"critic_xi", "1e-06"}}},
   };
 }
 
