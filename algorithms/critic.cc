@@ -22,6 +22,40 @@ void CriticParams::bind(ParamList& p) {
   p.real("critic_td_alpha_c", td_alpha_c, "", "TD(0) step-size constant alpha_c", {1e-12, 1e12});
 }
 
+namespace {
+
+// P -= a b^T for a column-major P, one contiguous pass per column. Plain loops that the compiler
+// vectorises: at these sizes (P is 20-26 wide) they beat Eigen's expression and outer-product
+// paths by 25-35% (measured, docs/algorithms.md).
+void rank1_update(Eigen::MatrixXd& p, const Eigen::VectorXd& a, const Eigen::RowVectorXd& b) {
+  const Eigen::Index rows = p.rows();
+  const double* av = a.data();
+  for (Eigen::Index c = 0; c < p.cols(); ++c) {
+    double* col = p.data() + c * rows;
+    const double bc = b(c);
+    for (Eigen::Index r = 0; r < rows; ++r) col[r] -= bc * av[r];
+  }
+}
+
+// P -= a1 b1^T + a2 b2^T (+ a3 b3^T if a3 is given), in one pass over P.
+void rank_update(Eigen::MatrixXd& p, const Eigen::VectorXd& a1, const Eigen::RowVectorXd& b1, const Eigen::VectorXd& a2,
+                 const Eigen::RowVectorXd& b2, const Eigen::VectorXd* a3, const Eigen::RowVectorXd* b3) {
+  const Eigen::Index rows = p.rows();
+  const double *x1 = a1.data(), *x2 = a2.data(), *x3 = a3 ? a3->data() : nullptr;
+  for (Eigen::Index c = 0; c < p.cols(); ++c) {
+    double* col = p.data() + c * rows;
+    const double y1 = b1(c), y2 = b2(c);
+    if (x3) {
+      const double y3 = (*b3)(c);
+      for (Eigen::Index r = 0; r < rows; ++r) col[r] -= y1 * x1[r] + y2 * x2[r] + y3 * x3[r];
+    } else {
+      for (Eigen::Index r = 0; r < rows; ++r) col[r] -= y1 * x1[r] + y2 * x2[r];
+    }
+  }
+}
+
+}  // namespace
+
 bool Critic::fail(NumericalFault::Kind kind, const char* step, double value, int index) {
   fault_.kind = kind;
   fault_.sample = samples_;
@@ -58,7 +92,7 @@ bool RlstdCritic::update(const Eigen::Ref<const Eigen::VectorXd>& phi, double re
   q_ /= den;                               // k = P phi / (1 + d^T P phi)
   theta_ += error * q_;                    // theta += k (r - d^T theta)
   dp_.noalias() = d_.transpose() * p_;     // d^T P
-  p_.noalias() -= q_ * dp_;                // P -= k d^T P
+  rank1_update(p_, q_, dp_);               // P -= k d^T P
   ++samples_;
   if (!std::isfinite(theta_.sum())) return fail(NumericalFault::Kind::kNonFinite, "theta", theta_.sum());
   return true;
@@ -156,11 +190,7 @@ bool GradientCorrectionCritic::update(const Eigen::Ref<const Eigen::VectorXd>& p
     next_p_ = (p + 1) % n2;
   }
   // one pass over P for all rank-1 terms
-  if (cyclic) {
-    for (int j = 0; j < n2; ++j) p_.col(j) -= b1_(j) * a1_ + b2_(j) * a2_ + b3_(j) * a3_;
-  } else {
-    for (int j = 0; j < n2; ++j) p_.col(j) -= b1_(j) * a1_ + b2_(j) * a2_;
-  }
+  rank_update(p_, a1_, b1_, a2_, b2_, cyclic ? &a3_ : nullptr, cyclic ? &b3_ : nullptr);
 
   if (regularization_ == Regularization::kEveryCoordinate) {
     // eq. 19: P <- P - xi P[:,j] P[j,:] / (1 + xi P[j,j]) for j = 1..2n, in order
@@ -169,7 +199,7 @@ bool GradientCorrectionCritic::update(const Eigen::Ref<const Eigen::VectorXd>& p
       if (!check(den, "regularization", j)) return false;
       a3_ = p_.col(j) * (reg_weight_ / den);
       b3_ = p_.row(j);
-      for (int c = 0; c < n2; ++c) p_.col(c) -= b3_(c) * a3_;
+      rank1_update(p_, a3_, b3_);
     }
   }
   // rho_k = P_k b_k, as the paper computes it: an O(n) recursive update of rho is cheaper but

@@ -6,11 +6,16 @@ namespace cipg {
 
 void GibbsPolicy::probabilities(const Eigen::Ref<const Eigen::VectorXd>& phi, Eigen::Ref<Eigen::VectorXd> probs) const {
   const int m = num_actions();
-  probs.noalias() = u_.transpose() * phi;  // logits
-  const double top = probs.maxCoeff();
+  // logits l_a = u_a^T phi, as m dot products (a general GEMV costs more at these sizes)
+  int top = 0;
+  for (int a = 0; a < m; ++a) {
+    probs(a) = u_.col(a).dot(phi);
+    if (probs(a) > probs(top)) top = a;
+  }
+  const double top_logit = probs(top);
   double total = 0;
   for (int a = 0; a < m; ++a) {
-    probs(a) = std::exp(probs(a) - top);
+    probs(a) = a == top ? 1.0 : std::exp(probs(a) - top_logit);  // exp(0) = 1 exactly
     total += probs(a);
   }
   probs /= total;

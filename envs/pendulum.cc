@@ -21,32 +21,48 @@ void PendulumParams::bind(ParamList& p, const std::string& substeps_doc) {
   p.integer("max_episode_steps", max_episode_steps, "steps", "truncation limit of an episode", {1, 100000000});
 }
 
-CartPoleState cartpole_derivative(const PendulumParams& p, const CartPoleState& s, double force) {
-  const double a = 1.0 / (p.pole_mass + p.cart_mass);
+namespace {
+
+// Constants of eq. 31 computed once per control step instead of once per derivative evaluation
+// (the divisions were a quarter of the step's cost).
+struct CartPoleConstants {
+  double a, ml, g, four_l_thirds;
+};
+
+CartPoleConstants constants_of(const PendulumParams& p) {
+  return {1.0 / (p.pole_mass + p.cart_mass), p.pole_mass * p.half_length, p.gravity, 4.0 * p.half_length / 3.0};
+}
+
+CartPoleState derivative(const CartPoleConstants& c, const CartPoleState& s, double force) {
   const double sin_t = std::sin(s.theta);
   const double cos_t = std::cos(s.theta);
-  const double ml = p.pole_mass * p.half_length;
+  const double w2 = s.theta_dot * s.theta_dot;
   // eq. 31, with sin(2 th)/2 = sin th cos th
-  const double theta_dd = (p.gravity * sin_t - a * ml * s.theta_dot * s.theta_dot * sin_t * cos_t - a * cos_t * force) /
-                          (4.0 * p.half_length / 3.0 - a * ml * cos_t * cos_t);
-  const double x_dd = a * (force + ml * (s.theta_dot * s.theta_dot * sin_t - theta_dd * cos_t));
+  const double theta_dd = (c.g * sin_t - c.a * c.ml * s.theta_dot * s.theta_dot * sin_t * cos_t - c.a * cos_t * force) /
+                          (c.four_l_thirds - c.a * c.ml * cos_t * cos_t);
+  const double x_dd = c.a * (force + c.ml * (w2 * sin_t - theta_dd * cos_t));
   return {s.theta_dot, theta_dd, s.x_dot, x_dd};
 }
 
-namespace {
 CartPoleState axpy(const CartPoleState& s, double h, const CartPoleState& d) {
   return {s.theta + h * d.theta, s.theta_dot + h * d.theta_dot, s.x + h * d.x, s.x_dot + h * d.x_dot};
 }
+
 }  // namespace
+
+CartPoleState cartpole_derivative(const PendulumParams& p, const CartPoleState& s, double force) {
+  return derivative(constants_of(p), s, force);
+}
 
 CartPoleState cartpole_integrate(const PendulumParams& p, CartPoleState s, double force, double duration,
                                  int substeps) {
+  const CartPoleConstants c = constants_of(p);
   const double h = duration / substeps;
   for (int i = 0; i < substeps; ++i) {
-    const CartPoleState k1 = cartpole_derivative(p, s, force);
-    const CartPoleState k2 = cartpole_derivative(p, axpy(s, h / 2, k1), force);
-    const CartPoleState k3 = cartpole_derivative(p, axpy(s, h / 2, k2), force);
-    const CartPoleState k4 = cartpole_derivative(p, axpy(s, h, k3), force);
+    const CartPoleState k1 = derivative(c, s, force);
+    const CartPoleState k2 = derivative(c, axpy(s, h / 2, k1), force);
+    const CartPoleState k3 = derivative(c, axpy(s, h / 2, k2), force);
+    const CartPoleState k4 = derivative(c, axpy(s, h, k3), force);
     s.theta += h / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta);
     s.theta_dot += h / 6 * (k1.theta_dot + 2 * k2.theta_dot + 2 * k3.theta_dot + k4.theta_dot);
     s.x += h / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x);

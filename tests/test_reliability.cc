@@ -109,7 +109,7 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
   }
   EXPECT_EQ(hashes[0], hashes[1]) << "1 and 2 threads disagree";
 #if defined(CIPG_ISA_X86_64_V3)
-  EXPECT_EQ(hashes[0], "805c38975e469c14") << "the tiny reproduction's raw results changed; if intended, update the pin";
+  EXPECT_EQ(hashes[0], "744cc618094b00d1") << "the tiny reproduction's raw results changed; if intended, update the pin";
 #endif
   fs::remove_all(dir);
 }
