@@ -208,20 +208,12 @@ BulletPendulum::BulletPendulum(const BulletPendulumParams& params)
 
 BulletPendulum::~BulletPendulum() = default;
 
-void BulletPendulum::get_state(std::span<double> state) const {
-  state[0] = state_.theta;
-  state[1] = state_.theta_dot;
-  state[2] = state_.x;
-  state[3] = state_.x_dot;
-}
+void BulletPendulum::get_state(std::span<double> state) const { write_cartpole_state(state_, state); }
 
-void BulletPendulum::observe(std::span<double> observation) const {
-  observation[0] = state_.theta;
-  observation[1] = state_.theta_dot;
-}
+void BulletPendulum::observe(std::span<double> observation) const { write_cartpole_observation(state_, observation); }
 
 void BulletPendulum::write_state(std::span<const double> state) {
-  state_ = {state[0], state[1], state[2], state[3]};
+  state_ = read_cartpole_state(state);
   engine_->write(state_);
   last_force_ = 0;
 }

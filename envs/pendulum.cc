@@ -163,20 +163,26 @@ void describe_cartpole(const PendulumParams& p, const CartPoleState& s, double a
 
 Pendulum::Pendulum(const PendulumParams& params) : params_(params), spec_(pendulum_spec(params, "analytic")) {}
 
-void Pendulum::get_state(std::span<double> state) const {
-  state[0] = state_.theta;
-  state[1] = state_.theta_dot;
-  state[2] = state_.x;
-  state[3] = state_.x_dot;
+void write_cartpole_state(const CartPoleState& s, std::span<double> state) {
+  state[0] = s.theta;
+  state[1] = s.theta_dot;
+  state[2] = s.x;
+  state[3] = s.x_dot;
 }
 
-void Pendulum::observe(std::span<double> observation) const {
-  observation[0] = state_.theta;
-  observation[1] = state_.theta_dot;
+void write_cartpole_observation(const CartPoleState& s, std::span<double> observation) {
+  observation[0] = s.theta;
+  observation[1] = s.theta_dot;
 }
+
+CartPoleState read_cartpole_state(std::span<const double> state) { return {state[0], state[1], state[2], state[3]}; }
+
+void Pendulum::get_state(std::span<double> state) const { write_cartpole_state(state_, state); }
+
+void Pendulum::observe(std::span<double> observation) const { write_cartpole_observation(state_, observation); }
 
 void Pendulum::write_state(std::span<const double> state) {
-  state_ = {state[0], state[1], state[2], state[3]};
+  state_ = read_cartpole_state(state);
   last_force_ = 0;
 }
 

@@ -43,6 +43,13 @@ struct CartPoleState {
   double theta = 0, theta_dot = 0, x = 0, x_dot = 0;
 };
 
+/// Writes `s` as a state array (theta, theta_dot, x, x_dot).
+void write_cartpole_state(const CartPoleState& s, std::span<double> state);
+/// Writes the observation (theta, theta_dot) of `s`.
+void write_cartpole_observation(const CartPoleState& s, std::span<double> observation);
+/// Reads a state array (theta, theta_dot, x, x_dot).
+CartPoleState read_cartpole_state(std::span<const double> state);
+
 /// Time derivative of the cart-pole state under force `force` (N).
 CartPoleState cartpole_derivative(const PendulumParams& p, const CartPoleState& s, double force);
 /// Integrates `duration` seconds under constant `force` with `substeps` RK4 steps.

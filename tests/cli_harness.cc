@@ -88,6 +88,8 @@ std::string find_on_path(const std::string& name) {
   return "";
 }
 
+std::string read_text(const std::string& path) { return slurp(path); }
+
 std::string make_temp_dir(const std::string& name) {
   static int counter = 0;
   const auto base = std::filesystem::temp_directory_path() /

@@ -39,6 +39,9 @@ BackgroundRun start_cipg(const std::vector<std::string>& args);
 /// Waits for a background run and collects its result.
 CommandResult wait_cipg(const BackgroundRun& run);
 
+/// The whole content of a file ("" if it cannot be read).
+std::string read_text(const std::string& path);
+
 /// A fresh empty folder under the test temp directory.
 std::string make_temp_dir(const std::string& name);
 

@@ -18,12 +18,7 @@ namespace fs = std::filesystem;
 using testing::make_temp_dir;
 using testing::run_cipg;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const fs::path& p) { return testing::read_text(p.string()); }
 
 TEST(Stats, StudentIntervalMatchesTheTextbook) {
   EXPECT_NEAR(student_t_975(1), 12.7062, 1e-4);

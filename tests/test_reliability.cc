@@ -19,12 +19,7 @@ namespace fs = std::filesystem;
 using testing::make_temp_dir;
 using testing::run_cipg;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const fs::path& p) { return testing::read_text(p.string()); }
 
 int count_records(const fs::path& dir) {
   int n = 0;

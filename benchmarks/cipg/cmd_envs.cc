@@ -19,6 +19,15 @@ ParamMap parse_assignments(const std::vector<std::string>& items, const std::str
   return out;
 }
 
+std::unique_ptr<Environment> make_cli_environment(const std::string& env, const std::string& backend,
+                                                  const std::vector<std::string>& params, bool noise) {
+  const EnvironmentEntry& entry = find_environment(env, backend);
+  ParamMap values = parse_assignments(params, "--param");
+  if (!noise)
+    for (const auto& [k, v] : entry.noise_off) values[k] = v;
+  return entry.make(values);
+}
+
 int run_envs(const EnvsOptions& o) {
   if (!o.env.empty()) find_environment(o.env, environment_backends(o.env).empty() ? "" : environment_backends(o.env)[0]);
   for (const auto& e : environment_registry()) {

@@ -56,11 +56,7 @@ int run_render(const RenderOptions& o) {
   require_input(o.max_steps >= -1,
                 "render: --max-steps " + std::to_string(o.max_steps) + " is invalid; expected a step count >= 0");
 
-  const EnvironmentEntry& entry = find_environment(o.env, o.backend);
-  ParamMap params = parse_assignments(o.params, "--param");
-  if (!o.noise)
-    for (const auto& [k, v] : entry.noise_off) params[k] = v;
-  auto env = entry.make(params);
+  auto env = make_cli_environment(o.env, o.backend, o.params, o.noise);
   const EnvSpec& spec = env->spec();
 
   require_input(o.actions.empty() != o.policy.empty(), "render: give exactly one of --actions or --policy");

@@ -13,11 +13,7 @@
 namespace cipg::cli {
 
 int run_rollout(const RolloutOptions& o) {
-  const EnvironmentEntry& entry = find_environment(o.env, o.backend);
-  ParamMap params = parse_assignments(o.params, "--param");
-  if (!o.noise)
-    for (const auto& [k, v] : entry.noise_off) params[k] = v;
-  auto env = entry.make(params);
+  auto env = make_cli_environment(o.env, o.backend, o.params, o.noise);
   const EnvSpec& spec = env->spec();
 
   require_input(o.actions.empty() != o.policy.empty(), "rollout: give exactly one of --actions or --policy");

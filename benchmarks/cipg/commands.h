@@ -3,16 +3,23 @@
 // that includes CLI11) and the functions that run them. Each returns the process exit code.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/params.h"
+#include "envs/environment.h"
 
 namespace cipg::cli {
 
 /// Parses repeated "key=value" options into a map; throws InputError on a malformed item.
 ParamMap parse_assignments(const std::vector<std::string>& items, const std::string& option);
+
+/// Builds environment `env` on `backend` from "key=value" parameters (`--param`), with the
+/// registry's noise-off values applied when `noise` is false.
+std::unique_ptr<Environment> make_cli_environment(const std::string& env, const std::string& backend,
+                                                  const std::vector<std::string>& params, bool noise);
 
 /// `cipg envs`: lists environments, backends and parameters with defaults.
 struct EnvsOptions {
