@@ -29,3 +29,5 @@ add_dependencies(test_sweep cipg)
 cipg_test(test_render SOURCES test_render.cc test_cli_render.cc cli_harness.cc LIBS cipg_render PkgConfig::FFMPEG)
 add_dependencies(test_render cipg)
 cipg_test(test_render_alloc SOURCES test_render_alloc.cc cli_harness.cc LIBS cipg_render)
+# The allocation counter interposes malloc, so the hot-loop checks have an executable of their own.
+cipg_test(test_hot_loops SOURCES test_hot_loops.cc alloc_counter.cc LIBS cipg_algorithms)
