@@ -220,16 +220,15 @@ void write_result_tables(const fs::path& dir, const ExperimentSpec& spec, const 
     for (int it = 0; it <= spec.iterations; ++it) {
       std::vector<std::vector<double>> values(6);
       std::vector<std::vector<double>> left(n_states);
-      long long samples = -1;
+      // a row for every iteration, even when every run diverged (the counts say so)
+      const long long samples = static_cast<long long>(it) * spec.algorithm_params.samples_per_iteration;
       for (const auto& r : runs) {
         if (r.diverged || it >= static_cast<int>(r.iterations.size())) continue;
         const IterationMetrics& m = r.iterations[static_cast<size_t>(it)];
-        samples = m.samples;
         const double v[] = {m.mean_steps, m.success_rate, m.mse_vstar, m.mse_vpi, m.theta_norm, m.u_norm};
         for (int k = 0; k < 6; ++k) values[static_cast<size_t>(k)].push_back(v[k]);
         for (size_t st = 0; st < n_states && st < m.left_probability.size(); ++st) left[st].push_back(m.left_probability[st]);
       }
-      if (samples < 0) continue;
       s << it << ',' << samples << ',' << used << ',' << excluded;
       for (const auto& v : values) {
         const MeanInterval mi = mean_interval(v);

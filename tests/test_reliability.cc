@@ -173,3 +173,33 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace cipg
+
+namespace cipg {
+namespace {
+
+// A forced numerical fault is recorded per run (runs.csv: status, iteration, source, reason; the
+// per-run record), the run stops there, and the aggregate excludes it and says so.
+TEST(Faults, DivergedRunsAreRecordedAndExcluded) {
+  const std::string dir = testing::make_temp_dir("faults");
+  const auto r = run_cipg({"run", "--env", "chain", "--algorithm", "cipg-rrc", "--runs", "3", "--iterations", "3", "-s",
+                           "critic_min_denominator=1", "--no-progress", "-o", dir + "/out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 diverged"), std::string::npos) << r.err;
+  const auto runs = testing::parse_csv(testing::read_text(dir + "/out/runs.csv"));
+  ASSERT_EQ(runs.size(), 4u);
+  for (size_t i = 1; i < runs.size(); ++i) {
+    EXPECT_EQ(runs[i][2], "diverged");
+    EXPECT_EQ(runs[i][4], "1");         // fault iteration
+    EXPECT_EQ(runs[i][5], "critic");    // fault source
+    EXPECT_NE(runs[i][6].find("near-zero Sherman-Morrison denominator"), std::string::npos) << runs[i][6];
+  }
+  const auto summary = testing::parse_csv(testing::read_text(dir + "/out/summary.csv"));
+  ASSERT_GE(summary.size(), 2u);
+  EXPECT_EQ(summary[0][2], "runs_used");
+  EXPECT_EQ(summary[1][2], "0");
+  EXPECT_EQ(summary[1][3], "3");  // runs_excluded
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cipg
