@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "experiments/toml_text.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "envs/registry.h"
@@ -266,14 +267,7 @@ std::string experiment_config_toml(const ExperimentSpec& spec) {
 
 ExperimentSpec parse_experiment_config(const std::string& text, const std::string& origin,
                                        const ParamMap& env_overrides, const ParamMap& overrides) {
-  toml::table table;
-  try {
-    table = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << origin << ": not valid TOML: " << e.description() << " (line " << e.source().begin.line << ")";
-    throw InputError(msg.str());
-  }
+  const toml::table table = parse_toml_text(text, origin);
   auto text_of = [&](const char* key, const std::string& fallback) -> std::string {
     const toml::node* node = table.get(key);
     if (!node) return fallback;

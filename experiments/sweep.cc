@@ -18,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "algorithms/actor_critic.h"
+#include "experiments/toml_text.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "core/rng.h"
@@ -225,14 +226,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
   SweepPlan plan;
   plan.origin = origin;
   plan.text = text;
-  toml::table table;
-  try {
-    table = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << origin << ": not valid TOML: " << e.description() << " (line " << e.source().begin.line << ")";
-    throw InputError(msg.str());
-  }
+  const toml::table table = parse_toml_text(text, origin);
   const toml::node* sweep_node = table.get("sweep");
   if (!sweep_node)
     throw InputError(origin +
