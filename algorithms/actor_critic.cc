@@ -128,6 +128,7 @@ bool ActorCritic::run_iteration() {
     const double discount = g * r.discount();
     if (!critic_->update(phi_, r.reward, discount, phi_next_)) {
       fault_ = {critic_->fault(), iterations_ + 1, "critic"};
+      fault_.fault.sample = k;  // the critic counts since its last reset, which RLSTD and TD(0) never do
       return false;
     }
     const double delta = r.reward + discount * critic_->value(phi_next_) - critic_->value(phi_);

@@ -47,7 +47,7 @@ struct AlgorithmParams {
   double beta_c = 100;               ///< actor step-size constant [paper: chain 100, others 1000]
   PsiPolicy psi_policy = PsiPolicy::kCurrent;  ///< OPEN (psi policy): psi at u (Alg. 1) or at u_b
   /// What t counts in beta_t: samples (SPEC.md default, never reset) or completed iterations (the
-  /// step size is then constant within an iteration). Eq. 30 is garbled; see docs/deviations.md.
+  /// step size is then constant within an iteration). Eq. 30 is garbled; see docs/reproduction.md.
   BetaClock beta_clock = BetaClock::kSample;
   CriticParams critic;               ///< xi: 1e-4 for CIPG, 1 for RLSTD-PG [paper]
 

@@ -1,6 +1,7 @@
 #include "algorithms/features.h"
 
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 
@@ -18,7 +19,8 @@ RbfFeatures::RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::V
       axis_centers_.size() > 4)
     throw std::logic_error("RbfFeatures: need 1 to 4 axes, one scale per axis");
   for (const auto& axis : axis_centers_) {
-    if (axis.empty() || axis.size() > 64) throw std::logic_error("RbfFeatures: 1 to 64 centres per axis");
+    if (axis.empty() || axis.size() > kMaxCentersPerAxis)
+      throw std::logic_error("RbfFeatures: 1 to " + std::to_string(kMaxCentersPerAxis) + " centres per axis");
     num_centers_ *= static_cast<int>(axis.size());
   }
 }
@@ -40,7 +42,7 @@ Eigen::MatrixXd RbfFeatures::centers() const {
 void RbfFeatures::compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const {
   // per-axis factors g_i[k] = exp(-(z_i - c_ik)^2 / (2 sigma^2)); phi = products over the grid
   const size_t d = axis_centers_.size();
-  double factors[4][64];
+  double factors[4][kMaxCentersPerAxis];
   for (size_t i = 0; i < d; ++i) {
     const double z = obs[i] * inv_scale_(static_cast<Eigen::Index>(i));
     const auto& axis = axis_centers_[i];
@@ -85,6 +87,11 @@ std::unique_ptr<FeatureMap> make_feature_map(const EnvSpec& spec, const FeatureP
     const int n_states = static_cast<int>(spec.state.high[0]);
     std::vector<double> centers;  // 1, 3, ..., N + 1
     for (int c = 1; c <= n_states + 1; c += 2) centers.push_back(c);
+    require_input(centers.size() <= RbfFeatures::kMaxCentersPerAxis,
+                  "chain features: num_states = " + std::to_string(n_states) + " gives " +
+                      std::to_string(centers.size()) + " RBF centres (N/2 + 1); at most " +
+                      std::to_string(RbfFeatures::kMaxCentersPerAxis) + " are supported, i.e. num_states <= " +
+                      std::to_string(2 * RbfFeatures::kMaxCentersPerAxis - 2));
     return std::make_unique<RbfFeatures>(std::vector<std::vector<double>>{centers}, Eigen::VectorXd::Ones(1),
                                          params.chain_sigma, true);
   }

@@ -29,6 +29,9 @@ class FeatureMap {
 /// the Gaussian factorises per axis: phi costs sum_i K_i exponentials instead of prod_i K_i.
 class RbfFeatures final : public FeatureMap {
  public:
+  /// Largest number of centres on one axis (compute() keeps the per-axis factors on the stack).
+  static constexpr int kMaxCentersPerAxis = 64;
+
   /// Builds the map from per-component centre lists (in scaled coordinates) and scales (d each).
   RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::VectorXd scale, double sigma, bool constant);
 
@@ -67,7 +70,7 @@ struct FeatureParams {
 ///   chain (n = N/2 + 2 = 12): [1, RBF centres s = 1, 3, ..., N + 1, width chain_sigma]
 ///   pendulum (n = 10): [1, 9 RBFs on {-0.5, 0, 0.5}^2 of (theta / (pi/2), theta_dot / 2)]
 ///   mountain_car (n = 13): [1, 12 RBFs on {-1.1, -0.6, -0.1, 0.4} x {-0.7, 0, 0.7} of (x, v / 0.07)]
-/// Throws InputError for an environment without a feature map.
+/// Throws InputError for an environment without a feature map, or a chain too long for its grid.
 std::unique_ptr<FeatureMap> make_feature_map(const EnvSpec& spec, const FeatureParams& params);
 
 }  // namespace cipg

@@ -1,6 +1,6 @@
 #pragma once
 // Error tiers: InputError for anything a user gave (exit code 2), std::logic_error for broken
-// internal invariants. Numerical faults are values, not exceptions (see algorithms/fault.h).
+// internal invariants. Numerical faults are values, not exceptions (NumericalFault in algorithms/critic.h).
 
 #include <stdexcept>
 #include <string>

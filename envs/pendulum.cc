@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/error.h"
+
 namespace cipg {
 
 void PendulumParams::bind(ParamList& p, const std::string& substeps_doc) {
@@ -85,6 +87,9 @@ double cartpole_momentum(const PendulumParams& p, const CartPoleState& s) {
 EnvSpec pendulum_spec(const PendulumParams& p, std::string backend) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double pi = 3.141592653589793;
+  require_input(p.start_range <= p.failure_angle,
+                "pendulum: start_range (" + format_double(p.start_range) + ") must not exceed failure_angle (" +
+                    format_double(p.failure_angle) + "): start states would already have failed");
   EnvSpec s;
   s.id = "pendulum";
   s.backend = std::move(backend);
@@ -92,8 +97,10 @@ EnvSpec pendulum_spec(const PendulumParams& p, std::string backend) {
   s.state = {{"theta", "theta_dot", "x", "x_dot"}, {"rad", "rad/s", "m", "m/s"},
              {-p.failure_angle, -10, -1e6, -1e3}, {p.failure_angle, 10, 1e6, 1e3}};
   // a step starts with |theta| <= failure angle and |theta_dot| <= 10 + 0.1 s of bounded
-  // acceleration, so it ends inside (-pi, pi) and a reachable rate box
-  s.observation = {{"theta", "theta_dot"}, {"rad", "rad/s"}, {-pi, -inf}, {pi, inf}};
+  // acceleration, so with a failure angle up to pi/2 it ends inside (-pi, pi); angles are not
+  // wrapped, so a larger failure angle (a free swing) leaves theta unbounded
+  const double theta_bound = p.failure_angle <= pi / 2 ? pi : inf;
+  s.observation = {{"theta", "theta_dot"}, {"rad", "rad/s"}, {-theta_bound, -inf}, {theta_bound, inf}};
   s.action_names = {"push_left", "none", "push_right"};
   s.input_name = "force";
   s.input_unit = "N";

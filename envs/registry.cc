@@ -28,8 +28,8 @@ EnvironmentEntry make_entry(std::string id, std::string backend, std::string sum
   e.make = [id, backend](const ParamMap& values) -> std::unique_ptr<Environment> {
     return std::make_unique<Env>(make_params<Params>(values, id + " (" + backend + ")"));
   };
-  e.resolve = [id](const ParamMap& values) {
-    Params params = make_params<Params>(values, id + " (analytic)");
+  e.resolve = [id, backend](const ParamMap& values) {
+    Params params = make_params<Params>(values, id + " (" + backend + ")");
     ParamList list;
     params.bind(list);
     return list.ordered_values();

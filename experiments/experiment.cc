@@ -38,7 +38,7 @@ double thread_cpu_seconds() {
 void EvaluationParams::bind(ParamList& p) {
   p.integer("eval_episodes", episodes, "episodes", "evaluation episodes per iteration", {0, 1e7});
   p.boolean("eval_greedy", greedy, "evaluate the greedy policy instead of the stochastic Gibbs policy (OPEN)");
-  p.integer("eval_max_steps", max_steps, "steps", "evaluation episode limit; 0 = the environment's", {0, 1e9});
+  p.integer("eval_max_steps", max_steps, "steps", "evaluation episode limit; 0 = the environment's", {0, 1e8});
 }
 
 void ExperimentSpec::bind(ParamList& p) {
@@ -66,9 +66,20 @@ ExperimentSpec make_experiment(const std::string& env, const std::string& backen
   ParamList list;
   spec.bind(list);
   list.apply(overrides, "experiment " + spec.name());
-  // validate the environment parameters now, not in a worker thread
-  make_environment(env, backend, env_params);
+  require_input(env != "chain" || spec.algorithm_params.gamma < 1,
+                "experiment " + spec.name() + ": gamma = 1 is invalid on the chain (it never terminates, so V* and "
+                "V^pi are undefined); expected gamma in [0, 1)");
+  // validate the environment, evaluation and feature parameters now, not in a worker thread
+  const auto train_env = make_environment(env, backend, env_params);
+  make_environment(env, backend, evaluation_env_params(spec));
+  make_feature_map(train_env->spec(), spec.features);
   return spec;
+}
+
+ParamMap evaluation_env_params(const ExperimentSpec& spec) {
+  ParamMap params = spec.env_params;
+  if (spec.evaluation.max_steps > 0) params["max_episode_steps"] = std::to_string(spec.evaluation.max_steps);
+  return params;
 }
 
 unsigned long long run_seed(const ExperimentSpec& spec, int run) {
@@ -104,12 +115,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   result.run = run;
   result.seed = run_seed(spec, run);
   auto train_env = make_environment(spec.env, spec.backend, spec.env_params);
-  auto eval_env = make_environment(spec.env, spec.backend, spec.env_params);
-  ParamMap eval_params = spec.env_params;
-  if (spec.evaluation.max_steps > 0) {
-    eval_params["max_episode_steps"] = std::to_string(spec.evaluation.max_steps);
-    eval_env = make_environment(spec.env, spec.backend, eval_params);
-  }
+  const auto eval_env = make_environment(spec.env, spec.backend, evaluation_env_params(spec));
   const auto features = make_feature_map(train_env->spec(), spec.features);
   ActorCritic ac(parse_algorithm_kind(spec.algorithm), spec.algorithm_params, *train_env, *features, result.seed);
   const auto* chain = dynamic_cast<const ChainWalk*>(train_env.get());
@@ -137,6 +143,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   };
 
   evaluate(0);
+  Eigen::MatrixXd last_completed_policy = ac.policy().parameters();
   bool finished = true;
   for (int it = 1; it <= spec.iterations; ++it) {
     if (keep_going && !keep_going()) {
@@ -152,10 +159,11 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       result.fault_text = ac.fault().describe();
       break;
     }
+    last_completed_policy = ac.policy().parameters();
     evaluate(it);
     if (on_iteration) on_iteration(it);
   }
-  result.final_policy = ac.policy().parameters();
+  result.final_policy = std::move(last_completed_policy);  // a diverged iteration's U may be non-finite
   if (complete) *complete = finished;
   return result;
 }

@@ -20,7 +20,7 @@ struct EvaluationParams {
   bool greedy = false;  ///< OPEN (evaluation policy): stochastic Gibbs (default) or greedy
   int max_steps = 0;    ///< episode step limit; 0 = the environment's (3000 pendulum, 5000 car) [paper]
 
-  /// Registers the fields ("eval_episodes", "eval_policy", "eval_max_steps").
+  /// Registers the fields ("eval_episodes", "eval_greedy", "eval_max_steps").
   void bind(ParamList& p);
 };
 
@@ -47,6 +47,10 @@ struct ExperimentSpec {
 /// (parameter name -> text) are applied on top. Throws InputError on unknown names or bad values.
 ExperimentSpec make_experiment(const std::string& env, const std::string& backend, const std::string& algorithm,
                                const ParamMap& env_params = {}, const ParamMap& overrides = {});
+
+/// The environment parameters of the evaluation episodes: env_params with eval_max_steps, if set,
+/// as max_episode_steps.
+ParamMap evaluation_env_params(const ExperimentSpec& spec);
 
 /// Metrics after one iteration (iteration 0 = the initial policy). Fields that do not apply to an
 /// environment are NaN (episode metrics on the chain, value errors elsewhere).

@@ -173,6 +173,7 @@ TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
   EXPECT_EQ(critic_fault.fault().source, "critic");
   EXPECT_EQ(critic_fault.fault().fault.kind, NumericalFault::Kind::kSmallDenominator);
   EXPECT_GE(critic_fault.fault().fault.sample, 0);
+  EXPECT_LT(critic_fault.fault().fault.sample, p.samples_per_iteration);  // counted within the iteration
   EXPECT_FALSE(critic_fault.run_iteration());  // a faulted learner stays stopped
 
   p = paper_algorithm_params(AlgorithmKind::kCpg, "chain");
@@ -187,14 +188,15 @@ TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
 TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {
   auto env = make_environment("mountain_car", "analytic", {{"max_episode_steps", "300"}});
   auto features = make_feature_map(env->spec(), {});
-  GibbsPolicy pi(features->dim(), 3);  // uniform policy: rarely reaches the goal in 300 steps
-  const EpisodeStats st = evaluate_policy(*env, *features, pi, 20, 1, false);
+  GibbsPolicy reverse(features->dim(), 3);
+  reverse.parameters().col(0).setConstant(50);  // always reverse: pinned at the left wall, never the goal
+  const EpisodeStats st = evaluate_policy(*env, *features, reverse, 20, 1, true);
   EXPECT_EQ(st.episodes, 20);
-  EXPECT_GT(st.mean_steps, 0);
-  EXPECT_LE(st.mean_steps, 300);
-  EXPECT_GE(st.success_rate, 0);
-  EXPECT_LE(st.success_rate, 1);
-  EXPECT_EQ(evaluate_policy(*env, *features, pi, 20, 1, false).mean_steps, st.mean_steps);  // seeded
+  EXPECT_EQ(st.mean_steps, 300);  // every episode truncated at the limit
+  EXPECT_EQ(st.success_rate, 0);
+  GibbsPolicy uniform(features->dim(), 3);
+  EXPECT_EQ(evaluate_policy(*env, *features, uniform, 20, 1, false).mean_steps,
+            evaluate_policy(*env, *features, uniform, 20, 1, false).mean_steps);  // seeded
   // a pendulum that never fails within the limit is a success
   auto pend = make_environment("pendulum", "analytic", {{"max_episode_steps", "5"}, {"noise_amplitude", "0"}});
   auto pf = make_feature_map(pend->spec(), {});

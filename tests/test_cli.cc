@@ -1,6 +1,7 @@
 // End-to-end tests of the `cipg` executable's foundation commands.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/params.h"
@@ -56,9 +57,19 @@ TEST(CliRollout, StopsAtTerminationAndWritesAFile) {
   const std::string out = dir + "/traj.csv";
   const auto r = run_cipg({"rollout", "--env", "mountain_car", "--state", "0.49,0.05", "--actions", "1*10", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ASSERT_TRUE(std::filesystem::exists(out));
-  const auto rows = parse_csv(r.out);
-  EXPECT_TRUE(rows.empty());
+  EXPECT_TRUE(parse_csv(r.out).empty());  // the trajectory goes to the file, not to stdout
+  const auto rows = parse_csv(testing::read_text(out));
+  // x = 0.49 + 0.05 passes the goal at 0.5 on the first step: header, step 0, step 1, then stop
+  ASSERT_EQ(rows.size(), 3u);
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(rows[0].begin(), rows[0].end(), name);
+    EXPECT_NE(at, rows[0].end()) << name;
+    return static_cast<size_t>(at - rows[0].begin());
+  };
+  EXPECT_EQ(rows[2][column("step")], "1");
+  EXPECT_EQ(rows[2][column("terminated")], "1");
+  EXPECT_EQ(rows[2][column("truncated")], "0");
+  EXPECT_EQ(rows[1][column("terminated")], "0");
   std::filesystem::remove_all(dir);
 }
 
@@ -108,7 +119,7 @@ TEST(CliEnvs, ListsEveryEnvironmentWithDefaults) {
 }
 
 TEST(CliHelp, EverySubcommandHasHelp) {
-  for (const char* cmd : {"envs", "rollout", "render"}) {
+  for (const char* cmd : {"envs", "rollout", "render", "run", "reproduce", "figure", "sweep"}) {
     const auto r = run_cipg({cmd, "--help"});
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;

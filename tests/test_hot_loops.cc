@@ -17,10 +17,13 @@ TEST(HotLoops, CriticUpdatesDoNotAllocate) {
   const auto s = testing::random_stream(n, 300, 0.9, 3);
   for (CriticKind kind : {CriticKind::kRlstd, CriticKind::kRc, CriticKind::kRrc, CriticKind::kFrrc, CriticKind::kTd0}) {
     auto c = make_critic(kind, n, {});
-    c->update(s[0].phi, s[0].reward, s[0].discount, s[0].phi_next);  // warm
+    ASSERT_TRUE(c->update(s[0].phi, s[0].reward, s[0].discount, s[0].phi_next));  // warm
+    bool all_ok = true;
     const long before = testing::allocation_count();
-    for (int i = 1; i < 300; ++i) c->update(s[i].phi, s[i].reward, s[i].discount, s[i].phi_next);
-    EXPECT_EQ(testing::allocation_count() - before, 0) << c->name();
+    for (int i = 1; i < 300; ++i) all_ok &= c->update(s[i].phi, s[i].reward, s[i].discount, s[i].phi_next);
+    const long allocations = testing::allocation_count() - before;
+    ASSERT_TRUE(all_ok) << c->name() << ": a faulted critic returns early and would allocate nothing";
+    EXPECT_EQ(allocations, 0) << c->name();
   }
 }
 

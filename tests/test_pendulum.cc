@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "envs/pendulum.h"
 
@@ -30,7 +31,8 @@ TEST(Pendulum, DerivativeMatchesEquation31) {
 }
 
 // RK4 is fourth order: doubling the substeps divides the one-step error by about 16. The observed
-// order log2(e_h / e_{h/2}) was 4.71, 4.50, 4.32 for 1->2, 2->4, 4->8 substeps and approaches 4.
+// order log2(e_h / e_{h/2}) is 4.19 for 8 -> 16 and 4.11 for 16 -> 32 substeps (at 1 -> 2 -> 4 -> 8
+// it is still above 4.3, outside the asymptotic range); bounds [3.8, 4.3].
 TEST(Pendulum, IntegratorConvergesAtFourthOrder) {
   const PendulumParams p;
   const CartPoleState s{1.2, -2.5, 0, 0};
@@ -41,6 +43,7 @@ TEST(Pendulum, IntegratorConvergesAtFourthOrder) {
     const double err = std::fabs(cartpole_integrate(p, s, force, 0.1, sub).theta - exact.theta);
     if (previous > 0) {
       const double order = std::log2(previous / err);
+      std::printf("[ integrator ] order %d -> %d substeps: %.3f\n", sub / 2, sub, order);
       EXPECT_GT(order, 3.8) << sub;
       EXPECT_LT(order, 4.3) << sub;
     }
@@ -49,8 +52,8 @@ TEST(Pendulum, IntegratorConvergesAtFourthOrder) {
 }
 
 // At the default 2 substeps the one-step error over the training box (|theta| <= pi/2,
-// |theta_dot| <= 3, any action with noise) is at most 4.7e-6 rad and 4.7e-5 rad/s (measured over
-// 20000 random states and forces against 2048 substeps); bounds 1e-5 and 1e-4. That is ~1/1000 of
+// |theta_dot| <= 3, any action with noise) is at most 4.6e-6 rad and 4.7e-5 rad/s over these 5000
+// random states and forces against 2048 substeps (4.7e-6 and 4.7e-5 over 20000); bounds 1e-5 and 1e-4. That is ~1/1000 of
 // the per-step effect of the +-10 N force noise (~9e-3 rad).
 TEST(Pendulum, DefaultSubstepsAreAccurate) {
   const PendulumParams p;
@@ -64,6 +67,8 @@ TEST(Pendulum, DefaultSubstepsAreAccurate) {
     worst_theta = std::max(worst_theta, std::fabs(a.theta - b.theta));
     worst_rate = std::max(worst_rate, std::fabs(a.theta_dot - b.theta_dot));
   }
+  std::printf("[ integrator ] %d substeps, worst one-step error: theta %.3e rad, theta_dot %.3e rad/s\n", p.substeps,
+              worst_theta, worst_rate);
   EXPECT_LT(worst_theta, 1e-5);
   EXPECT_LT(worst_rate, 1e-4);
 }

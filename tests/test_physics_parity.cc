@@ -499,20 +499,68 @@ TEST(Box2DMountainCarParity, DeviationShrinksInTheSmallSlopeLimit) {
   }
 }
 
+/// Runs `actions` from `start` on both models. The wall event is a step that ends at the wall in
+/// either model (eq. 33's car clamped to the bound, or Box2D's standing there with v = 0) and the
+/// step that leaves it (eq. 33 restarts with a full step of gravity, Box2D with half): on those
+/// both cars are restarted from Box2D's observed state (Box2D's v is a displacement per step, so
+/// the engine is reset too) and nothing is compared. What remains is the dynamics between wall
+/// contacts.
+Deviation car_parity_between_wall_contacts(std::span<const double> start, const std::vector<int>& actions) {
+  Deviation d;
+  auto ref = make_environment("mountain_car", "analytic");
+  auto sim = make_environment("mountain_car", "box2d");
+  ref->set_state(start);
+  sim->set_state(start);
+  const double wall = MountainCarParams{}.min_position;
+  double a[2], b[2];
+  bool started_at_wall = false;
+  for (int action : actions) {
+    const bool ta = ref->step(action, a).terminated;
+    const bool tb = sim->step(action, b).terminated;
+    if (ta || tb) break;
+    const bool ends_at_wall = (b[0] == wall && b[1] == 0) || a[0] == wall;
+    if (ends_at_wall || started_at_wall) {
+      ref->set_state(b);  // the wall event in either model: restart both cars from Box2D's state
+      sim->set_state(b);
+      started_at_wall = ends_at_wall;
+      continue;
+    }
+    d.first = std::max(d.first, std::fabs(a[0] - b[0]));
+    d.second = std::max(d.second, std::fabs(a[1] - b[1]));
+    ++d.compared;
+  }
+  return d;
+}
+
 // At the wall eq. 33 stops the car at the bound (x = -1.2, v = 0) at a step boundary; Box2D's wall
 // stops it within the step, and it starts back from rest (eq. 33 restarts with a full step of
-// gravity, Box2D with half), so afterwards the two run up to about |v| x 1 step apart. Over the 13
-// sequences that hit the wall the goal is reached on the same step (or one apart), and the stop
-// itself happens on the same step or one apart. Measured: x 6.9e-2 (tolerance 0.7) and v 3.1e-2
-// (10x would exceed the speed range, so v is not checked here).
+// gravity, Box2D with half), so without re-synchronising the two run up to about |v| x 1 step
+// apart afterwards (measured x 6.9e-2, v 3.1e-2). The test takes the event and the dynamics apart:
+// over the 13 sequences that hit the wall the goal is reached on the same step (or one apart); the
+// stop happens on the same step or one apart; and between wall contacts (both restarted from
+// Box2D's state at each contact) the two agree within the off-wall tolerances (3e-2, 2e-3):
+// measured x 5.4e-3, v 2.4e-4 over 1926 compared steps.
 TEST(Box2DMountainCarParity, StopsAtTheWallWithinAStep) {
   int sequences = 0;
   const Deviation d = car_parity({}, true, &sequences);
-  std::printf("[ parity ] box2d %d sequences hitting the wall: x %.3e, v %.3e; goal exact %d, band %d\n", sequences,
-              d.compared > 0 ? d.first : 0.0, d.second, d.exact_terminations, d.band_terminations);
+  Deviation between;
+  for (const auto& start : kCarStarts)
+    for (const auto& actions : car_sequences()) {
+      if (!touches_wall(start, actions)) continue;
+      const Deviation s = car_parity_between_wall_contacts(start, actions);
+      between.first = std::max(between.first, s.first);
+      between.second = std::max(between.second, s.second);
+      between.compared += s.compared;
+    }
+  std::printf("[ parity ] box2d %d sequences hitting the wall: x %.3e, v %.3e; goal exact %d, band %d; "
+              "between wall contacts (%d steps): x %.3e, v %.3e\n",
+              sequences, d.compared > 0 ? d.first : 0.0, d.second, d.exact_terminations, d.band_terminations,
+              between.compared, between.first, between.second);
   EXPECT_EQ(sequences, 13);
-  EXPECT_LT(d.first, 0.7);
   EXPECT_EQ(d.other_terminations, 0);
+  EXPECT_GT(between.compared, 500);
+  EXPECT_LT(between.first, 3e-2);
+  EXPECT_LT(between.second, 2e-3);
   // the stop itself: from the wall's neighbourhood in reverse the car is at -1.2 with v = 0 on the
   // step eq. 33 stops it, or the next one
   auto ref = make_environment("mountain_car", "analytic");

@@ -48,11 +48,7 @@ TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
     ASSERT_EQ(kill(bg.pid, sig), 0);
     const auto r = testing::wait_cipg(bg);
     const int kept = count_records(out);
-    if (kept == 12) {
-      // the whole run finished before the signal arrived: nothing to test for this signal
-      EXPECT_EQ(r.exit_code, 0);
-      continue;
-    }
+    ASSERT_LT(kept, 12) << "the run finished before signal " << sig << " arrived; make it longer";
     EXPECT_EQ(r.exit_code, 130) << r.err;
     EXPECT_NE(r.err.find("interrupted"), std::string::npos);
     EXPECT_GE(kept, 2);
@@ -164,6 +160,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"reproduce_resume_without_out", {"reproduce", "--resume"}, "--resume needs the --out folder"},
         BadInput{"figure_unknown", {"figure", "fig5", "-o", "@DIR/o"}, "unknown figure 'fig5'; valid figures: fig2"},
         BadInput{"figure_bad_param", {"figure", "fig2", "-s", "samples=0", "-o", "@DIR/o"}, "'samples' = '0' is invalid"},
+        BadInput{"figure_record_every_above_samples", {"figure", "fig2", "-s", "samples=10", "-s", "record_every=100", "-o", "@DIR/o"}, "record_every (100) must not exceed samples (10)"},
+        BadInput{"figure_negative_threads", {"figure", "fig2", "-j", "-2", "-o", "@DIR/o"}, "--threads: Value -2 not in range 0 to 4096"},
+        BadInput{"run_negative_runs", {"run", "--env", "chain", "--algorithm", "c-pg", "--runs", "-1", "-o", "@DIR/o"}, "--runs: Value -1 not in range 1 to 1000000"},
+        BadInput{"run_negative_iterations", {"run", "--env", "chain", "--algorithm", "c-pg", "--iterations", "-3", "-o", "@DIR/o"}, "--iterations: Value -3 not in range 0 to 1000000"},
+        BadInput{"run_negative_seed", {"run", "--env", "chain", "--algorithm", "c-pg", "--seed", "-5", "-o", "@DIR/o"}, "'seed' = '-5' is invalid"},
+        BadInput{"run_negative_threads", {"run", "--env", "chain", "--algorithm", "c-pg", "-j", "-1", "-o", "@DIR/o"}, "--threads: Value -1 not in range 0 to 4096"},
+        BadInput{"run_chain_too_long_for_its_features", {"run", "--env", "chain", "--algorithm", "c-pg", "-p", "num_states=200", "-o", "@DIR/o"}, "101 RBF centres (N/2 + 1); at most 64 are supported, i.e. num_states <= 126"},
+        BadInput{"run_eval_max_steps", {"run", "--env", "mountain_car", "--algorithm", "c-pg", "-s", "eval_max_steps=200000000", "-o", "@DIR/o"}, "'eval_max_steps' = '200000000' is invalid"},
+        BadInput{"run_gamma_one_on_the_chain", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "gamma=1", "-o", "@DIR/o"}, "gamma = 1 is invalid on the chain"},
+        BadInput{"run_zero_min_denominator", {"run", "--env", "chain", "--algorithm", "cipg-rrc", "-s", "critic_min_denominator=0", "-o", "@DIR/o"}, "'critic_min_denominator' = '0' is invalid"},
+        BadInput{"run_pendulum_start_outside_failure", {"run", "--env", "pendulum", "--algorithm", "c-pg", "-p", "failure_angle=0.1", "-o", "@DIR/o"}, "start_range (0.2) must not exceed failure_angle (0.1)"},
+        BadInput{"run_pendulum_failure_angle_out_of_range", {"run", "--env", "pendulum", "--algorithm", "c-pg", "-p", "failure_angle=4", "-o", "@DIR/o"}, "'failure_angle' = '4' is invalid"},
+        BadInput{"rollout_negative_max_steps", {"rollout", "--env", "chain", "--actions", "0", "--max-steps", "-4"}, "--max-steps: Value -4 not in range 1 to 100000000"},
+        BadInput{"rollout_bullet_param_names_backend", {"rollout", "--env", "pendulum", "--backend", "bullet", "-p", "substeps=0", "--actions", "1"}, "pendulum (bullet)"},
         BadInput{"rollout_missing_policy", {"rollout", "--env", "chain", "--policy", "@DIR/none.json"}, "policy file '@DIR/none.json' cannot be read"},
         BadInput{"rollout_policy_not_json", {"rollout", "--env", "chain", "--policy", "@DIR/notjson.json"}, "is malformed"},
         BadInput{"rollout_policy_wrong_fields", {"rollout", "--env", "chain", "--policy", "@DIR/policy.json"}, "is malformed"},
@@ -198,6 +208,12 @@ TEST(Faults, DivergedRunsAreRecordedAndExcluded) {
   EXPECT_EQ(summary[0][2], "runs_used");
   EXPECT_EQ(summary[1][2], "0");
   EXPECT_EQ(summary[1][3], "3");  // runs_excluded
+  // the policy kept for a diverged run is the one after its last completed iteration (here the
+  // initial one), and it drives a rollout
+  const std::string policy = dir + "/out/policies/run_000.json";
+  EXPECT_NE(slurp(policy).find("\"iterations\": 0"), std::string::npos) << slurp(policy);
+  const auto rollout = run_cipg({"rollout", "--env", "chain", "--policy", policy, "--max-steps", "5"});
+  EXPECT_EQ(rollout.exit_code, 0) << rollout.err;
   fs::remove_all(dir);
 }
 

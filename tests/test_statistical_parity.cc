@@ -49,6 +49,8 @@ TEST(StatisticalParity, MountainCarPoliciesTransferBetweenAnalyticAndBox2d) {
   for (int run : {0, 1}) {
     for (const auto& [from, to] : {std::pair<std::string, std::string>{"analytic", "box2d"}, {"box2d", "analytic"}}) {
       const Parity p = learn_and_swap("mountain_car", from, to, "rlstd-pg", 5, run, {}, false);
+      // a policy that never reached the goal would be truncated alike on both sides
+      EXPECT_GT(p.home.success_rate, 0.9) << "the policy learned on " << from << " should reach the goal";
       EXPECT_NEAR(p.away.success_rate, p.home.success_rate, 0.15) << from << " -> " << to << " run " << run;
       EXPECT_NEAR(p.away.mean_steps / p.home.mean_steps, 1.0, 0.15) << from << " -> " << to << " run " << run;
     }

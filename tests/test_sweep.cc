@@ -566,7 +566,7 @@ TEST(SweepResume, TerminatedLocalSweepResumesToTheUninterruptedResult) {
   ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/ref", "--no-figures"}).exit_code, 0);
   const std::vector<std::string> args = {CIPG_EXE, "sweep", dir + "/s.toml", "-o", dir + "/out", "--no-figures", "-j", "2"};
   const int code = interrupt_after_records(args, dir + "/out", 4, SIGTERM, dir);
-  if (code == -1) GTEST_SKIP() << "the sweep finished before it could be interrupted";
+  if (code == -1) FAIL() << "the sweep finished before it could be interrupted; make the sweep longer";
   EXPECT_EQ(code, 130) << slurp(dir + "/log.err");
   EXPECT_EQ(slurp(dir + "/out/STATUS").rfind("incomplete: ", 0), 0u) << slurp(dir + "/out/STATUS");
   const auto before = record_stamps(dir + "/out");
@@ -593,7 +593,7 @@ TEST(SweepResume, KilledMpiJobResumesToTheUninterruptedResult) {
   ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/ref", "--no-figures"}).exit_code, 0);
   const std::vector<std::string> args = {"sweep", dir + "/s.toml", "-o", dir + "/out", "--no-figures"};
   const int code = interrupt_after_records(mpirun(2, args), dir + "/out", 4, SIGKILL, dir);
-  if (code == -1) GTEST_SKIP() << "the sweep finished before it could be killed";
+  if (code == -1) FAIL() << "the sweep finished before it could be killed; make the sweep longer";
   EXPECT_EQ(code, 128 + SIGKILL);
   // Open MPI puts each rank in its own process group: the orphaned ranks notice that mpirun is
   // gone and exit by themselves (within about a second here)

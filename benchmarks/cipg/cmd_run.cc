@@ -22,7 +22,7 @@ int run_run(const RunOptions& o) {
   ParamMap params = parse_assignments(o.params, "--set");
   if (o.runs >= 0) params["runs"] = std::to_string(o.runs);
   if (o.iterations >= 0) params["iterations"] = std::to_string(o.iterations);
-  if (o.seed >= 0) params["seed"] = std::to_string(o.seed);
+  if (!o.seed.empty()) params["seed"] = o.seed;
 
   ExperimentSpec spec;
   if (!o.config.empty()) {

@@ -50,8 +50,8 @@ struct RunOptions {
   std::string env, backend, algorithm;
   std::vector<std::string> env_params;  ///< key=value
   std::vector<std::string> params;      ///< key=value experiment parameters
-  int runs = -1, iterations = -1;
-  long long seed = -1;
+  int runs = -1, iterations = -1;  ///< -1: not given
+  std::string seed;                ///< empty: not given; validated as the `seed` parameter
   int threads = 0;
   std::string out;
   bool resume = false;
@@ -116,7 +116,7 @@ struct RenderOptions {
   std::vector<std::string> params;  ///< key=value environment parameters
   std::string state;                ///< start state of every episode; empty = seeded random starts
   std::string actions;              ///< scripted action sequence, replayed in every episode
-  std::string policy;               ///< policy file (not supported yet)
+  std::string policy;               ///< policy file written by `cipg run` or `cipg reproduce`
   bool greedy = false;              ///< greedy instead of stochastic policy actions
   unsigned long long seed = 0;      ///< seed of the environment RNG (episode k continues its stream)
   bool noise = true;

@@ -10,6 +10,9 @@
 
 namespace {
 
+/// Valid worker-thread counts: 0 means all cores.
+const CLI::Range kThreads(0, 4096);
+
 void add_envs(CLI::App& app, cipg::cli::EnvsOptions& o) {
   auto* cmd = app.add_subcommand("envs", "List environments, their backends and parameters with defaults");
   cmd->add_option("--env", o.env, "Only this environment");
@@ -28,7 +31,7 @@ void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
   cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start state, noise)");
   cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
-  cmd->add_option("--max-steps", o.max_steps, "Step limit (default: the environment's)");
+  cmd->add_option("--max-steps", o.max_steps, "Step limit (default: the environment's)")->check(CLI::Range(1, 100000000));
   cmd->add_option("-o,--out", o.out, "Output CSV file, '-' for standard output");
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_rollout(o)}; });
 }
@@ -41,10 +44,10 @@ void add_run(CLI::App& app, cipg::cli::RunOptions& o) {
   cmd->add_option("--algorithm", o.algorithm, "Algorithm: cipg-rrc, cipg-frrc, rlstd-pg, c-pg");
   cmd->add_option("-p,--env-param", o.env_params, "Environment parameter key=value (repeatable)");
   cmd->add_option("-s,--set", o.params, "Experiment parameter key=value (repeatable; see --list-params)");
-  cmd->add_option("--runs", o.runs, "Independent runs (default 20)");
-  cmd->add_option("--iterations", o.iterations, "Iterations per run (default: the paper's)");
-  cmd->add_option("--seed", o.seed, "Master seed");
-  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
+  cmd->add_option("--runs", o.runs, "Independent runs (default 20)")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--iterations", o.iterations, "Iterations per run (default: the paper's)")->check(CLI::Range(0, 1000000));
+  cmd->add_option("--seed", o.seed, "Master seed, 0 to 2^64 - 1 (default 1)")->type_name("UINT64");
+  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("-o,--out", o.out, "Output folder (default results/run-<experiment>-<time>)");
   cmd->add_flag("--resume", o.resume, "Finish the missing runs of an interrupted output folder");
   cmd->add_flag("--list-params", o.list_params, "Print every experiment parameter with its resolved value and exit");
@@ -59,7 +62,7 @@ void add_figure(CLI::App& app, cipg::cli::FigureOptions& o) {
   cmd->add_option("-s,--set", o.params,
                   "Figure parameter key=value: samples, runs, seed, record_every, policy (uniform|optimal), gamma, "
                   "rlstd_xi, rc_xi, rrc_xi, frrc_xi, chain_sigma");
-  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
+  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("-o,--out", o.out, "Output folder (default results/fig2-<time>)");
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_figure(o)}; });
 }
@@ -69,7 +72,7 @@ void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
   cmd->add_option("--profile", o.profile, "paper (default: the paper's protocol), quick, tiny");
   cmd->add_option("--backend", o.backend, "analytic (default) or physics (pendulum on Bullet, car on Box2D, beside analytic)");
   cmd->add_option("-o,--out", o.out, "Output folder (default results/reproduce-<profile>-<time>)");
-  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)");
+  cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("--seed", o.seed, "Master seed (default 1)");
   cmd->add_flag("--resume", o.resume, "Finish an interrupted reproduction in --out, computing only missing runs");
   cmd->add_flag("!--no-videos", o.videos, "Do not render videos of the final policies (OSMesa)");
