@@ -18,12 +18,6 @@ std::string format_range(const Range& r, bool integer) {
   return "[" + bound(r.min) + ", " + bound(r.max) + "]";
 }
 
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
-  return out;
-}
-
 [[noreturn]] void reject(std::string_view context, std::string_view name, std::string_view value,
                          const ParamSpec& spec) {
   throw InputError(std::string(context) + ": parameter '" + std::string(name) + "' = '" +
@@ -31,6 +25,12 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 }  // namespace
+
+std::string join_names(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
 
 std::string format_double(double x) {
   char buf[64];
@@ -74,7 +74,7 @@ std::string ParamSpec::valid_values() const {
     case Kind::kBoolean:
       return "true or false";
     case Kind::kChoice:
-      return "one of: " + join(choices);
+      return "one of: " + join_names(choices);
   }
   return "";
 }
@@ -208,7 +208,7 @@ std::vector<std::pair<std::string, std::string>> ParamList::ordered_values() con
 std::string ParamList::names() const {
   std::vector<std::string> n;
   for (const auto& e : entries_) n.push_back(e.spec.name);
-  return n.empty() ? std::string("(none)") : join(n);
+  return n.empty() ? std::string("(none)") : join_names(n);
 }
 
 }  // namespace cipg

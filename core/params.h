@@ -91,6 +91,9 @@ class ParamList {
   std::vector<Entry> entries_;
 };
 
+/// The items joined with `separator` ("a, b, c").
+std::string join_names(const std::vector<std::string>& items, const std::string& separator = ", ");
+
 /// Shortest text that reads back to exactly `x`.
 std::string format_double(double x);
 /// Strictly parses a finite double; nullopt-like failure is reported by returning false.

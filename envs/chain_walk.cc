@@ -26,7 +26,6 @@ ChainWalk::ChainWalk(const ChainParams& params) : params_(params) {
   spec_.input_name = "move";
   spec_.input_unit = "";
   spec_.max_episode_steps = params_.max_episode_steps;
-  spec_.gamma = 0.9;
 }
 
 std::string ChainWalk::check_state(std::span<const double> state) const {

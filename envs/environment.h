@@ -50,7 +50,6 @@ struct EnvSpec {
   std::string input_name;  ///< what an action applies ("force", "thrust", "move")
   std::string input_unit;
   int max_episode_steps = 0;  ///< truncation limit
-  double gamma = 0;           ///< the paper's discount factor for this task
   Goal goal = Goal::kNone;
 
   /// Number of discrete actions.

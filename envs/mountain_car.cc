@@ -34,7 +34,6 @@ EnvSpec mountain_car_spec(const MountainCarParams& p, std::string backend) {
   s.input_name = "thrust";
   s.input_unit = "";
   s.max_episode_steps = p.max_episode_steps;
-  s.gamma = 0.99;
   s.goal = EnvSpec::Goal::kReach;
   return s;
 }

@@ -105,7 +105,6 @@ EnvSpec pendulum_spec(const PendulumParams& p, std::string backend) {
   s.input_name = "force";
   s.input_unit = "N";
   s.max_episode_steps = p.max_episode_steps;
-  s.gamma = 0.96;
   s.goal = EnvSpec::Goal::kSurvive;
   return s;
 }

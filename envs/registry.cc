@@ -12,12 +12,6 @@
 namespace cipg {
 namespace {
 
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
-  return out;
-}
-
 template <class Params, class Env>
 EnvironmentEntry make_entry(std::string id, std::string backend, std::string summary, ParamMap noise_off) {
   EnvironmentEntry e;
@@ -84,11 +78,11 @@ std::vector<std::string> environment_backends(std::string_view id) {
 const EnvironmentEntry& find_environment(std::string_view id, std::string_view backend) {
   const auto backends = environment_backends(id);
   if (backends.empty())
-    throw InputError("unknown environment '" + std::string(id) + "'; valid environments: " + join(environment_ids()));
+    throw InputError("unknown environment '" + std::string(id) + "'; valid environments: " + join_names(environment_ids()));
   for (const auto& e : environment_registry())
     if (e.id == id && e.backend == backend) return e;
   throw InputError("environment '" + std::string(id) + "' has no backend '" + std::string(backend) +
-                   "'; valid backends: " + join(backends));
+                   "'; valid backends: " + join_names(backends));
 }
 
 std::unique_ptr<Environment> make_environment(std::string_view id, std::string_view backend, const ParamMap& params) {

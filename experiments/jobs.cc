@@ -1,8 +1,6 @@
 #include "experiments/jobs.h"
 
 #include <algorithm>
-#include <iomanip>
-#include <sstream>
 
 #include "core/error.h"
 #include "core/io.h"
@@ -128,9 +126,7 @@ void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunR
   if (run < 0 || run >= target.spec.runs) throw std::logic_error("store_finished_run: run index out of range");
   write_run_record(target.dir, target.spec, result);
   ensure_writable_directory(target.dir / "policies", "output folder");
-  std::ostringstream name;
-  name << "run_" << std::setw(3) << std::setfill('0') << run << ".json";
-  write_policy_file(target.dir / "policies" / name.str(), target.spec, result);
+  write_policy_file(policy_file_path(target.dir, run), target.spec, result);
   progress.slots[job][static_cast<size_t>(run)] = std::move(result);
   ++progress.computed;
 }

@@ -82,11 +82,17 @@ std::string scalar_text(const toml::node& node, const std::string& key, const Pa
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-fs::path run_record_path(const fs::path& dir, int run) {
+namespace {
+std::string run_file_name(int run) {
   std::ostringstream name;
   name << "run_" << std::setw(3) << std::setfill('0') << run << ".json";
-  return dir / "runs" / name.str();
+  return name.str();
 }
+}  // namespace
+
+fs::path run_record_path(const fs::path& dir, int run) { return dir / "runs" / run_file_name(run); }
+
+fs::path policy_file_path(const fs::path& dir, int run) { return dir / "policies" / run_file_name(run); }
 
 std::string run_record_json(const ExperimentSpec& spec, const RunResult& r) {
   json j;

@@ -14,6 +14,8 @@ namespace cipg {
 
 /// Path of the per-run record of run `run` under an experiment folder.
 std::filesystem::path run_record_path(const std::filesystem::path& dir, int run);
+/// Path of the final policy of run `run` in experiment folder `dir` (policies/run_NNN.json).
+std::filesystem::path policy_file_path(const std::filesystem::path& dir, int run);
 /// The per-run record of `r` as JSON text (exact values; what write_run_record writes).
 std::string run_record_json(const ExperimentSpec& spec, const RunResult& r);
 /// Parses a per-run record of `spec`; `origin` names it in the InputError thrown when the text is

@@ -43,12 +43,6 @@ uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
-std::string join(const std::vector<std::string>& items, const std::string& sep) {
-  std::string out;
-  for (size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
-  return out;
-}
-
 // True if `dir` is absent or holds nothing but a lock file.
 bool folder_is_empty(const fs::path& dir) {
   std::error_code ec;
@@ -147,7 +141,7 @@ std::string canonical_env_value(const std::string& text, ParamSpec::Kind kind) {
 std::string describe_assignment(const std::vector<SweepAxis>& axes, const std::vector<std::string>& values) {
   std::vector<std::string> parts;
   for (size_t a = 0; a < axes.size(); ++a) parts.push_back(axes[a].name + "=" + values[a]);
-  return join(parts, ", ");
+  return join_names(parts, ", ");
 }
 
 // The value of axis `name` in a resolved experiment, as text.
@@ -331,7 +325,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
     if (env_specs) {
       std::vector<std::string> names;
       for (const auto& s : *env_specs) names.push_back(kEnvPrefix + s.name);
-      env_list = join(names, ", ");
+      env_list = join_names(names, ", ");
     } else {
       env_list = "env_params.<name>";
     }
@@ -341,7 +335,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
     AxisTarget t;
     if (is_special_axis(a.name)) {
       t.kind = ParamSpec::Kind::kChoice;
-      if (a.name == "env") t.valid = "an environment name (one of: " + join(environment_ids(), ", ") + ")";
+      if (a.name == "env") t.valid = "an environment name (one of: " + join_names(environment_ids(), ", ") + ")";
       if (a.name == "backend") t.valid = "a backend name (analytic, bullet, box2d)";
       if (a.name == "algorithm") t.valid = "an algorithm name (one of: cipg-rrc, cipg-frrc, rlstd-pg, c-pg)";
       return t;
@@ -534,7 +528,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
     std::sort(named.begin(), named.end());
     std::vector<std::string> parts;
     for (const auto& [n, v] : named) parts.push_back(n + "=" + v);
-    cell.identity = join(parts, ";");
+    cell.identity = join_names(parts, ";");
     if (!identities.insert(cell.identity).second)
       throw InputError(origin + ": " + cell.folder + " repeats an earlier cell (" + cell.identity +
                        "); an axis lists the same value twice");
@@ -678,7 +672,7 @@ SweepOutcome finish_sweep(const SweepPlan& plan, const fs::path& out, const std:
     std::vector<std::string> shown(unfinished.begin(), unfinished.begin() + std::min<size_t>(unfinished.size(), 10));
     write_file_atomic(out / "STATUS", "incomplete: " + std::to_string(missing) + " of " +
                                           std::to_string(outcome.runs) + " runs missing in " +
-                                          std::to_string(unfinished.size()) + " cells (" + join(shown, ", ") +
+                                          std::to_string(unfinished.size()) + " cells (" + join_names(shown, ", ") +
                                           (unfinished.size() > shown.size() ? ", ..." : "") +
                                           ")\nrun the same command with --resume to compute only these\n");
   }
@@ -757,12 +751,12 @@ SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>&
   if (!missing.empty()) {
     std::vector<std::string> shown(missing.begin(), missing.begin() + std::min<size_t>(missing.size(), 8));
     throw InputError("sweep merge: " + std::to_string(missing.size()) + " of " + std::to_string(plan.total_runs()) +
-                     " runs are in none of the given folders (" + join(shown, ", ") +
+                     " runs are in none of the given folders (" + join_names(shown, ", ") +
                      (missing.size() > shown.size() ? ", ..." : "") + ")" +
                      (missing_shards.empty()
                           ? std::string()
                           : "; they belong to shard " +
-                                join(std::vector<std::string>(missing_shards.begin(), missing_shards.end()), ", ")) +
+                                join_names(std::vector<std::string>(missing_shards.begin(), missing_shards.end()), ", ")) +
                      "; finish them with `cipg sweep SPEC --shard i/N --resume -o DIR`, then merge again");
   }
   const SweepShard unsharded;
@@ -905,7 +899,7 @@ std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const fs::pa
         std::vector<std::string> parts;
         for (size_t b = 0; b < plan.axes.size(); ++b)
           if (b != a) parts.push_back(plan.axes[b].name + "=" + plan.cells[c].values[b]);
-        const std::string key = join(parts, ", ");
+        const std::string key = join_names(parts, ", ");
         auto it = std::find(group_names.begin(), group_names.end(), key);
         if (it == group_names.end()) {
           group_names.push_back(key);

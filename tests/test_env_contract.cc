@@ -51,8 +51,6 @@ TEST_P(EnvContract, SpecIsConsistent) {
   EXPECT_GE(s.num_actions(), 2);
   EXPECT_GE(s.state.dim(), s.observation.dim());
   EXPECT_GT(s.max_episode_steps, 0);
-  EXPECT_GT(s.gamma, 0);
-  EXPECT_LT(s.gamma, 1);
   for (int i = 0; i < s.observation.dim(); ++i) EXPECT_LT(s.observation.low[i], s.observation.high[i]);
 }
 

@@ -35,7 +35,7 @@ std::vector<std::pair<std::string, std::string>> render_final_policies(const fs:
   std::unique_ptr<Renderer> renderer;
   ensure_writable_directory(out / "videos", "output folder");
   for (const Clip& c : clips) {
-    const fs::path policy_path = out / c.experiment / "policies" / "run_000.json";
+    const fs::path policy_path = policy_file_path(out / c.experiment, 0);
     std::error_code ec;
     if (!fs::exists(policy_path, ec)) continue;
     const PolicyFile policy = read_policy_file(policy_path);
