@@ -258,7 +258,7 @@ void write_report(const ReportContext& ctx) {
     const double rc = norm_at("rc", k_end) / norm_at("rc", k_early);
     claims.push_back({"Fig. 2", "RLSTD (xi 0.2) and RC (xi 0.2) norms grow with the number of samples",
                       "grow over 0..5000 samples",
-                      "||theta|| ratio " + std::to_string(k_end) + "/" + std::to_string(k_early) + " samples: RLSTD " +
+                      "theta norm ratio " + std::to_string(k_end) + "/" + std::to_string(k_early) + " samples: RLSTD " +
                           fmt(rl) + ", RC " + fmt(rc),
                       (rl > 1.02 && rc > 1.02) ? kReproduced : kNotReproduced});
     std::string ours;
@@ -519,7 +519,7 @@ void write_report(const ReportContext& ctx) {
   }
   md << "Every figure is also an SVG, with its data (.dat) and gnuplot script (.gp) beside it. Per-run raw results "
         "are in each experiment folder (raw.csv, runs.csv, summary.csv, runs/*.json, policies/*.json).\n\n";
-  md << "## Fig. 2 numbers\n\n| critic | xi | ||theta|| at " << k_early << " | at " << k_mid << " | at " << k_end
+  md << "## Fig. 2 numbers\n\n| critic | xi | theta norm at " << k_early << " | at " << k_mid << " | at " << k_end
      << " |\n|---|---|---|---|---|\n";
   for (const auto& c : f2.curves)
     md << "| " << c.critic << " | " << fmt(c.xi) << " | " << fmt(norm_at(c.critic, k_early)) << " | "
