@@ -108,20 +108,21 @@ TEST(Config, EveryShippedConfigurationParses) {
 }
 
 // Same seed, same raw results, bit for bit, for 1 and 2 worker threads.
-TEST(Determinism, RawResultsAreIdenticalForOneAndTwoThreads) {
+TEST(Determinism, RawResultsAreIdenticalForOneTwoAndFourThreads) {
   const std::string dir = make_temp_dir("determinism");
   for (const char* env : {"chain", "pendulum"}) {
-    std::string raw[2];
-    for (int t = 1; t <= 2; ++t) {
+    std::string raw[3];
+    for (int t : {1, 2, 4}) {
       const std::string out = dir + "/" + env + std::to_string(t);
       const auto r = run_cipg({"run", "--env", env, "--algorithm", "cipg-frrc", "--runs", "4", "--iterations", "3", "-s",
                                "samples_per_iteration=300", "-s", "eval_episodes=3", "-j", std::to_string(t), "-o", out});
       ASSERT_EQ(r.exit_code, 0) << r.err;
-      raw[t - 1] = slurp(out + "/raw.csv");
+      raw[t / 2] = slurp(out + "/raw.csv");
       EXPECT_EQ(slurp(out + "/STATUS"), "complete\n");
     }
     EXPECT_FALSE(raw[0].empty());
-    EXPECT_EQ(raw[0], raw[1]) << env;
+    EXPECT_EQ(raw[0], raw[1]) << env << ": 1 and 2 threads";
+    EXPECT_EQ(raw[0], raw[2]) << env << ": 1 and 4 threads";
   }
   fs::remove_all(dir);
 }

@@ -81,11 +81,12 @@ uint64_t fnv1a(const std::string& text, uint64_t h = 1469598103934665603ULL) {
 // on an AVX2/FMA machine); other builds only check that two runs agree.
 TEST(Determinism, PinnedHashOfATinyReproduction) {
   const std::string dir = make_temp_dir("pinned");
-  std::string hashes[2];
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  const char* threads[3] = {"1", "2", "4"};
+  std::string hashes[3];
+  for (int attempt = 0; attempt < 3; ++attempt) {
     const std::string out = dir + "/r" + std::to_string(attempt);
     const auto r = run_cipg(
-        {"reproduce", "--profile", "tiny", "--no-progress", "--no-videos", "-j", attempt == 0 ? "1" : "2", "-o", out});
+        {"reproduce", "--profile", "tiny", "--no-progress", "--no-videos", "-j", threads[attempt], "-o", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(out))
@@ -99,6 +100,7 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
     hashes[attempt] = hex.str();
   }
   EXPECT_EQ(hashes[0], hashes[1]) << "1 and 2 threads disagree";
+  EXPECT_EQ(hashes[0], hashes[2]) << "1 and 4 threads disagree";
 #if defined(CIPG_ISA_X86_64_V3)
   EXPECT_EQ(hashes[0], "744cc618094b00d1") << "the tiny reproduction's raw results changed; if intended, update the pin";
 #endif
