@@ -91,7 +91,7 @@ std::unique_ptr<FeatureMap> make_feature_map(const EnvSpec& spec, const FeatureP
                   "chain features: num_states = " + std::to_string(n_states) + " gives " +
                       std::to_string(centers.size()) + " RBF centres (N/2 + 1); at most " +
                       std::to_string(RbfFeatures::kMaxCentersPerAxis) + " are supported, i.e. num_states <= " +
-                      std::to_string(2 * RbfFeatures::kMaxCentersPerAxis - 2));
+                      std::to_string(2 * RbfFeatures::kMaxCentersPerAxis - 1));
     return std::make_unique<RbfFeatures>(std::vector<std::vector<double>>{centers}, Eigen::VectorXd::Ones(1),
                                          params.chain_sigma, true);
   }

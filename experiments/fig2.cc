@@ -122,7 +122,7 @@ Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads
   require_input(p.record_every <= p.samples, "figure fig2: record_every (" + std::to_string(p.record_every) +
                                                   ") must not exceed samples (" + std::to_string(p.samples) +
                                                   "): no norm would be recorded");
-  make_environment("chain", "analytic", env_params);  // validate before starting workers
+  make_feature_map(make_environment("chain", "analytic", env_params)->spec(), p.features);  // validate before the workers
   std::vector<std::vector<std::vector<std::pair<double, double>>>> per_run(static_cast<size_t>(p.runs));
   std::atomic<int> next{0};
   auto worker = [&] {

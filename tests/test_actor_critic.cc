@@ -189,7 +189,7 @@ TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {
   auto env = make_environment("mountain_car", "analytic", {{"max_episode_steps", "300"}});
   auto features = make_feature_map(env->spec(), {});
   GibbsPolicy reverse(features->dim(), 3);
-  reverse.parameters().col(0).setConstant(50);  // always reverse: pinned at the left wall, never the goal
+  reverse.parameters().col(0).setConstant(50);  // always reverse: it rocks near the left wall, never the goal
   const EpisodeStats st = evaluate_policy(*env, *features, reverse, 20, 1, true);
   EXPECT_EQ(st.episodes, 20);
   EXPECT_EQ(st.mean_steps, 300);  // every episode truncated at the limit

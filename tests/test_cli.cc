@@ -61,15 +61,16 @@ TEST(CliRollout, StopsAtTerminationAndWritesAFile) {
   const auto rows = parse_csv(testing::read_text(out));
   // x = 0.49 + 0.05 passes the goal at 0.5 on the first step: header, step 0, step 1, then stop
   ASSERT_EQ(rows.size(), 3u);
-  const auto column = [&](const std::string& name) {
-    const auto at = std::find(rows[0].begin(), rows[0].end(), name);
-    EXPECT_NE(at, rows[0].end()) << name;
-    return static_cast<size_t>(at - rows[0].begin());
-  };
-  EXPECT_EQ(rows[2][column("step")], "1");
-  EXPECT_EQ(rows[2][column("terminated")], "1");
-  EXPECT_EQ(rows[2][column("truncated")], "0");
-  EXPECT_EQ(rows[1][column("terminated")], "0");
+  const auto& header = rows[0];
+  const auto step = std::find(header.begin(), header.end(), "step") - header.begin();
+  const auto terminated = std::find(header.begin(), header.end(), "terminated") - header.begin();
+  const auto truncated = std::find(header.begin(), header.end(), "truncated") - header.begin();
+  const auto columns = static_cast<std::ptrdiff_t>(header.size());
+  ASSERT_TRUE(step < columns && terminated < columns && truncated < columns) << "missing columns";
+  EXPECT_EQ(rows[2][step], "1");
+  EXPECT_EQ(rows[2][terminated], "1");
+  EXPECT_EQ(rows[2][truncated], "0");
+  EXPECT_EQ(rows[1][terminated], "0");
   std::filesystem::remove_all(dir);
 }
 

@@ -107,7 +107,7 @@ TEST(Config, EveryShippedConfigurationParses) {
   EXPECT_GE(count, 3);
 }
 
-// Same seed, same raw results, bit for bit, for 1 and 2 worker threads.
+// Same seed, same raw results, bit for bit, for 1, 2 and 4 worker threads.
 TEST(Determinism, RawResultsAreIdenticalForOneTwoAndFourThreads) {
   const std::string dir = make_temp_dir("determinism");
   for (const char* env : {"chain", "pendulum"}) {

@@ -34,8 +34,10 @@ int count_records(const fs::path& dir) {
 TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
   const std::string dir = make_temp_dir("interrupt");
   auto args = [&](const std::string& out) {
+    // about 0.1 s per run: after the second record the other ten need ~0.5 s, far longer than
+    // the 5 ms poll, so the signal lands mid-way even on a loaded machine
     return std::vector<std::string>{"run", "--env", "pendulum", "--algorithm", "cipg-rrc", "--runs", "12", "--iterations",
-                                    "6", "-s", "eval_episodes=5", "-j", "2", "--no-progress", "-o", out};
+                                    "15", "-s", "eval_episodes=5", "-j", "2", "--no-progress", "-o", out};
   };
   ASSERT_EQ(run_cipg(args(dir + "/reference")).exit_code, 0);
   const std::string reference = slurp(dir + "/reference/raw.csv");
@@ -78,7 +80,7 @@ uint64_t fnv1a(const std::string& text, uint64_t h = 1469598103934665603ULL) {
 
 // A short reproduction's raw results, pinned. Bit-identical results hold for the same binary and
 // instruction set (docs/determinism.md): the pin is checked for x86-64-v3 builds (the release preset
-// on an AVX2/FMA machine); other builds only check that two runs agree.
+// on an AVX2/FMA machine); other builds only check that the runs at 1, 2 and 4 threads agree.
 TEST(Determinism, PinnedHashOfATinyReproduction) {
   const std::string dir = make_temp_dir("pinned");
   const char* threads[3] = {"1", "2", "4"};
@@ -163,12 +165,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"figure_unknown", {"figure", "fig5", "-o", "@DIR/o"}, "unknown figure 'fig5'; valid figures: fig2"},
         BadInput{"figure_bad_param", {"figure", "fig2", "-s", "samples=0", "-o", "@DIR/o"}, "'samples' = '0' is invalid"},
         BadInput{"figure_record_every_above_samples", {"figure", "fig2", "-s", "samples=10", "-s", "record_every=100", "-o", "@DIR/o"}, "record_every (100) must not exceed samples (10)"},
+        BadInput{"figure_chain_too_long_for_its_features", {"figure", "fig2", "-p", "num_states=200", "-o", "@DIR/o"}, "num_states <= 127"},
         BadInput{"figure_negative_threads", {"figure", "fig2", "-j", "-2", "-o", "@DIR/o"}, "--threads: Value -2 not in range 0 to 4096"},
         BadInput{"run_negative_runs", {"run", "--env", "chain", "--algorithm", "c-pg", "--runs", "-1", "-o", "@DIR/o"}, "--runs: Value -1 not in range 1 to 1000000"},
         BadInput{"run_negative_iterations", {"run", "--env", "chain", "--algorithm", "c-pg", "--iterations", "-3", "-o", "@DIR/o"}, "--iterations: Value -3 not in range 0 to 1000000"},
         BadInput{"run_negative_seed", {"run", "--env", "chain", "--algorithm", "c-pg", "--seed", "-5", "-o", "@DIR/o"}, "'seed' = '-5' is invalid"},
         BadInput{"run_negative_threads", {"run", "--env", "chain", "--algorithm", "c-pg", "-j", "-1", "-o", "@DIR/o"}, "--threads: Value -1 not in range 0 to 4096"},
-        BadInput{"run_chain_too_long_for_its_features", {"run", "--env", "chain", "--algorithm", "c-pg", "-p", "num_states=200", "-o", "@DIR/o"}, "101 RBF centres (N/2 + 1); at most 64 are supported, i.e. num_states <= 126"},
+        BadInput{"run_chain_too_long_for_its_features", {"run", "--env", "chain", "--algorithm", "c-pg", "-p", "num_states=200", "-o", "@DIR/o"}, "101 RBF centres (N/2 + 1); at most 64 are supported, i.e. num_states <= 127"},
         BadInput{"run_eval_max_steps", {"run", "--env", "mountain_car", "--algorithm", "c-pg", "-s", "eval_max_steps=200000000", "-o", "@DIR/o"}, "'eval_max_steps' = '200000000' is invalid"},
         BadInput{"run_gamma_one_on_the_chain", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "gamma=1", "-o", "@DIR/o"}, "gamma = 1 is invalid on the chain"},
         BadInput{"run_zero_min_denominator", {"run", "--env", "chain", "--algorithm", "cipg-rrc", "-s", "critic_min_denominator=0", "-o", "@DIR/o"}, "'critic_min_denominator' = '0' is invalid"},
