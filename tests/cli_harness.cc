@@ -88,7 +88,7 @@ std::string find_on_path(const std::string& name) {
   return "";
 }
 
-std::string read_text(const std::string& path) { return slurp(path); }
+std::string read_text(const std::filesystem::path& path) { return slurp(path.string()); }
 
 std::string make_temp_dir(const std::string& name) {
   static int counter = 0;

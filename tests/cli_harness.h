@@ -1,6 +1,7 @@
 #pragma once
 // Runs the real `cipg` executable for end-to-end tests.
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,7 @@ BackgroundRun start_cipg(const std::vector<std::string>& args);
 CommandResult wait_cipg(const BackgroundRun& run);
 
 /// The whole content of a file ("" if it cannot be read).
-std::string read_text(const std::string& path);
+std::string read_text(const std::filesystem::path& path);
 
 /// A fresh empty folder under the test temp directory.
 std::string make_temp_dir(const std::string& name);

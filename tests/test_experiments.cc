@@ -16,9 +16,9 @@ namespace cipg {
 namespace {
 namespace fs = std::filesystem;
 using testing::make_temp_dir;
+using testing::read_text;
 using testing::run_cipg;
 
-std::string slurp(const fs::path& p) { return testing::read_text(p.string()); }
 
 TEST(Stats, StudentIntervalMatchesTheTextbook) {
   EXPECT_NEAR(student_t_975(1), 12.7062, 1e-4);
@@ -117,8 +117,8 @@ TEST(Determinism, RawResultsAreIdenticalForOneTwoAndFourThreads) {
       const auto r = run_cipg({"run", "--env", env, "--algorithm", "cipg-frrc", "--runs", "4", "--iterations", "3", "-s",
                                "samples_per_iteration=300", "-s", "eval_episodes=3", "-j", std::to_string(t), "-o", out});
       ASSERT_EQ(r.exit_code, 0) << r.err;
-      raw[t / 2] = slurp(out + "/raw.csv");
-      EXPECT_EQ(slurp(out + "/STATUS"), "complete\n");
+      raw[t / 2] = read_text(out + "/raw.csv");
+      EXPECT_EQ(read_text(out + "/STATUS"), "complete\n");
     }
     EXPECT_FALSE(raw[0].empty());
     EXPECT_EQ(raw[0], raw[1]) << env << ": 1 and 2 threads";
@@ -134,7 +134,7 @@ TEST(Resume, RecomputesOnlyMissingRunsWithIdenticalResults) {
                                          "--iterations", "2", "-s", "samples_per_iteration=200", "-s", "eval_episodes=2",
                                          "-o", dir + "/out"};
   ASSERT_EQ(run_cipg(args).exit_code, 0);
-  const std::string raw = slurp(dir + "/out/raw.csv");
+  const std::string raw = read_text(dir + "/out/raw.csv");
   fs::remove(dir + "/out/runs/run_001.json");
   fs::remove(dir + "/out/runs/run_003.json");
   fs::remove(dir + "/out/raw.csv");
@@ -146,7 +146,7 @@ TEST(Resume, RecomputesOnlyMissingRunsWithIdenticalResults) {
   const auto r = run_cipg(again);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("2 computed, 2 reused"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(dir + "/out/raw.csv"), raw);
+  EXPECT_EQ(read_text(dir + "/out/raw.csv"), raw);
   // a different configuration may not resume into the folder
   again[8] = "3";  // --iterations 3
   const auto mismatch = run_cipg(again);
@@ -166,8 +166,8 @@ TEST(Run, ConfigFileAndPolicyFileRoundTrip) {
   // the resolved configuration reproduces the run
   r = run_cipg({"run", "--config", dir + "/a/config.toml", "-o", dir + "/b"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(slurp(dir + "/a/raw.csv"), slurp(dir + "/b/raw.csv"));
-  EXPECT_NE(slurp(dir + "/a/config.toml").find("reward_timing = \"left\""), std::string::npos);
+  EXPECT_EQ(read_text(dir + "/a/raw.csv"), read_text(dir + "/b/raw.csv"));
+  EXPECT_NE(read_text(dir + "/a/config.toml").find("reward_timing = \"left\""), std::string::npos);
   for (const char* f : {"raw.csv", "runs.csv", "summary.csv", "figures/mse_vstar.png", "figures/mse_vstar.svg",
                         "policies/run_000.json", "runs/run_001.json"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / "a" / f)) << f;
@@ -200,12 +200,12 @@ TEST(Reproduce, TinyProfileWritesEveryArtefact) {
                         "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv", "videos/chain-analytic-cipg-rrc.mp4",
                         "videos/pendulum-analytic-cipg-rrc.mp4", "videos/mountain_car-analytic-cipg-rrc.mp4"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
-  const std::string report = slurp(out / "REPORT.md");
+  const std::string report = read_text(out / "REPORT.md");
   for (const char* needle : {"## Verdicts", "| figure | paper's claim | paper | ours | verdict |", "Fig. 2", "Fig. 3",
                              "Fig. 4", "Fig. 6", "Fig. 7", "Figs. 9-10", "## Table I", "## OPEN choices used",
                              "## Ablations", "## Diverged runs", "Videos of final policies"})
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
-  EXPECT_EQ(slurp(out / "STATUS"), "complete\n");
+  EXPECT_EQ(read_text(out / "STATUS"), "complete\n");
   fs::remove_all(dir);
 }
 

@@ -17,9 +17,9 @@ namespace cipg {
 namespace {
 namespace fs = std::filesystem;
 using testing::make_temp_dir;
+using testing::read_text;
 using testing::run_cipg;
 
-std::string slurp(const fs::path& p) { return testing::read_text(p.string()); }
 
 int count_records(const fs::path& dir) {
   int n = 0;
@@ -40,7 +40,7 @@ TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
                                     "15", "-s", "eval_episodes=5", "-j", "2", "--no-progress", "-o", out};
   };
   ASSERT_EQ(run_cipg(args(dir + "/reference")).exit_code, 0);
-  const std::string reference = slurp(dir + "/reference/raw.csv");
+  const std::string reference = read_text(dir + "/reference/raw.csv");
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string out = dir + "/interrupted" + std::to_string(sig);
     const auto bg = testing::start_cipg(args(out));
@@ -54,7 +54,7 @@ TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
     EXPECT_EQ(r.exit_code, 130) << r.err;
     EXPECT_NE(r.err.find("interrupted"), std::string::npos);
     EXPECT_GE(kept, 2);
-    const std::string status = slurp(out + "/STATUS");
+    const std::string status = read_text(out + "/STATUS");
     EXPECT_NE(status.find("incomplete: " + std::to_string(12 - kept) + " of 12 runs missing"), std::string::npos)
         << status;
     EXPECT_FALSE(fs::exists(out + "/raw.csv"));  // aggregates wait for every run
@@ -67,8 +67,8 @@ TEST(Interrupt, StopsCleanlyAndResumesToIdenticalResults) {
     EXPECT_NE(resumed.err.find(std::to_string(12 - kept) + " computed, " + std::to_string(kept) + " reused"),
               std::string::npos)
         << resumed.err;
-    EXPECT_EQ(slurp(out + "/raw.csv"), reference);
-    EXPECT_EQ(slurp(out + "/STATUS"), "complete\n");
+    EXPECT_EQ(read_text(out + "/raw.csv"), reference);
+    EXPECT_EQ(read_text(out + "/STATUS"), "complete\n");
   }
   fs::remove_all(dir);
 }
@@ -96,7 +96,7 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
     std::sort(files.begin(), files.end());
     EXPECT_EQ(files.size(), 47u);  // 12 main + 34 ablation experiments + Fig. 2
     uint64_t h = 1469598103934665603ULL;
-    for (const auto& f : files) h = fnv1a(fs::relative(f, out).string() + "\n" + slurp(f), h);
+    for (const auto& f : files) h = fnv1a(fs::relative(f, out).string() + "\n" + read_text(f), h);
     std::ostringstream hex;
     hex << std::hex << h;
     hashes[attempt] = hex.str();
@@ -216,7 +216,7 @@ TEST(Faults, DivergedRunsAreRecordedAndExcluded) {
   // the policy kept for a diverged run is the one after its last completed iteration (here the
   // initial one), and it drives a rollout
   const std::string policy = dir + "/out/policies/run_000.json";
-  EXPECT_NE(slurp(policy).find("\"iterations\": 0"), std::string::npos) << slurp(policy);
+  EXPECT_NE(read_text(policy).find("\"iterations\": 0"), std::string::npos) << read_text(policy);
   const auto rollout = run_cipg({"rollout", "--env", "chain", "--policy", policy, "--max-steps", "5"});
   EXPECT_EQ(rollout.exit_code, 0) << rollout.err;
   fs::remove_all(dir);
