@@ -11,5 +11,5 @@ target_link_libraries(cipg_envs_bullet PRIVATE cipg_core PkgConfig::BULLET)
 add_library(cipg_envs_box2d OBJECT box2d_mountain_car.cc)
 target_link_libraries(cipg_envs_box2d PRIVATE cipg_core box2d::box2d)
 
-add_library(cipg_envs STATIC scene.cc environment.cc chain_walk.cc pendulum.cc mountain_car.cc registry.cc env_text.cc)
+add_library(cipg_envs STATIC scene.cc environment.cc chain_walk.cc pendulum.cc mountain_car.cc cartpole.cc acrobot.cc registry.cc env_text.cc)
 target_link_libraries(cipg_envs PUBLIC cipg_core Eigen3::Eigen PRIVATE cipg_envs_bullet cipg_envs_box2d)

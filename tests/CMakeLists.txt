@@ -14,6 +14,7 @@ endfunction()
 cipg_test(test_core SOURCES test_params.cc LIBS cipg_core)
 cipg_test(test_envs SOURCES test_env_contract.cc test_chain_walk.cc test_pendulum.cc test_mountain_car.cc
           LIBS cipg_envs)
+cipg_test(test_gym_classic SOURCES test_gym_classic.cc LIBS cipg_envs)
 # Parity of the physics backends with the analytic models; alloc_counter.cc counts the process's
 # heap allocations (it interposes malloc), so it lives in this executable only.
 cipg_test(test_physics SOURCES test_physics_parity.cc alloc_counter.cc LIBS cipg_envs)
