@@ -5,7 +5,7 @@
 # the engine's include paths and definitions (BT_USE_DOUBLE_PRECISION) reach only that file, and
 # the engine libraries reach cipg_envs and its consumers as link-only dependencies. Imported
 # targets' include directories are SYSTEM includes, so engine headers do not trip -Werror.
-add_library(cipg_envs_bullet OBJECT bullet_pendulum.cc)
+add_library(cipg_envs_bullet OBJECT bullet_engines.cc bullet_pendulum.cc bullet_cartpole.cc bullet_acrobot.cc)
 target_link_libraries(cipg_envs_bullet PRIVATE cipg_core PkgConfig::BULLET)
 
 add_library(cipg_envs_box2d OBJECT box2d_mountain_car.cc)

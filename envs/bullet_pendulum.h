@@ -20,7 +20,8 @@
 //              on the track) and a btHingeConstraint (pole on the cart), solved by sequential impulses.
 // State (theta, theta_dot, x, x_dot), observation (theta, theta_dot), rewards, failure (|theta| > pi/2
 // after a step: terminal, reward -1), start and training distributions are those of the analytic
-// pendulum (shared helpers of envs/pendulum.h). Engine types stay inside bullet_pendulum.cc.
+// pendulum (shared helpers of envs/pendulum.h). The Bullet worlds are those of envs/bullet_engines.h
+// (shared with Gymnasium's cart-pole, envs/bullet_cartpole.h); engine types stay inside envs/bullet_engines.cc.
 
 #include <memory>
 #include <string>
@@ -28,6 +29,10 @@
 #include "envs/pendulum.h"
 
 namespace cipg {
+
+namespace bullet {
+class CartPoleEngine;
+}  // namespace bullet
 
 /// Parameters of the Bullet cart-pole: the analytic pendulum's (same names, units and defaults; `substeps`
 /// counts Bullet steps here) plus the engine's.
@@ -63,8 +68,8 @@ class BulletPendulum final : public Environment {
   /// The parameters this instance was built with.
   const BulletPendulumParams& params() const { return params_; }
 
-  /// The engine behind a formulation (forward-declared so that no Bullet type leaves the .cc file).
-  class Engine;
+  /// The engine behind a formulation (forward-declared so that no Bullet type leaves envs/bullet_engines.cc).
+  using Engine = bullet::CartPoleEngine;
 
  protected:
   void sample_start_state(Rng& rng, std::span<double> state) const override;

@@ -18,6 +18,7 @@ cipg_test(test_gym_classic SOURCES test_gym_classic.cc LIBS cipg_envs)
 # Parity of the physics backends with the analytic models; alloc_counter.cc counts the process's
 # heap allocations (it interposes malloc), so it lives in this executable only.
 cipg_test(test_physics SOURCES test_physics_parity.cc alloc_counter.cc LIBS cipg_envs)
+cipg_test(test_gym_parity SOURCES test_gym_parity.cc LIBS cipg_envs)
 cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
 cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc test_features.cc LIBS cipg_experiments)
