@@ -6,125 +6,81 @@
 
 namespace cipg {
 namespace {
-// RNG stream ids derived from a run seed
-constexpr uint64_t kTrainStream = 1;
-constexpr uint64_t kEnvStream = 2;
 
-bool is_cipg(AlgorithmKind k) { return k == AlgorithmKind::kCipgRrc || k == AlgorithmKind::kCipgFrrc; }
-}  // namespace
+bool is_cipg(ActorCriticVariant v) { return v == ActorCriticVariant::kCipgRrc || v == ActorCriticVariant::kCipgFrrc; }
 
-AlgorithmKind parse_algorithm_kind(const std::string& name) {
-  for (AlgorithmKind k : kAllAlgorithms)
-    if (name == algorithm_name(k)) return k;
-  throw InputError("unknown algorithm '" + name + "'; valid algorithms: cipg-rrc, cipg-frrc, rlstd-pg, c-pg");
-}
-
-const char* algorithm_name(AlgorithmKind kind) {
-  switch (kind) {
-    case AlgorithmKind::kCipgRrc:
-      return "cipg-rrc";
-    case AlgorithmKind::kCipgFrrc:
-      return "cipg-frrc";
-    case AlgorithmKind::kRlstdPg:
-      return "rlstd-pg";
-    case AlgorithmKind::kCpg:
-      return "c-pg";
-  }
-  return "?";
-}
-
-CriticKind algorithm_critic(AlgorithmKind kind) {
-  switch (kind) {
-    case AlgorithmKind::kCipgRrc:
+CriticKind variant_critic(ActorCriticVariant v) {
+  switch (v) {
+    case ActorCriticVariant::kCipgRrc:
       return CriticKind::kRrc;
-    case AlgorithmKind::kCipgFrrc:
+    case ActorCriticVariant::kCipgFrrc:
       return CriticKind::kFrrc;
-    case AlgorithmKind::kRlstdPg:
+    case ActorCriticVariant::kRlstdPg:
       return CriticKind::kRlstd;
-    case AlgorithmKind::kCpg:
+    case ActorCriticVariant::kCpg:
       return CriticKind::kTd0;
   }
   return CriticKind::kTd0;
 }
 
-void AlgorithmParams::bind(ParamList& p) {
-  p.integer("samples_per_iteration", samples_per_iteration, "samples", "m: i.i.d. samples per iteration", {1, 1e9});
-  p.real("gamma", gamma, "", "discount factor", {0, 1});
-  p.real("beta0", beta0, "", "actor step size beta_t = beta0 beta_c / (beta_c + t)", {0, 1e6});
-  p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
-  p.enumeration("psi_policy", psi_policy, {"current", "behaviour"},
-                "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
-  p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
-                "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
-  critic.bind(p);
+AlgorithmEntry entry(std::string name, std::string summary, double xi, ActorCriticVariant v, double cost = 0) {
+  AlgorithmEntry e;
+  e.cost_per_feature = cost;
+  e.name = std::move(name);
+  e.summary = std::move(summary);
+  e.default_xi = xi;
+  e.make = [v](const AlgorithmParams& params, const AlgorithmShape& shape) -> std::unique_ptr<Algorithm> {
+    return std::make_unique<ActorCritic>(v, params, shape);
+  };
+  return e;
 }
 
-AlgorithmParams paper_algorithm_params(AlgorithmKind kind, const std::string& env_id) {
-  AlgorithmParams p;
-  if (env_id == "chain") {
-    p.samples_per_iteration = 1000;
-    p.gamma = 0.9;
-    p.beta_c = 100;
-  } else if (env_id == "pendulum") {
-    p.samples_per_iteration = 3000;
-    p.gamma = 0.96;
-    p.beta_c = 1000;
-  } else if (env_id == "mountain_car") {
-    p.samples_per_iteration = 1000;
-    p.gamma = 0.99;
-    p.beta_c = 1000;
-  }
-  p.critic.xi = kind == AlgorithmKind::kRlstdPg ? 1.0 : 1e-4;
-  return p;
+}  // namespace
+
+std::vector<AlgorithmEntry> actor_critic_entries() {
+  return {entry("c-pg", "TD(0) critic, actions from the live policy", 1e-4, ActorCriticVariant::kCpg),
+          entry("rlstd-pg", "RLSTD critic never reset, actions from the live policy", 1.0, ActorCriticVariant::kRlstdPg),
+          entry("cipg-rrc", "critic-iteration PG (Alg. 1) with the RRC critic", 1e-4, ActorCriticVariant::kCipgRrc,
+                1.0 / 3),  // RRC's n regularisation steps per sample
+          entry("cipg-frrc", "critic-iteration PG (Alg. 1) with the FRRC critic", 1e-4, ActorCriticVariant::kCipgFrrc)};
 }
 
-std::string RunFault::describe() const {
-  return source + " fault in iteration " + std::to_string(iteration) + ": " + fault.describe();
-}
-
-ActorCritic::ActorCritic(AlgorithmKind kind, const AlgorithmParams& params, Environment& env,
-                         const FeatureMap& features, uint64_t seed)
-    : kind_(kind),
+ActorCritic::ActorCritic(ActorCriticVariant variant, const AlgorithmParams& params, const AlgorithmShape& shape)
+    : variant_(variant),
       params_(params),
-      env_(env),
-      features_(features),
-      critic_(make_critic(algorithm_critic(kind), features.dim(), params.critic)),
-      policy_(features.dim(), env.spec().num_actions()),
-      behaviour_(features.dim(), env.spec().num_actions()),
-      rng_(derive_seed(seed, kTrainStream)),
-      phi_(features.dim()),
-      phi_next_(features.dim()),
-      probs_(env.spec().num_actions()),
-      behaviour_probs_(env.spec().num_actions()),
-      logits_(env.spec().num_actions()),
-      state_(static_cast<size_t>(env.spec().state.dim())),
-      obs_(static_cast<size_t>(env.spec().observation.dim())) {
-  env_.seed(derive_seed(seed, kEnvStream));
-}
+      critic_(make_critic(variant_critic(variant), shape.num_features, params.critic)),
+      policy_(shape.num_features, shape.num_actions),
+      behaviour_(shape.num_features, shape.num_actions),
+      phi_(shape.num_features),
+      phi_next_(shape.num_features),
+      probs_(shape.num_actions),
+      behaviour_probs_(shape.num_actions),
+      state_(static_cast<size_t>(shape.state_dim)),
+      obs_(static_cast<size_t>(shape.observation_dim)) {}
 
-bool ActorCritic::run_iteration() {
+bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, Rng& rng) {
   if (fault_) return false;
-  const bool cipg = is_cipg(kind_);
+  const bool cipg = is_cipg(variant_);
   if (cipg) {
     critic_->reset();                                // Alg. 1 lines 2-3: rho = 0, b = 0, P = I / xi
     behaviour_.parameters() = policy_.parameters();  // u_b frozen for the iteration
   }
   const double g = params_.gamma;
   for (int k = 0; k < params_.samples_per_iteration; ++k) {
-    env_.sample_state(rng_, state_);
-    env_.set_state(state_);
-    env_.observe(obs_);
-    features_.compute(obs_, phi_);
+    env.sample_state(rng, state_);
+    env.set_state(state_);
+    env.observe(obs_);
+    features.compute(obs_, phi_);
     policy_.probabilities(phi_, probs_);  // pi_u(.|s)
     int action;
     if (cipg) {
       behaviour_.probabilities(phi_, behaviour_probs_);
-      action = GibbsPolicy::sample(behaviour_probs_, rng_);
+      action = GibbsPolicy::sample(behaviour_probs_, rng);
     } else {
-      action = GibbsPolicy::sample(probs_, rng_);
+      action = GibbsPolicy::sample(probs_, rng);
     }
-    const StepResult r = env_.step(action, obs_);
-    features_.compute(obs_, phi_next_);
+    const StepResult r = env.step(action, obs_);
+    features.compute(obs_, phi_next_);
     const double discount = g * r.discount();
     if (!critic_->update(phi_, r.reward, discount, phi_next_)) {
       fault_ = {critic_->fault(), iterations_ + 1, "critic"};

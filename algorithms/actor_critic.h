@@ -13,100 +13,45 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
-#include "algorithms/critic.h"
-#include "algorithms/features.h"
-#include "algorithms/policy.h"
-#include "core/params.h"
-#include "envs/environment.h"
+#include "algorithms/algorithm.h"
 
 namespace cipg {
 
-/// The four algorithms compared by the paper.
-enum class AlgorithmKind { kCipgRrc, kCipgFrrc, kRlstdPg, kCpg };
+/// The paper's four methods, which share one learner and differ in critic and sampling policy.
+enum class ActorCriticVariant { kCipgRrc, kCipgFrrc, kRlstdPg, kCpg };
 
-/// Parses "cipg-rrc", "cipg-frrc", "rlstd-pg", "c-pg"; throws InputError listing them.
-AlgorithmKind parse_algorithm_kind(const std::string& name);
-/// The name of an algorithm.
-const char* algorithm_name(AlgorithmKind kind);
-/// All four, in the paper's order of presentation.
-inline constexpr AlgorithmKind kAllAlgorithms[] = {AlgorithmKind::kCpg, AlgorithmKind::kRlstdPg, AlgorithmKind::kCipgRrc,
-                                                   AlgorithmKind::kCipgFrrc};
-/// The critic an algorithm uses.
-CriticKind algorithm_critic(AlgorithmKind kind);
+/// The registry entries of the four, in the paper's order of presentation: c-pg, rlstd-pg,
+/// cipg-rrc, cipg-frrc (xi defaults: 1 for RLSTD-PG, 1e-4 for the others [paper]).
+std::vector<AlgorithmEntry> actor_critic_entries();
 
-/// Parameters of an actor-critic run; paper_algorithm_params() gives the paper's values.
-struct AlgorithmParams {
-  enum class PsiPolicy { kCurrent, kBehaviour };
-  enum class BetaClock { kSample, kIteration };
-  int samples_per_iteration = 1000;  ///< m [paper: chain 1000, pendulum 3000, car 1000]
-  double gamma = 0.9;                ///< discount [paper: chain 0.9, pendulum 0.96; car OPEN 0.99]
-  double beta0 = 0.1;                ///< actor step-size scale [paper]
-  double beta_c = 100;               ///< actor step-size constant [paper: chain 100, others 1000]
-  PsiPolicy psi_policy = PsiPolicy::kCurrent;  ///< OPEN (psi policy): psi at u (Alg. 1) or at u_b
-  /// What t counts in beta_t: samples (SPEC.md default, never reset) or completed iterations (the
-  /// step size is then constant within an iteration). Eq. 30 is garbled; see docs/reproduction.md.
-  BetaClock beta_clock = BetaClock::kSample;
-  CriticParams critic;               ///< xi: 1e-4 for CIPG, 1 for RLSTD-PG [paper]
-
-  /// Registers the fields for listing, validation and assignment.
-  void bind(ParamList& p);
-};
-
-/// The paper's parameters of `kind` on environment `env_id` (SPEC.md sections 3-5).
-AlgorithmParams paper_algorithm_params(AlgorithmKind kind, const std::string& env_id);
-
-/// Where a run failed numerically.
-struct RunFault {
-  NumericalFault fault;    ///< kind, sample within the iteration, step, value
-  int iteration = -1;      ///< 1-based iteration in which the fault happened
-  std::string source;      ///< "critic" or "actor"
-
-  /// True if a fault was recorded.
-  explicit operator bool() const { return static_cast<bool>(fault); }
-  /// One line: source, iteration and the fault's description.
-  std::string describe() const;
-};
-
-/// One actor-critic learner bound to an environment and a feature map.
-class ActorCritic {
+/// One of the paper's actor-critic learners (see the file comment).
+class ActorCritic final : public Algorithm {
  public:
-  /// Seeds its own training RNG (states, actions) and the environment's RNG from `seed`.
-  ActorCritic(AlgorithmKind kind, const AlgorithmParams& params, Environment& env, const FeatureMap& features,
-              uint64_t seed);
+  /// A learner of `variant` for `shape`; the run engine seeds the environment and the training RNG.
+  ActorCritic(ActorCriticVariant variant, const AlgorithmParams& params, const AlgorithmShape& shape);
 
-  /// Runs one iteration of m samples; returns false (and records fault()) on a numerical fault.
-  bool run_iteration();
+  bool train_iteration(Environment& env, const FeatureMap& features, Rng& rng) override;
+  const GibbsPolicy& policy() const override { return policy_; }
+  const Critic* critic() const override { return critic_.get(); }
+  long long total_samples() const override { return t_; }
 
-  /// The algorithm.
-  AlgorithmKind kind() const { return kind_; }
-  /// The actor.
-  const GibbsPolicy& policy() const { return policy_; }
-  /// The critic.
-  const Critic& critic() const { return *critic_; }
   /// Iterations completed.
   int iterations() const { return iterations_; }
-  /// Samples consumed in total (the actor's t).
-  long long total_samples() const { return t_; }
-  /// The recorded fault, if any.
-  const RunFault& fault() const { return fault_; }
 
  private:
-  AlgorithmKind kind_;
+  ActorCriticVariant variant_;
   AlgorithmParams params_;
-  Environment& env_;
-  const FeatureMap& features_;
   std::unique_ptr<Critic> critic_;
   GibbsPolicy policy_;
   GibbsPolicy behaviour_;  // u_b, frozen per iteration (CIPG only)
-  Rng rng_;
   long long t_ = 0;
   int iterations_ = 0;
-  RunFault fault_;
   // per-sample work buffers
-  Eigen::VectorXd phi_, phi_next_, probs_, behaviour_probs_, logits_;
+  Eigen::VectorXd phi_, phi_next_, probs_, behaviour_probs_;
   std::vector<double> state_, obs_;
 };
 

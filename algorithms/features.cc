@@ -8,16 +8,21 @@
 namespace cipg {
 
 RbfFeatures::RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::VectorXd scale, double sigma,
-                         bool constant)
+                         bool constant, std::vector<int> components)
     : axis_centers_(std::move(axis_centers)),
+      components_(std::move(components)),
       inv_scale_(scale.cwiseInverse()),
       sigma_(sigma),
       inv_two_sigma_sq_(1.0 / (2.0 * sigma * sigma)),
       constant_(constant),
       num_centers_(1) {
   if (static_cast<Eigen::Index>(axis_centers_.size()) != inv_scale_.size() || axis_centers_.empty() ||
-      axis_centers_.size() > 4)
-    throw std::logic_error("RbfFeatures: need 1 to 4 axes, one scale per axis");
+      axis_centers_.size() > kMaxAxes)
+    throw std::logic_error("RbfFeatures: need 1 to kMaxAxes axes, one scale per axis");
+  if (components_.empty())
+    for (size_t i = 0; i < axis_centers_.size(); ++i) components_.push_back(static_cast<int>(i));
+  if (components_.size() != axis_centers_.size())
+    throw std::logic_error("RbfFeatures: one observation component per axis");
   for (const auto& axis : axis_centers_) {
     if (axis.empty() || axis.size() > kMaxCentersPerAxis)
       throw std::logic_error("RbfFeatures: 1 to " + std::to_string(kMaxCentersPerAxis) + " centres per axis");
@@ -42,9 +47,9 @@ Eigen::MatrixXd RbfFeatures::centers() const {
 void RbfFeatures::compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const {
   // per-axis factors g_i[k] = exp(-(z_i - c_ik)^2 / (2 sigma^2)); phi = products over the grid
   const size_t d = axis_centers_.size();
-  double factors[4][kMaxCentersPerAxis];
+  double factors[kMaxAxes][kMaxCentersPerAxis];
   for (size_t i = 0; i < d; ++i) {
-    const double z = obs[i] * inv_scale_(static_cast<Eigen::Index>(i));
+    const double z = obs[static_cast<size_t>(components_[i])] * inv_scale_(static_cast<Eigen::Index>(i));
     const auto& axis = axis_centers_[i];
     for (size_t k = 0; k < axis.size(); ++k) {
       const double diff = z - axis[k];
@@ -72,40 +77,54 @@ void RbfFeatures::compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorX
   }
 }
 
-void FeatureParams::bind(ParamList& p) {
-  p.real("chain_sigma", chain_sigma, "states", "RBF width of the chain features (OPEN in the paper)", {1e-3, 1e3});
-  p.real("pendulum_sigma", pendulum_sigma, "", "RBF width of the pendulum features", {1e-3, 1e3});
-  p.real("pendulum_theta_scale", pendulum_theta_scale, "rad", "theta normalisation", {1e-6, 1e3});
-  p.real("pendulum_rate_scale", pendulum_rate_scale, "rad/s", "theta_dot normalisation", {1e-6, 1e3});
-  p.real("car_sigma", car_sigma, "", "RBF width of the mountain-car features", {1e-3, 1e3});
-  p.real("car_position_scale", car_position_scale, "unit", "x normalisation", {1e-6, 1e3});
-  p.real("car_velocity_scale", car_velocity_scale, "unit/step", "v normalisation", {1e-9, 1e3});
+void FeatureLayout::bind(ParamList& p) {
+  if (!sigma_param.empty()) p.real(sigma_param, sigma, sigma_unit, sigma_doc, {1e-3, 1e3});
+  for (RbfAxis& axis : axes)
+    if (!axis.scale_param.empty()) p.real(axis.scale_param, axis.scale, axis.scale_unit, axis.scale_doc, {1e-9, 1e3});
 }
 
-std::unique_ptr<FeatureMap> make_feature_map(const EnvSpec& spec, const FeatureParams& params) {
-  if (spec.id == "chain") {
-    const int n_states = static_cast<int>(spec.state.high[0]);
-    std::vector<double> centers;  // 1, 3, ..., N + 1
-    for (int c = 1; c <= n_states + 1; c += 2) centers.push_back(c);
-    require_input(centers.size() <= RbfFeatures::kMaxCentersPerAxis,
-                  "chain features: num_states = " + std::to_string(n_states) + " gives " +
-                      std::to_string(centers.size()) + " RBF centres (N/2 + 1); at most " +
-                      std::to_string(RbfFeatures::kMaxCentersPerAxis) + " are supported, i.e. num_states <= " +
-                      std::to_string(2 * RbfFeatures::kMaxCentersPerAxis - 1));
-    return std::make_unique<RbfFeatures>(std::vector<std::vector<double>>{centers}, Eigen::VectorXd::Ones(1),
-                                         params.chain_sigma, true);
+std::unique_ptr<FeatureMap> make_feature_map(const FeatureLayout& layout, const EnvSpec& spec) {
+  require_input(!layout.axes.empty() && static_cast<int>(layout.axes.size()) <= RbfFeatures::kMaxAxes,
+                spec.id + " features: the layout has " + std::to_string(layout.axes.size()) + " axes; expected 1 to " +
+                    std::to_string(RbfFeatures::kMaxAxes));
+  std::vector<std::vector<double>> centers;
+  std::vector<int> components;
+  Eigen::VectorXd scale(static_cast<Eigen::Index>(layout.axes.size()));
+  for (size_t i = 0; i < layout.axes.size(); ++i) {
+    const RbfAxis& axis = layout.axes[i];
+    require_input(axis.component >= 0 && axis.component < spec.observation.dim(),
+                  spec.id + " features: axis " + std::to_string(i) + " reads observation component " +
+                      std::to_string(axis.component) + "; the observation has " +
+                      std::to_string(spec.observation.dim()) + " components");
+    std::vector<double> c = axis.centers;
+    if (axis.grid_step > 0) {
+      const auto component = static_cast<size_t>(axis.component);
+      const double low = spec.observation.low[component];
+      const double last = spec.observation.high[component] + axis.grid_beyond_high;
+      c.clear();
+      for (double x = low; x <= last && c.size() <= RbfFeatures::kMaxCentersPerAxis; x += axis.grid_step)
+        c.push_back(x);
+      const double count = std::floor((last - low) / axis.grid_step) + 1;
+      const std::string bound = axis.grid_bound_param.empty() ? spec.observation.names[component] + "'s high bound"
+                                                               : axis.grid_bound_param;
+      // the largest high bound whose grid still fits: low + step * kMax - beyond, exclusive
+      const double largest = std::ceil(low + axis.grid_step * RbfFeatures::kMaxCentersPerAxis - axis.grid_beyond_high) - 1;
+      require_input(count <= RbfFeatures::kMaxCentersPerAxis,
+                    spec.id + " features: " + bound + " = " + format_double(spec.observation.high[component]) +
+                        " gives " + format_double(count) + " RBF centres (every " + format_double(axis.grid_step) +
+                        " from " + format_double(low) + " to " + format_double(last) + "); at most " +
+                        std::to_string(RbfFeatures::kMaxCentersPerAxis) + " are supported, i.e. " + bound +
+                        " <= " + format_double(largest));
+    }
+    require_input(!c.empty() && c.size() <= RbfFeatures::kMaxCentersPerAxis,
+                  spec.id + " features: axis " + std::to_string(i) + " has " + std::to_string(c.size()) +
+                      " centres; expected 1 to " + std::to_string(RbfFeatures::kMaxCentersPerAxis));
+    centers.push_back(std::move(c));
+    components.push_back(axis.component);
+    scale(static_cast<Eigen::Index>(i)) = axis.scale;
   }
-  if (spec.id == "pendulum") {
-    return std::make_unique<RbfFeatures>(std::vector<std::vector<double>>{{-0.5, 0.0, 0.5}, {-0.5, 0.0, 0.5}},
-                                         Eigen::Vector2d(params.pendulum_theta_scale, params.pendulum_rate_scale),
-                                         params.pendulum_sigma, true);
-  }
-  if (spec.id == "mountain_car") {
-    return std::make_unique<RbfFeatures>(std::vector<std::vector<double>>{{-1.1, -0.6, -0.1, 0.4}, {-0.7, 0.0, 0.7}},
-                                         Eigen::Vector2d(params.car_position_scale, params.car_velocity_scale),
-                                         params.car_sigma, true);
-  }
-  throw InputError("no feature map for environment '" + spec.id + "'; valid: chain, pendulum, mountain_car");
+  return std::make_unique<RbfFeatures>(std::move(centers), scale, layout.sigma, layout.constant,
+                                       std::move(components));
 }
 
 }  // namespace cipg

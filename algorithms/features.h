@@ -1,9 +1,10 @@
 #pragma once
-// State feature maps phi(s) of the paper (SPEC.md section 5), behind one small interface.
+// State feature maps phi(s) behind one small interface, and the layouts tasks declare them by.
 
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -31,9 +32,13 @@ class RbfFeatures final : public FeatureMap {
  public:
   /// Largest number of centres on one axis (compute() keeps the per-axis factors on the stack).
   static constexpr int kMaxCentersPerAxis = 64;
+  /// Largest number of axes.
+  static constexpr int kMaxAxes = 6;
 
-  /// Builds the map from per-component centre lists (in scaled coordinates) and scales (d each).
-  RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::VectorXd scale, double sigma, bool constant);
+  /// Builds the map from per-axis centre lists (in scaled coordinates), scales (d each) and the
+  /// observation component of each axis (default: component i for axis i).
+  RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::VectorXd scale, double sigma, bool constant,
+              std::vector<int> components = {});
 
   int dim() const override { return num_centers_ + (constant_ ? 1 : 0); }
   void compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const override;
@@ -45,6 +50,7 @@ class RbfFeatures final : public FeatureMap {
 
  private:
   std::vector<std::vector<double>> axis_centers_;
+  std::vector<int> components_;
   Eigen::VectorXd inv_scale_;
   double sigma_;
   double inv_two_sigma_sq_;
@@ -52,25 +58,38 @@ class RbfFeatures final : public FeatureMap {
   int num_centers_;
 };
 
-/// Parameters of the paper's feature maps (the grids are the paper's; widths and scales are named).
-struct FeatureParams {
-  double chain_sigma = 4.0;        ///< OPEN (sigma): unreadable in the OCR; 3-5 give the paper's magnitudes
-  double pendulum_sigma = 0.5;     ///< [paper]
-  double pendulum_theta_scale = 1.5707963267948966;  ///< theta normalised by pi/2 [paper + choice]
-  double pendulum_rate_scale = 2.0;  ///< theta_dot normalised by 2 rad/s [choice]
-  double car_sigma = 0.5;          ///< [paper]
-  double car_position_scale = 1.0;  ///< x used raw: the centres span [-1.1, 0.4] [choice]
-  double car_velocity_scale = 0.07; ///< v normalised by v_max [paper]
+/// One observation axis of an RBF grid: which observation component, its normalisation and centres.
+///   z = obs[component] / scale; centres are `centers`, or, when `grid_step` > 0, every `grid_step`
+///   from the observation box's low bound through its high bound plus `grid_beyond_high`.
+struct RbfAxis {
+  int component = 0;               ///< index into the observation
+  std::vector<double> centers;     ///< centres in scaled coordinates (unless grid_step > 0)
+  double grid_step = 0;            ///< > 0: centres spaced on the observation box instead
+  double grid_beyond_high = 0;     ///< how far past the box's high bound the grid reaches
+  std::string grid_bound_param;    ///< the environment parameter that sets the high bound (for messages)
+  double scale = 1;                ///< normalisation of the component
+  std::string scale_param;         ///< parameter name of `scale` ("" = fixed)
+  std::string scale_unit;          ///< unit of `scale`
+  std::string scale_doc;           ///< one line for listings
+};
 
-  /// Registers the fields for listing, validation and assignment.
+/// The feature layout of a task: Gaussian RBFs on a tensor grid over some observation axes, with a
+/// constant feature first; the named width and scales are parameters of every experiment on it.
+struct FeatureLayout {
+  std::vector<RbfAxis> axes;       ///< 1 to RbfFeatures::kMaxAxes axes
+  double sigma = 1;                ///< RBF width in scaled coordinates
+  std::string sigma_param;         ///< parameter name of `sigma` ("" = fixed)
+  std::string sigma_unit;          ///< unit of `sigma`
+  std::string sigma_doc;           ///< one line for listings
+  bool constant = true;            ///< prepend the constant feature 1
+
+  /// Registers the named width and scales for listing, validation and assignment.
   void bind(ParamList& p);
 };
 
-/// The paper's feature map for environment `spec.id`:
-///   chain (n = N/2 + 2 = 12): [1, RBF centres s = 1, 3, ..., N + 1, width chain_sigma]
-///   pendulum (n = 10): [1, 9 RBFs on {-0.5, 0, 0.5}^2 of (theta / (pi/2), theta_dot / 2)]
-///   mountain_car (n = 13): [1, 12 RBFs on {-1.1, -0.6, -0.1, 0.4} x {-0.7, 0, 0.7} of (x, v / 0.07)]
-/// Throws InputError for an environment without a feature map, or a chain too long for its grid.
-std::unique_ptr<FeatureMap> make_feature_map(const EnvSpec& spec, const FeatureParams& params);
+/// The feature map of `layout` for an environment described by `spec`:
+///   phi(s) = [1, exp(-||z - c_k||^2 / (2 sigma^2)) for every grid point c_k]
+/// Throws InputError when an axis names no observation component or its grid is too large.
+std::unique_ptr<FeatureMap> make_feature_map(const FeatureLayout& layout, const EnvSpec& spec);
 
 }  // namespace cipg

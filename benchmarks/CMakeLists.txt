@@ -1,7 +1,7 @@
 # The `cipg` executable (the paper's experiments, figures and tables) and the Google Benchmark suite.
 add_executable(cipg cipg/main.cc cipg/cmd_envs.cc cipg/cmd_rollout.cc cipg/cmd_run.cc cipg/cmd_figure.cc cipg/cmd_reproduce.cc
                     cipg/cmd_sweep.cc cipg/cmd_render.cc)
-target_link_libraries(cipg PRIVATE cipg_experiments cipg_sweep cipg_render CLI11::CLI11)
+target_link_libraries(cipg PRIVATE cipg_paper cipg_sweep cipg_render CLI11::CLI11)
 
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)

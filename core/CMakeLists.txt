@@ -1,2 +1,2 @@
-add_library(cipg_core STATIC params.cc io.cc)
-target_link_libraries(cipg_core PUBLIC cipg_options cipg_pcg)
+add_library(cipg_core STATIC params.cc io.cc thread_pool.cc)
+target_link_libraries(cipg_core PUBLIC cipg_options cipg_pcg Threads::Threads)

@@ -1,6 +1,7 @@
 #include "envs/registry.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "envs/box2d_mountain_car.h"
@@ -12,53 +13,42 @@
 namespace cipg {
 namespace {
 
-template <class Params, class Env>
-EnvironmentEntry make_entry(std::string id, std::string backend, std::string summary, ParamMap noise_off) {
-  EnvironmentEntry e;
-  e.noise_off = std::move(noise_off);
-  e.id = id;
-  e.backend = backend;
-  e.summary = std::move(summary);
-  e.make = [id, backend](const ParamMap& values) -> std::unique_ptr<Environment> {
-    return std::make_unique<Env>(make_params<Params>(values, id + " (" + backend + ")"));
-  };
-  e.resolve = [id, backend](const ParamMap& values) {
-    Params params = make_params<Params>(values, id + " (" + backend + ")");
-    ParamList list;
-    params.bind(list);
-    return list.ordered_values();
-  };
-  e.params = [] {
-    Params defaults;
-    ParamList list;
-    defaults.bind(list);
-    return list.specs();
-  };
-  return e;
-}
-
-std::vector<EnvironmentEntry> build_registry() {
-  std::vector<EnvironmentEntry> r;
-  r.push_back(make_entry<ChainParams, ChainWalk>("chain", "analytic",
+std::deque<EnvironmentEntry> build_registry() {
+  std::deque<EnvironmentEntry> r;
+  r.push_back(environment_entry<ChainParams, ChainWalk>("chain", "analytic",
                                                  "20-state chain walk (Lagoudakis & Parr), exact tabular model",
                                                  {{"success_probability", "1"}}));
-  r.push_back(make_entry<PendulumParams, Pendulum>("pendulum", "analytic",
+  r.push_back(environment_entry<PendulumParams, Pendulum>("pendulum", "analytic",
                                                    "inverted pendulum on a cart, eq. 31 integrated with RK4",
                                                    {{"noise_amplitude", "0"}}));
-  r.push_back(make_entry<BulletPendulumParams, BulletPendulum>(
+  r.push_back(environment_entry<BulletPendulumParams, BulletPendulum>(
       "pendulum", "bullet", "the same cart-pole simulated by Bullet 3.24 (double precision, btMultiBody)",
       {{"noise_amplitude", "0"}}));
-  r.push_back(make_entry<MountainCarParams, MountainCar>("mountain_car", "analytic", "mountain car, eq. 33", {}));
-  r.push_back(make_entry<Box2DMountainCarParams, Box2DMountainCar>(
+  r.push_back(environment_entry<MountainCarParams, MountainCar>("mountain_car", "analytic", "mountain car, eq. 33", {}));
+  r.push_back(environment_entry<Box2DMountainCarParams, Box2DMountainCar>(
       "mountain_car", "box2d", "the same car sliding on a hill simulated by Box2D 2.4.1", {}));
+  for (auto& e : r)
+    if (e.backend != "analytic") e.sample_cost = 20;  // an engine step costs about 20 analytic ones
   return r;
+}
+
+std::deque<EnvironmentEntry>& registry() {
+  static std::deque<EnvironmentEntry> entries = build_registry();
+  return entries;
 }
 
 }  // namespace
 
-const std::vector<EnvironmentEntry>& environment_registry() {
-  static const std::vector<EnvironmentEntry> registry = build_registry();
-  return registry;
+const std::deque<EnvironmentEntry>& environment_registry() { return registry(); }
+
+void register_environment(EnvironmentEntry entry) {
+  if (entry.id.empty() || entry.backend.empty() || !entry.make || !entry.params || !entry.resolve)
+    throw std::invalid_argument("register_environment: an id, a backend, make, params and resolve are required");
+  for (const auto& e : registry())
+    if (e.id == entry.id && e.backend == entry.backend)
+      throw std::invalid_argument("register_environment: '" + entry.id + "' (" + entry.backend +
+                                  ") is already registered");
+  registry().push_back(std::move(entry));
 }
 
 std::vector<std::string> environment_ids() {

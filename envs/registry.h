@@ -1,6 +1,8 @@
 #pragma once
-// The one factory through which executables, tests and benchmarks build environments.
+// The one factory through which executables, tests and benchmarks build environments, and the
+// registry of (environment, backend) pairs behind it, which user code can add to at run time.
 
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -22,10 +24,43 @@ struct EnvironmentEntry {
   ParamMap noise_off;  ///< parameter values that make the dynamics deterministic
   /// Every parameter's value after applying `values` over the defaults, in binding order.
   std::function<std::vector<std::pair<std::string, std::string>>(const ParamMap&)> resolve;
+  double sample_cost = 0;  ///< extra cost of one step relative to an analytic step, for the scheduler
 };
 
-/// Every registered (environment, backend) pair, in listing order.
-const std::vector<EnvironmentEntry>& environment_registry();
+/// Every registered (environment, backend) pair, in listing order (references stay valid).
+const std::deque<EnvironmentEntry>& environment_registry();
+/// Adds an (environment, backend) pair; throws std::invalid_argument if the pair is taken or lacks
+/// an id, backend or factory. Register before running experiments; a new id also needs a task
+/// (tasks/task.h) to be run by experiments.
+void register_environment(EnvironmentEntry entry);
+
+/// An entry for a parameter struct `Params` (with bind(ParamList&)) and an environment class `Env`
+/// constructible from it: make, params and resolve are filled in.
+template <class Params, class Env>
+EnvironmentEntry environment_entry(std::string id, std::string backend, std::string summary, ParamMap noise_off = {}) {
+  EnvironmentEntry e;
+  e.noise_off = std::move(noise_off);
+  e.id = id;
+  e.backend = backend;
+  e.summary = std::move(summary);
+  const std::string origin = id + " (" + backend + ")";
+  e.make = [origin](const ParamMap& values) -> std::unique_ptr<Environment> {
+    return std::make_unique<Env>(make_params<Params>(values, origin));
+  };
+  e.resolve = [origin](const ParamMap& values) {
+    Params params = make_params<Params>(values, origin);
+    ParamList list;
+    params.bind(list);
+    return list.ordered_values();
+  };
+  e.params = [] {
+    Params defaults;
+    ParamList list;
+    defaults.bind(list);
+    return list.specs();
+  };
+  return e;
+}
 
 /// Builds environment `id` on `backend` with `params` applied over the defaults; an unknown id,
 /// backend or parameter is an InputError listing the valid choices.

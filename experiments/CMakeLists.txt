@@ -1,15 +1,6 @@
-# Experiments: rollouts, runs, the paper's reproduction, reports and plots, built on envs/ and algorithms/.
-add_library(cipg_experiments STATIC rollout.cc stats.cc experiment.cc runner.cc results_io.cc plot.cc jobs.cc fig2.cc reproduce.cc report.cc)
-target_link_libraries(cipg_experiments PUBLIC cipg_algorithms Threads::Threads
+# The run engine: experiments and their runs, the thread pool's scheduling, job folders and
+# resume, statistics, figures, and the result files (run records, tables, configuration, policy
+# files). Built on envs/, algorithms/ and the task table; names no task.
+add_library(cipg_experiments STATIC rollout.cc stats.cc metrics.cc experiment.cc runner.cc results_io.cc plot.cc jobs.cc)
+target_link_libraries(cipg_experiments PUBLIC cipg_tasks Threads::Threads
                                        PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
-
-# Sweeps (cipg sweep): local threads, shards and merges, and the MPI driver. MPI is linked here only
-# (its imported target's headers are system includes), so nothing else depends on it.
-add_library(cipg_sweep STATIC sweep.cc sweep_mpi.cc)
-target_link_libraries(cipg_sweep PUBLIC cipg_experiments PRIVATE tomlplusplus::tomlplusplus)
-if(CIPG_WITH_MPI)
-  target_link_libraries(cipg_sweep PRIVATE MPI::MPI_C)
-  set_source_files_properties(sweep_mpi.cc PROPERTIES COMPILE_DEFINITIONS CIPG_WITH_MPI=1)
-else()
-  set_source_files_properties(sweep_mpi.cc PROPERTIES COMPILE_DEFINITIONS CIPG_WITH_MPI=0)
-endif()

@@ -7,25 +7,15 @@
 
 #include "algorithms/evaluation.h"
 #include "core/error.h"
-#include "envs/chain_walk.h"
+#include "core/hash.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 
 namespace cipg {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr uint64_t kEvalStream = 3;
-
-uint64_t hash_text(const std::string& s) {
-  uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
-int paper_iterations(const std::string& env) {
-  if (env == "pendulum") return 30;
-  return 20;
-}
 
 }  // namespace
 
@@ -58,21 +48,26 @@ ExperimentSpec make_experiment(const std::string& env, const std::string& backen
   spec.env = env;
   spec.backend = backend;
   spec.algorithm = algorithm;
-  const AlgorithmKind kind = parse_algorithm_kind(algorithm);
+  const AlgorithmEntry& entry = find_algorithm(algorithm);
   find_environment(env, backend);  // validates id and backend
+  const Task& task = find_task(env);
   spec.env_params = env_params;
-  spec.iterations = paper_iterations(env);
-  spec.algorithm_params = paper_algorithm_params(kind, env);
+  spec.iterations = task.protocol.iterations;
+  spec.algorithm_params = task.algorithm_params(entry);
+  spec.evaluation.episodes = task.protocol.eval_episodes;
+  spec.evaluation.max_steps = task.protocol.eval_max_steps;
+  spec.features = task.features;
   ParamList list;
   spec.bind(list);
   list.apply(overrides, "experiment " + spec.name());
-  require_input(env != "chain" || spec.algorithm_params.gamma < 1,
-                "experiment " + spec.name() + ": gamma = 1 is invalid on the chain (it never terminates, so V* and "
-                "V^pi are undefined); expected gamma in [0, 1)");
+  if (task.check_params) {
+    const std::string error = task.check_params(spec.algorithm_params);
+    require_input(error.empty(), "experiment " + spec.name() + ": " + error);
+  }
   // validate the environment, evaluation and feature parameters now, not in a worker thread
   const auto train_env = make_environment(env, backend, env_params);
   make_environment(env, backend, evaluation_env_params(spec));
-  make_feature_map(train_env->spec(), spec.features);
+  make_feature_map(spec.features, train_env->spec());
   return spec;
 }
 
@@ -83,31 +78,8 @@ ParamMap evaluation_env_params(const ExperimentSpec& spec) {
 }
 
 unsigned long long run_seed(const ExperimentSpec& spec, int run) {
-  return derive_seed(spec.seed, hash_text(spec.env), static_cast<uint64_t>(run));
+  return derive_seed(spec.seed, fnv1a(spec.env), static_cast<uint64_t>(run));
 }
-
-namespace {
-
-void chain_metrics(const ChainWalk& chain, const FeatureMap& features, const ActorCritic& ac, double gamma,
-                   IterationMetrics& m) {
-  const ChainTabular model = chain.tabular();
-  const int n = chain.params().num_states;
-  const Eigen::VectorXd vstar = chain_optimal_value(model, gamma);
-  Eigen::VectorXd v_hat(n), left(n), phi(features.dim()), probs(2);
-  for (int s = 1; s <= n; ++s) {
-    const double obs = s;
-    features.compute({&obs, 1}, phi);
-    v_hat(s - 1) = ac.critic().value(phi);
-    ac.policy().probabilities(phi, probs);
-    left(s - 1) = probs(kChainLeft);
-  }
-  const Eigen::VectorXd vpi = chain_policy_value(model, left, gamma);
-  m.mse_vstar = (v_hat - vstar).squaredNorm() / n;
-  m.mse_vpi = (v_hat - vpi).squaredNorm() / n;
-  m.left_probability.assign(left.data(), left.data() + n);
-}
-
-}  // namespace
 
 RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going, bool* complete,
                          const std::function<void(int)>& on_iteration) {
@@ -116,34 +88,42 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   result.seed = run_seed(spec, run);
   auto train_env = make_environment(spec.env, spec.backend, spec.env_params);
   const auto eval_env = make_environment(spec.env, spec.backend, evaluation_env_params(spec));
-  const auto features = make_feature_map(train_env->spec(), spec.features);
-  ActorCritic ac(parse_algorithm_kind(spec.algorithm), spec.algorithm_params, *train_env, *features, result.seed);
-  const auto* chain = dynamic_cast<const ChainWalk*>(train_env.get());
+  const auto features = make_feature_map(spec.features, train_env->spec());
+  const Task& task = find_task(spec.env);
+  const EnvSpec& env_spec = train_env->spec();
+  const auto algorithm = find_algorithm(spec.algorithm).make(spec.algorithm_params, algorithm_shape(env_spec, *features));
+  Rng train_rng = training_streams(result.seed, *train_env);
   const bool episodic = eval_env->spec().goal != EnvSpec::Goal::kNone;
 
   auto evaluate = [&](int iteration) {
     const double t0 = thread_cpu_seconds();
     IterationMetrics m;
     m.iteration = iteration;
-    m.samples = ac.total_samples();
-    m.theta_norm = ac.critic().theta().norm();
-    m.u_norm = ac.policy().parameters().norm();
+    m.samples = algorithm->total_samples();
+    const Critic* critic = algorithm->critic();
+    m.theta_norm = critic ? critic->theta().norm() : kNaN;
+    m.u_norm = algorithm->policy().parameters().norm();
     m.train_cpu_seconds = result.train_cpu_seconds;
     m.mean_steps = m.success_rate = m.mse_vstar = m.mse_vpi = kNaN;
     if (episodic && spec.evaluation.episodes > 0) {
-      const EpisodeStats st = evaluate_policy(*eval_env, *features, ac.policy(), spec.evaluation.episodes,
+      const EpisodeStats st = evaluate_policy(*eval_env, *features, algorithm->policy(), spec.evaluation.episodes,
                                               derive_seed(result.seed, kEvalStream, static_cast<uint64_t>(iteration)),
                                               spec.evaluation.greedy);
       m.mean_steps = st.mean_steps;
       m.success_rate = st.success_rate;
     }
-    if (chain) chain_metrics(*chain, *features, ac, spec.algorithm_params.gamma, m);
+    if (task.value_errors && critic) {
+      ValueErrors e = task.value_errors(*train_env, *features, *critic, algorithm->policy(), spec.algorithm_params.gamma);
+      m.mse_vstar = e.mse_vstar;
+      m.mse_vpi = e.mse_vpi;
+      m.left_probability = std::move(e.action0_probability);
+    }
     result.iterations.push_back(std::move(m));
     result.eval_cpu_seconds += thread_cpu_seconds() - t0;
   };
 
   evaluate(0);
-  Eigen::MatrixXd last_completed_policy = ac.policy().parameters();
+  Eigen::MatrixXd last_completed_policy = algorithm->policy().parameters();
   bool finished = true;
   for (int it = 1; it <= spec.iterations; ++it) {
     if (keep_going && !keep_going()) {
@@ -151,15 +131,15 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       break;
     }
     const double t0 = thread_cpu_seconds();
-    const bool ok = ac.run_iteration();
+    const bool ok = algorithm->train_iteration(*train_env, *features, train_rng);
     result.train_cpu_seconds += thread_cpu_seconds() - t0;
     if (!ok) {
       result.diverged = true;
-      result.fault = ac.fault();
-      result.fault_text = ac.fault().describe();
+      result.fault = algorithm->fault();
+      result.fault_text = algorithm->fault().describe();
       break;
     }
-    last_completed_policy = ac.policy().parameters();
+    last_completed_policy = algorithm->policy().parameters();
     evaluate(it);
     if (on_iteration) on_iteration(it);
   }

@@ -8,7 +8,7 @@
 
 #include <Eigen/Dense>
 
-#include "algorithms/actor_critic.h"
+#include "algorithms/algorithm.h"
 #include "algorithms/features.h"
 #include "core/params.h"
 
@@ -16,25 +16,25 @@ namespace cipg {
 
 /// The evaluation protocol's parameters.
 struct EvaluationParams {
-  int episodes = 100;   ///< episodes per evaluation [paper]
+  int episodes = 100;   ///< episodes per evaluation (task protocol)
   bool greedy = false;  ///< OPEN (evaluation policy): stochastic Gibbs (default) or greedy
-  int max_steps = 0;    ///< episode step limit; 0 = the environment's (3000 pendulum, 5000 car) [paper]
+  int max_steps = 0;    ///< episode step limit; 0 = the environment's (task protocol)
 
   /// Registers the fields ("eval_episodes", "eval_greedy", "eval_max_steps").
   void bind(ParamList& p);
 };
 
-/// Everything that defines an experiment; resolve() fills in the paper's defaults.
+/// Everything that defines an experiment; make_experiment fills in the task's protocol.
 struct ExperimentSpec {
   std::string env = "chain";
   std::string backend = "analytic";
   std::string algorithm = "cipg-rrc";
   ParamMap env_params;      ///< environment parameters (validated by the registry)
   int runs = 20;            ///< independent runs [paper]
-  int iterations = 20;      ///< policy iterations per run [paper: chain 20, pendulum 30, car 20]
+  int iterations = 20;      ///< policy iterations per run (task protocol)
   unsigned long long seed = 1;  ///< master seed; run r uses derive_seed(seed, env, r)
   AlgorithmParams algorithm_params;
-  FeatureParams features;
+  FeatureLayout features;   ///< the task's layout; its named width and scales are parameters
   EvaluationParams evaluation;
 
   /// Registers runs, iterations, seed and every algorithm, critic, feature and evaluation parameter.
@@ -43,8 +43,9 @@ struct ExperimentSpec {
   std::string name() const;
 };
 
-/// The paper's experiment of `algorithm` on `env` (iterations, m, gamma, beta_c, xi); `overrides`
-/// (parameter name -> text) are applied on top. Throws InputError on unknown names or bad values.
+/// The experiment of `algorithm` on `env` under the task's protocol (iterations, m, gamma, beta_c,
+/// xi, evaluation); `overrides` (parameter name -> text) are applied on top. Throws InputError on
+/// unknown names or bad values.
 ExperimentSpec make_experiment(const std::string& env, const std::string& backend, const std::string& algorithm,
                                const ParamMap& env_params = {}, const ParamMap& overrides = {});
 
@@ -59,12 +60,12 @@ struct IterationMetrics {
   long long samples = 0;        ///< training samples consumed so far
   double mean_steps = 0;        ///< evaluation: mean episode length
   double success_rate = 0;      ///< evaluation: fraction of successful episodes
-  double mse_vstar = 0;         ///< chain: mean over states of (V_hat - V*)^2
-  double mse_vpi = 0;           ///< chain: mean over states of (V_hat - V^{pi_u})^2
+  double mse_vstar = 0;         ///< exact-model tasks: mean over states of (V_hat - V*)^2
+  double mse_vpi = 0;           ///< exact-model tasks: mean over states of (V_hat - V^{pi_u})^2
   double theta_norm = 0;        ///< ||theta|| of the critic
   double u_norm = 0;            ///< ||u|| of the actor
   double train_cpu_seconds = 0; ///< cumulative training CPU time of this run
-  std::vector<double> left_probability;  ///< chain: P(left | s) for s = 1..N
+  std::vector<double> left_probability;  ///< exact-model tasks: P(action 0 | s) per state (chain: left)
 };
 
 /// Outcome of one run.

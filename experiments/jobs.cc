@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "experiments/metrics.h"
 #include "experiments/plot.h"
 #include "experiments/results_io.h"
 #include "experiments/stats.h"
@@ -28,21 +29,7 @@ std::string run_list(const std::vector<int>& runs) {
 
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs) {
   std::vector<std::string> warnings;
-  struct Metric {
-    const char* name;
-    const char* label;
-    double IterationMetrics::*field;
-  };
-  std::vector<Metric> metrics;
-  if (job.spec.env == "chain") {
-    metrics = {{"mse_vstar", "MSE of V against V*", &IterationMetrics::mse_vstar},
-               {"mse_vpi", "MSE of V against V of the current policy", &IterationMetrics::mse_vpi}};
-  } else {
-    metrics = {{"mean_steps", "mean steps per episode", &IterationMetrics::mean_steps},
-               {"success_rate", "success rate", &IterationMetrics::success_rate}};
-  }
-  metrics.push_back({"theta_norm", "||theta||", &IterationMetrics::theta_norm});
-  for (const Metric& m : metrics) {
+  for (const MetricInfo& m : task_metrics(find_task(job.spec.env), false)) {
     Series s;
     s.title = job.spec.algorithm;
     for (int it = 0; it <= job.spec.iterations; ++it) {

@@ -8,10 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
-#include "experiments/toml_text.h"
+#include "core/toml_text.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 #include "experiments/stats.h"
 
 namespace cipg {
@@ -281,18 +282,19 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
     return node->as_string()->get();
   };
   const std::string env = text_of("env", "");
-  if (env.empty()) throw InputError(origin + ": key 'env' is required (one of: chain, pendulum, mountain_car)");
+  if (env.empty()) throw InputError(origin + ": key 'env' is required (one of: " + join_names(environment_ids()) + ")");
   const std::string backend = text_of("backend", "analytic");
   const std::string algorithm = text_of("algorithm", "");
   if (algorithm.empty())
-    throw InputError(origin + ": key 'algorithm' is required (one of: cipg-rrc, cipg-frrc, rlstd-pg, c-pg)");
+    throw InputError(origin + ": key 'algorithm' is required (one of: " + join_names(algorithm_names()) + ")");
 
   // parameter kinds for type checking
+  const auto env_specs = find_environment(env, backend).params();
   ExperimentSpec probe;
+  probe.features = find_task(env).features;
   ParamList probe_list;
   probe.bind(probe_list);
   const auto param_specs = probe_list.specs();
-  const auto env_specs = find_environment(env, backend).params();
   auto find_spec = [](const std::vector<ParamSpec>& specs, const std::string& key) -> const ParamSpec* {
     for (const auto& s : specs)
       if (s.name == key) return &s;
@@ -365,7 +367,7 @@ PolicyFile parse_policy_text(const std::string& text, const std::string& origin)
     throw InputError("policy file '" + path.string() + "' is malformed: " + e.what());
   }
   auto env = make_environment(p.spec.env, p.spec.backend, p.spec.env_params);
-  const auto features = make_feature_map(env->spec(), p.spec.features);
+  const auto features = make_feature_map(p.spec.features, env->spec());
   if (p.u.rows() != features->dim() || p.u.cols() != env->spec().num_actions())
     throw InputError("policy file '" + path.string() + "' has a " + std::to_string(p.u.rows()) + " x " +
                      std::to_string(p.u.cols()) + " parameter matrix; " + p.spec.env + " needs " +
@@ -376,7 +378,7 @@ PolicyFile parse_policy_text(const std::string& text, const std::string& origin)
 ActionSource policy_actions(const PolicyFile& file, const EnvSpec& env, bool greedy, uint64_t seed) {
   if (env.id != file.spec.env)
     throw InputError("the policy was learned on '" + file.spec.env + "' and cannot drive '" + env.id + "'");
-  std::shared_ptr<FeatureMap> features = make_feature_map(env, file.spec.features);
+  std::shared_ptr<FeatureMap> features = make_feature_map(file.spec.features, env);
   GibbsPolicy policy(features->dim(), env.num_actions());
   policy.parameters() = file.u;
   auto state = std::make_shared<std::tuple<GibbsPolicy, Eigen::VectorXd, Eigen::VectorXd, Rng>>(

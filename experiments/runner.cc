@@ -11,6 +11,10 @@
 #include <numeric>
 #include <thread>
 
+#include "core/thread_pool.h"
+#include "envs/registry.h"
+#include "tasks/task.h"
+
 namespace cipg {
 namespace {
 
@@ -49,13 +53,11 @@ int resolve_threads(int requested) {
 }
 
 double estimated_cost(const ExperimentSpec& spec) {
-  const double n = spec.env == "pendulum" ? 10 : spec.env == "mountain_car" ? 13 : 12;
-  double per_sample = 1.0;
-  if (spec.algorithm == "cipg-rrc") per_sample = 1.0 + n / 3;
-  if (spec.backend != "analytic") per_sample += 20;
-  const double eval_steps = spec.env == "pendulum" ? 300 : spec.env == "mountain_car" ? 600 : 0;
+  const Task& task = find_task(spec.env);
+  const double per_sample = 1.0 + find_algorithm(spec.algorithm).cost_per_feature * task.cost.features +
+                            find_environment(spec.env, spec.backend).sample_cost;
   return spec.iterations * (spec.algorithm_params.samples_per_iteration * per_sample +
-                            spec.evaluation.episodes * eval_steps * 0.2);
+                            spec.evaluation.episodes * task.cost.eval_steps * 0.2);
 }
 
 size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options,
@@ -68,7 +70,6 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
   const double total_cost = std::accumulate(cost.begin(), cost.end(), 0.0);
 
   std::atomic<size_t> next{0};
-  std::function<void()> work;
   std::mutex lock;
   size_t completed = 0;
   double done_cost = 0;  // completed runs plus finished iterations of running ones (under lock)
@@ -85,17 +86,7 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
     std::fflush(stderr);
   };
 
-  std::exception_ptr failure;
-  auto worker = [&] {
-    try {
-      work();
-    } catch (...) {
-      std::lock_guard<std::mutex> g(lock);
-      if (!failure) failure = std::current_exception();
-      request_interrupt();
-    }
-  };
-  work = [&] {
+  auto work = [&] {
     while (!interrupt_requested()) {
       const size_t slot = next.fetch_add(1);
       if (slot >= order.size()) return;
@@ -123,11 +114,13 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
     }
   };
   const int threads = std::min<int>(resolve_threads(options.threads), static_cast<int>(std::max<size_t>(1, tasks.size())));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  try {
+    run_workers(threads, work, request_interrupt);
+  } catch (...) {
+    if (draw) std::fprintf(stderr, "\n");
+    throw;
+  }
   if (draw) std::fprintf(stderr, "\n");
-  if (failure) std::rethrow_exception(failure);
   return completed;
 }
 

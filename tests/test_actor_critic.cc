@@ -8,6 +8,7 @@
 #include "algorithms/policy.h"
 #include "envs/chain_walk.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 #include "experiments/experiment.h"
 #include "experiments/runner.h"
 
@@ -147,16 +148,17 @@ TEST(Cipg, LearnsTheChainsOptimalPolicyAwayFromTheMiddle) {
 
 TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
   auto env = make_environment("chain");
-  auto features = make_feature_map(env->spec(), {});
-  for (AlgorithmKind kind : kAllAlgorithms) {
-    AlgorithmParams p = paper_algorithm_params(kind, "chain");
+  auto features = make_task_features(env->spec());
+  for (const std::string name : {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
+    AlgorithmParams p = task_algorithm_params(name, "chain");
     p.samples_per_iteration = 100;
-    ActorCritic ac(kind, p, *env, *features, 3);
-    ASSERT_TRUE(ac.run_iteration());
-    ASSERT_TRUE(ac.run_iteration());
-    const bool cipg = kind == AlgorithmKind::kCipgRrc || kind == AlgorithmKind::kCipgFrrc;
-    EXPECT_EQ(ac.critic().samples(), cipg ? 100 : 200) << algorithm_name(kind);
-    EXPECT_EQ(ac.total_samples(), 200);
+    const auto ac = make_algorithm(name, p, env->spec(), *features);
+    Rng rng = training_streams(3, *env);
+    ASSERT_TRUE(ac->train_iteration(*env, *features, rng));
+    ASSERT_TRUE(ac->train_iteration(*env, *features, rng));
+    const bool cipg = name == "cipg-rrc" || name == "cipg-frrc";
+    EXPECT_EQ(ac->critic()->samples(), cipg ? 100 : 200) << name;
+    EXPECT_EQ(ac->total_samples(), 200);
   }
 }
 
@@ -164,22 +166,24 @@ TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
 // 1 + v^T P u below 1; a TD(0) step size of 1e6 makes the c-PG critic blow up to infinity.
 TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
   auto env = make_environment("chain");
-  auto features = make_feature_map(env->spec(), {});
-  AlgorithmParams p = paper_algorithm_params(AlgorithmKind::kCipgRrc, "chain");
+  auto features = make_task_features(env->spec());
+  AlgorithmParams p = task_algorithm_params("cipg-rrc", "chain");
   p.critic.min_denominator = 1;
-  ActorCritic critic_fault(AlgorithmKind::kCipgRrc, p, *env, *features, 1);
-  EXPECT_FALSE(critic_fault.run_iteration());
+  ActorCritic critic_fault(ActorCriticVariant::kCipgRrc, p, algorithm_shape(env->spec(), *features));
+  Rng rng = training_streams(1, *env);
+  EXPECT_FALSE(critic_fault.train_iteration(*env, *features, rng));
   EXPECT_EQ(critic_fault.fault().iteration, 1);
   EXPECT_EQ(critic_fault.fault().source, "critic");
   EXPECT_EQ(critic_fault.fault().fault.kind, NumericalFault::Kind::kSmallDenominator);
   EXPECT_GE(critic_fault.fault().fault.sample, 0);
   EXPECT_LT(critic_fault.fault().fault.sample, p.samples_per_iteration);  // counted within the iteration
-  EXPECT_FALSE(critic_fault.run_iteration());  // a faulted learner stays stopped
+  EXPECT_FALSE(critic_fault.train_iteration(*env, *features, rng));  // a faulted learner stays stopped
 
-  p = paper_algorithm_params(AlgorithmKind::kCpg, "chain");
+  p = task_algorithm_params("c-pg", "chain");
   p.critic.td_alpha0 = 1e6;
-  ActorCritic blow_up(AlgorithmKind::kCpg, p, *env, *features, 1);
-  EXPECT_FALSE(blow_up.run_iteration());
+  ActorCritic blow_up(ActorCriticVariant::kCpg, p, algorithm_shape(env->spec(), *features));
+  rng = training_streams(1, *env);
+  EXPECT_FALSE(blow_up.train_iteration(*env, *features, rng));
   EXPECT_EQ(blow_up.fault().source, "critic");
   EXPECT_EQ(blow_up.fault().fault.kind, NumericalFault::Kind::kNonFinite);
   EXPECT_NE(blow_up.fault().describe().find("critic fault in iteration 1: non-finite value"), std::string::npos);
@@ -187,7 +191,7 @@ TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
 
 TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {
   auto env = make_environment("mountain_car", "analytic", {{"max_episode_steps", "300"}});
-  auto features = make_feature_map(env->spec(), {});
+  auto features = make_task_features(env->spec());
   GibbsPolicy reverse(features->dim(), 3);
   reverse.parameters().col(0).setConstant(50);  // always reverse: it rocks near the left wall, never the goal
   const EpisodeStats st = evaluate_policy(*env, *features, reverse, 20, 1, true);
@@ -199,7 +203,7 @@ TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {
             evaluate_policy(*env, *features, uniform, 20, 1, false).mean_steps);  // seeded
   // a pendulum that never fails within the limit is a success
   auto pend = make_environment("pendulum", "analytic", {{"max_episode_steps", "5"}, {"noise_amplitude", "0"}});
-  auto pf = make_feature_map(pend->spec(), {});
+  auto pf = make_task_features(pend->spec());
   GibbsPolicy none(pf->dim(), 3);
   none.parameters().col(1).setConstant(50);  // always "no force" from a near-upright start
   const EpisodeStats ps = evaluate_policy(*pend, *pf, none, 10, 2, true);

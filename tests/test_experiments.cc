@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "experiments/fig2.h"
+#include "paper/fig2.h"
 #include "experiments/results_io.h"
 #include "experiments/stats.h"
 #include "tests/cli_harness.h"

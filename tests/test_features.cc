@@ -4,6 +4,7 @@
 
 #include "algorithms/features.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 
 namespace cipg {
 namespace {
@@ -12,18 +13,16 @@ namespace {
 // and exp(a + b) differ by about |a + b| eps relatively, and |a + b| reaches ~20 far from a centre.
 // Measured worst relative difference 2.3e-15 over 200 training states per environment; bound 2e-14.
 TEST(Features, MatchTheDirectRbfFormulaWithThePapersShapes) {
-  const FeatureParams params;
   struct Case {
     const char* env;
     int n;
     double sigma;
     std::vector<double> scale;
   };
-  for (const Case& c : {Case{"chain", 12, params.chain_sigma, {1.0}},
-                        Case{"pendulum", 10, params.pendulum_sigma, {params.pendulum_theta_scale, params.pendulum_rate_scale}},
-                        Case{"mountain_car", 13, params.car_sigma, {params.car_position_scale, params.car_velocity_scale}}}) {
+  for (const Case& c : {Case{"chain", 12, 4.0, {1.0}}, Case{"pendulum", 10, 0.5, {std::acos(-1.0) / 2, 2.0}},
+                        Case{"mountain_car", 13, 0.5, {1.0, 0.07}}}) {
     auto env = make_environment(c.env);
-    auto f = make_feature_map(env->spec(), params);
+    auto f = make_task_features(env->spec());
     ASSERT_EQ(f->dim(), c.n) << c.env;
     const Eigen::MatrixXd centers = dynamic_cast<const RbfFeatures&>(*f).centers();
     ASSERT_EQ(centers.rows(), c.n - 1);
@@ -53,7 +52,7 @@ TEST(Features, MatchTheDirectRbfFormulaWithThePapersShapes) {
 
 TEST(Features, GridOrderIsTheLastComponentFastest) {
   auto env = make_environment("mountain_car");
-  const Eigen::MatrixXd c = dynamic_cast<const RbfFeatures&>(*make_feature_map(env->spec(), {})).centers();
+  const Eigen::MatrixXd c = dynamic_cast<const RbfFeatures&>(*make_task_features(env->spec())).centers();
   EXPECT_EQ(c(0, 0), -1.1);
   EXPECT_EQ(c(0, 1), -0.7);
   EXPECT_EQ(c(1, 1), 0.0);

@@ -5,6 +5,7 @@
 #include "algorithms/actor_critic.h"
 #include "algorithms/critic.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 #include "tests/alloc_counter.h"
 #include "tests/critic_oracles.h"
 
@@ -31,15 +32,16 @@ TEST(HotLoops, TrainingIterationsDoNotAllocate) {
   if (!testing::allocation_counting_available()) GTEST_SKIP() << "allocation counting needs the plain allocator";
   for (const char* id : {"chain", "pendulum", "mountain_car"}) {
     auto env = make_environment(id);
-    auto features = make_feature_map(env->spec(), {});
-    for (AlgorithmKind kind : kAllAlgorithms) {
-      AlgorithmParams p = paper_algorithm_params(kind, id);
+    auto features = make_task_features(env->spec());
+    for (const auto& entry : algorithm_registry()) {
+      AlgorithmParams p = task_algorithm_params(entry.name, id);
       p.samples_per_iteration = 200;
-      ActorCritic ac(kind, p, *env, *features, 5);
-      ASSERT_TRUE(ac.run_iteration());  // warm
+      const auto ac = make_algorithm(entry.name, p, env->spec(), *features);
+      Rng rng = training_streams(5, *env);
+      ASSERT_TRUE(ac->train_iteration(*env, *features, rng));  // warm
       const long before = testing::allocation_count();
-      ASSERT_TRUE(ac.run_iteration());
-      EXPECT_EQ(testing::allocation_count() - before, 0) << id << " " << algorithm_name(kind);
+      ASSERT_TRUE(ac->train_iteration(*env, *features, rng));
+      EXPECT_EQ(testing::allocation_count() - before, 0) << id << " " << entry.name;
     }
   }
 }
@@ -48,7 +50,7 @@ TEST(HotLoops, EvaluationStepsDoNotAllocate) {
   if (!testing::allocation_counting_available()) GTEST_SKIP() << "allocation counting needs the plain allocator";
   for (const char* id : {"chain", "pendulum", "mountain_car"}) {
     auto env = make_environment(id);
-    auto features = make_feature_map(env->spec(), {});
+    auto features = make_task_features(env->spec());
     GibbsPolicy pi(features->dim(), env->spec().num_actions());
     std::vector<double> obs(env->spec().observation.dim());
     Eigen::VectorXd phi(features->dim()), probs(env->spec().num_actions());

@@ -147,7 +147,7 @@ INSTANTIATE_TEST_SUITE_P(
     Commands, BadInputs,
     ::testing::Values(
         BadInput{"run_unknown_env", {"run", "--env", "cartpole", "--algorithm", "c-pg", "-o", "@DIR/o"}, "unknown environment 'cartpole'"},
-        BadInput{"run_unknown_algorithm", {"run", "--env", "chain", "--algorithm", "ppo", "-o", "@DIR/o"}, "unknown algorithm 'ppo'; valid algorithms: cipg-rrc, cipg-frrc, rlstd-pg, c-pg"},
+        BadInput{"run_unknown_algorithm", {"run", "--env", "chain", "--algorithm", "ppo", "-o", "@DIR/o"}, "unknown algorithm 'ppo'; valid algorithms: c-pg, rlstd-pg, cipg-rrc, cipg-frrc"},
         BadInput{"run_unknown_backend", {"run", "--env", "pendulum", "--backend", "mujoco", "--algorithm", "c-pg", "-o", "@DIR/o"}, "has no backend 'mujoco'"},
         BadInput{"run_unknown_param", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "lr=1", "-o", "@DIR/o"}, "unknown parameter 'lr'; valid parameters: runs"},
         BadInput{"run_bad_value", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "gamma=2", "-o", "@DIR/o"}, "'gamma' = '2' is invalid; expected a finite number in [0, 1]"},
@@ -171,7 +171,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"run_negative_iterations", {"run", "--env", "chain", "--algorithm", "c-pg", "--iterations", "-3", "-o", "@DIR/o"}, "--iterations: Value -3 not in range 0 to 1000000"},
         BadInput{"run_negative_seed", {"run", "--env", "chain", "--algorithm", "c-pg", "--seed", "-5", "-o", "@DIR/o"}, "'seed' = '-5' is invalid"},
         BadInput{"run_negative_threads", {"run", "--env", "chain", "--algorithm", "c-pg", "-j", "-1", "-o", "@DIR/o"}, "--threads: Value -1 not in range 0 to 4096"},
-        BadInput{"run_chain_too_long_for_its_features", {"run", "--env", "chain", "--algorithm", "c-pg", "-p", "num_states=200", "-o", "@DIR/o"}, "101 RBF centres (N/2 + 1); at most 64 are supported, i.e. num_states <= 127"},
+        BadInput{"run_chain_too_long_for_its_features", {"run", "--env", "chain", "--algorithm", "c-pg", "-p", "num_states=200", "-o", "@DIR/o"}, "101 RBF centres (every 2 from 1 to 201); at most 64 are supported, i.e. num_states <= 127"},
         BadInput{"run_eval_max_steps", {"run", "--env", "mountain_car", "--algorithm", "c-pg", "-s", "eval_max_steps=200000000", "-o", "@DIR/o"}, "'eval_max_steps' = '200000000' is invalid"},
         BadInput{"run_gamma_one_on_the_chain", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "gamma=1", "-o", "@DIR/o"}, "gamma = 1 is invalid on the chain"},
         BadInput{"run_zero_min_denominator", {"run", "--env", "chain", "--algorithm", "cipg-rrc", "-s", "critic_min_denominator=0", "-o", "@DIR/o"}, "'critic_min_denominator' = '0' is invalid"},

@@ -17,6 +17,7 @@
 
 #include "algorithms/evaluation.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 #include "experiments/experiment.h"
 
 namespace cipg {
@@ -37,7 +38,7 @@ Parity learn_and_swap(const std::string& env, const std::string& learn_backend, 
   Parity p;
   for (int side = 0; side < 2; ++side) {
     auto e = make_environment(env, side == 0 ? learn_backend : other_backend);
-    auto features = make_feature_map(e->spec(), {});
+    auto features = make_task_features(e->spec());
     GibbsPolicy pi(features->dim(), e->spec().num_actions());
     pi.parameters() = r.final_policy;
     (side == 0 ? p.home : p.away) = evaluate_policy(*e, *features, pi, 50, 99, greedy);

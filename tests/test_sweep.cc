@@ -20,8 +20,8 @@
 #include "core/error.h"
 #include "experiments/results_io.h"
 #include "experiments/stats.h"
-#include "experiments/sweep.h"
-#include "experiments/sweep_mpi.h"
+#include "sweeps/sweep.h"
+#include "sweeps/sweep_mpi.h"
 #include "tests/cli_harness.h"
 
 namespace cipg {
@@ -342,7 +342,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"wrong_type", kBase + "[sweep.grid]\ncritic_xi = [0.1, \"big\"]\n",
                  "bad.toml: sweep.grid.critic_xi[1] has a string value; expected a finite number in [1e-300, "},
         BadSweep{"wrong_type_choice", kBase + "[sweep.grid]\nalgorithm = [\"c-pg\", 3]\n",
-                 "sweep.grid.algorithm[1] has an integer value; expected an algorithm name (one of: cipg-rrc"},
+                 "sweep.grid.algorithm[1] has an integer value; expected an algorithm name (one of: c-pg, rlstd-pg, cipg-rrc, cipg-frrc)"},
         BadSweep{"wrong_type_boolean", kBase + "[sweep.grid]\neval_greedy = [1]\n",
                  "sweep.grid.eval_greedy[0] has an integer value; expected true or false"},
         BadSweep{"wrong_type_env", kBase + "[sweep.grid.env_params]\nreward_timing = [1]\n",

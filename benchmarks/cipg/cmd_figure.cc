@@ -2,7 +2,7 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
-#include "experiments/fig2.h"
+#include "paper/fig2.h"
 
 namespace cipg::cli {
 

@@ -5,7 +5,7 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "envs/registry.h"
-#include "experiments/reproduce.h"
+#include "paper/reproduce.h"
 #include "experiments/results_io.h"
 #include "experiments/runner.h"
 #include "render/episodes.h"

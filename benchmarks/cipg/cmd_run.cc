@@ -3,6 +3,8 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "envs/registry.h"
+#include "tasks/task.h"
 #include "experiments/jobs.h"
 #include "experiments/results_io.h"
 
@@ -30,8 +32,8 @@ int run_run(const RunOptions& o) {
                   "run: --config sets env, backend and algorithm; do not also pass --env, --backend or --algorithm");
     spec = load_experiment_config(o.config, env_params, params);
   } else {
-    require_input(!o.env.empty(), "run: give --config FILE or --env (chain, pendulum, mountain_car)");
-    require_input(!o.algorithm.empty(), "run: give --algorithm (cipg-rrc, cipg-frrc, rlstd-pg, c-pg)");
+    require_input(!o.env.empty(), "run: give --config FILE or --env (" + join_names(environment_ids()) + ")");
+    require_input(!o.algorithm.empty(), "run: give --algorithm (" + join_names(algorithm_names()) + ")");
     spec = make_experiment(o.env, o.backend.empty() ? "analytic" : o.backend, o.algorithm, env_params, params);
   }
   if (o.list_params) {

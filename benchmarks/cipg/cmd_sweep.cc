@@ -2,8 +2,8 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
-#include "experiments/sweep.h"
-#include "experiments/sweep_mpi.h"
+#include "sweeps/sweep.h"
+#include "sweeps/sweep_mpi.h"
 
 namespace cipg::cli {
 

@@ -3,15 +3,32 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "envs/registry.h"
+#include "algorithms/algorithm.h"
 
 namespace {
 
 /// Valid worker-thread counts: 0 means all cores.
 const CLI::Range kThreads(0, 4096);
+
+// ", bullet (pendulum, cartpole), box2d (mountain_car)": the non-analytic backends and their environments
+std::string physics_backends_text() {
+  std::vector<std::pair<std::string, std::vector<std::string>>> backends;
+  for (const auto& e : cipg::environment_registry()) {
+    if (e.backend == "analytic") continue;
+    auto it = std::find_if(backends.begin(), backends.end(), [&](const auto& b) { return b.first == e.backend; });
+    if (it == backends.end()) it = backends.insert(backends.end(), {e.backend, {}});
+    it->second.push_back(e.id);
+  }
+  std::string out;
+  for (const auto& [backend, ids] : backends) out += ", " + backend + " (" + cipg::join_names(ids) + ")";
+  return out;
+}
 
 void add_envs(CLI::App& app, cipg::cli::EnvsOptions& o) {
   auto* cmd = app.add_subcommand("envs", "List environments, their backends and parameters with defaults");
@@ -23,7 +40,7 @@ void add_envs(CLI::App& app, cipg::cli::EnvsOptions& o) {
 void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   auto* cmd = app.add_subcommand("rollout", "Run one episode and write its trajectory as CSV");
   cmd->add_option("--env", o.env, "Environment id (see `cipg envs`)")->required();
-  cmd->add_option("--backend", o.backend, "Backend: analytic, bullet (pendulum), box2d (mountain_car)");
+  cmd->add_option("--backend", o.backend, "Backend: analytic" + physics_backends_text());
   cmd->add_option("-p,--param", o.params, "Environment parameter key=value (repeatable)");
   cmd->add_option("--state", o.state, "Start state v1,v2,... (default: a seeded random start state)");
   cmd->add_option("--actions", o.actions, "Action sequence: indices or names, 'a*k' repeats (e.g. 2*10,0*5)");
@@ -39,9 +56,9 @@ void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
 void add_run(CLI::App& app, cipg::cli::RunOptions& o) {
   auto* cmd = app.add_subcommand("run", "Run one experiment: an algorithm on an environment over independent runs");
   cmd->add_option("-c,--config", o.config, "TOML configuration file (see configs/)");
-  cmd->add_option("--env", o.env, "Environment: chain, pendulum, mountain_car");
-  cmd->add_option("--backend", o.backend, "Backend: analytic (default), bullet (pendulum), box2d (mountain_car)");
-  cmd->add_option("--algorithm", o.algorithm, "Algorithm: cipg-rrc, cipg-frrc, rlstd-pg, c-pg");
+  cmd->add_option("--env", o.env, "Environment: " + cipg::join_names(cipg::environment_ids()));
+  cmd->add_option("--backend", o.backend, "Backend: analytic (default)" + physics_backends_text());
+  cmd->add_option("--algorithm", o.algorithm, "Algorithm: " + cipg::join_names(cipg::algorithm_names()));
   cmd->add_option("-p,--env-param", o.env_params, "Environment parameter key=value (repeatable)");
   cmd->add_option("-s,--set", o.params, "Experiment parameter key=value (repeatable; see --list-params)");
   cmd->add_option("--runs", o.runs, "Independent runs (default 20)")->check(CLI::Range(1, 1000000));
@@ -106,7 +123,7 @@ void add_sweep(CLI::App& app, cipg::cli::SweepCliOptions& o, cipg::cli::SweepMer
 void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
   auto* cmd = app.add_subcommand("render", "Render evaluation episodes off-screen to a video (.mp4, .gif) or PNG frames");
   cmd->add_option("--env", o.env, "Environment id (see `cipg envs`)")->required();
-  cmd->add_option("--backend", o.backend, "Backend: analytic, bullet (pendulum), box2d (mountain_car)");
+  cmd->add_option("--backend", o.backend, "Backend: analytic" + physics_backends_text());
   cmd->add_option("-p,--param", o.params, "Environment parameter key=value (repeatable)");
   cmd->add_option("--state", o.state, "Start state of every episode v1,v2,... (default: seeded random starts)");
   cmd->add_option("--actions", o.actions, "Action sequence replayed in every episode (e.g. 2*10,0*5)");

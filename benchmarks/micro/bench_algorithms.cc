@@ -1,9 +1,9 @@
 // Evaluation rollouts (environment step + features + Gibbs policy) and whole training iterations.
 #include <benchmark/benchmark.h>
 
-#include "algorithms/actor_critic.h"
 #include "algorithms/evaluation.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 
 namespace cipg {
 namespace {
@@ -11,7 +11,7 @@ namespace {
 // One evaluation step: phi(s), pi(.|s), sample a, step; episodes restart when they end.
 void BM_EvalRollout(benchmark::State& state, std::string id, std::string backend) {
   auto env = make_environment(id, backend);
-  auto features = make_feature_map(env->spec(), {});
+  auto features = make_task_features(env->spec());
   GibbsPolicy pi(features->dim(), env->spec().num_actions());
   Rng rng(4);
   for (int i = 0; i < pi.feature_dim(); ++i)
@@ -29,14 +29,15 @@ void BM_EvalRollout(benchmark::State& state, std::string id, std::string backend
 }
 
 // One training iteration of the paper (m i.i.d. samples: sample, set, act, step, critic, actor).
-void BM_TrainingIteration(benchmark::State& state, std::string id, std::string backend, AlgorithmKind kind) {
+void BM_TrainingIteration(benchmark::State& state, std::string id, std::string backend, std::string algorithm) {
   auto env = make_environment(id, backend);
-  auto features = make_feature_map(env->spec(), {});
-  const AlgorithmParams params = paper_algorithm_params(kind, id);
-  ActorCritic ac(kind, params, *env, *features, 1);
+  auto features = make_task_features(env->spec());
+  const AlgorithmParams params = task_algorithm_params(algorithm, id);
+  const auto learner = make_algorithm(algorithm, params, env->spec(), *features);
+  Rng rng = training_streams(1, *env);
   for (auto _ : state) {
-    if (!ac.run_iteration()) {
-      state.SkipWithError(ac.fault().describe().c_str());
+    if (!learner->train_iteration(*env, *features, rng)) {
+      state.SkipWithError(learner->fault().describe().c_str());
       break;
     }
   }
@@ -47,9 +48,9 @@ void BM_TrainingIteration(benchmark::State& state, std::string id, std::string b
 const bool registered = [] {
   for (const auto& e : environment_registry()) {
     benchmark::RegisterBenchmark(("BM_EvalRollout/" + e.id + "/" + e.backend).c_str(), BM_EvalRollout, e.id, e.backend);
-    for (AlgorithmKind k : kAllAlgorithms)
-      benchmark::RegisterBenchmark(("BM_TrainingIteration/" + e.id + "/" + e.backend + "/" + algorithm_name(k)).c_str(),
-                                   BM_TrainingIteration, e.id, e.backend, k)
+    for (const auto& a : algorithm_registry())
+      benchmark::RegisterBenchmark(("BM_TrainingIteration/" + e.id + "/" + e.backend + "/" + a.name).c_str(),
+                                   BM_TrainingIteration, e.id, e.backend, a.name)
           ->Unit(benchmark::kMillisecond);
   }
   return true;

@@ -5,6 +5,7 @@
 #include "algorithms/features.h"
 #include "algorithms/policy.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
 
 namespace cipg {
 namespace {
@@ -61,7 +62,7 @@ BENCHMARK_CAPTURE(BM_Critic_Update, td0, CriticKind::kTd0)->Apply(CriticSizes);
 
 void BM_Features(benchmark::State& state, std::string env_id) {
   auto env = make_environment(env_id);
-  auto features = make_feature_map(env->spec(), {});
+  auto features = make_task_features(env->spec());
   std::vector<double> s(env->spec().state.dim()), obs(env->spec().observation.dim());
   Rng rng(2);
   env->sample_state(rng, s);

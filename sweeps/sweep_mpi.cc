@@ -1,4 +1,4 @@
-#include "experiments/sweep_mpi.h"
+#include "sweeps/sweep_mpi.h"
 
 #include <unistd.h>
 
@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/hash.h"
 #include "core/io.h"
 #include "experiments/results_io.h"
 
@@ -249,13 +250,10 @@ std::vector<Unit> decode_units(const std::string& text, const SweepPlan& plan) {
 
 // Hash of every cell's folder and resolved configuration: equal on all ranks or the run stops.
 long long plan_fingerprint(const SweepPlan& plan) {
-  uint64_t h = 1469598103934665603ULL;
-  auto add = [&h](const std::string& s) {
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  };
+  uint64_t h = fnv1a("");
   for (const auto& cell : plan.cells) {
-    add(cell.folder);
-    add(experiment_config_toml(cell.spec));
+    h = fnv1a(cell.folder, h);
+    h = fnv1a(experiment_config_toml(cell.spec), h);
   }
   return static_cast<long long>(h >> 1);
 }

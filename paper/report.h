@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "experiments/experiment.h"
-#include "experiments/fig2.h"
-#include "experiments/reproduce.h"
+#include "paper/fig2.h"
+#include "paper/profile.h"
 
 namespace cipg {
 
@@ -35,9 +35,14 @@ struct AblationVariant {
 /// step-size clock and evaluation policy).
 std::vector<AblationVariant> ablation_variants();
 
+/// The paper's four algorithms in its order of presentation: c-pg, rlstd-pg, cipg-rrc, cipg-frrc.
+std::vector<std::string> paper_algorithms();
+
 /// Everything the report needs.
 struct ReportContext {
-  ReproduceOptions options;
+  std::string command_line;       ///< the invocation, recorded in REPORT.md
+  std::string backend;            ///< "analytic" or "physics"
+  unsigned long long seed = 1;    ///< master seed
   ReproduceProfile profile;
   std::filesystem::path out;
   const Fig2Result* fig2 = nullptr;

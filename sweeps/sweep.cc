@@ -1,4 +1,4 @@
-#include "experiments/sweep.h"
+#include "sweeps/sweep.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -17,12 +17,15 @@
 
 #include <toml++/toml.h>
 
-#include "algorithms/actor_critic.h"
-#include "experiments/toml_text.h"
+#include "algorithms/algorithm.h"
+#include "core/toml_text.h"
 #include "core/error.h"
+#include "core/hash.h"
 #include "core/io.h"
 #include "core/rng.h"
 #include "envs/registry.h"
+#include "tasks/task.h"
+#include "experiments/metrics.h"
 #include "experiments/plot.h"
 #include "experiments/results_io.h"
 #include "experiments/stats.h"
@@ -36,12 +39,6 @@ constexpr size_t kMaxCells = 100000;
 constexpr int kMaxSamples = 100000;
 constexpr size_t kMaxGroups = 8;  // series per sweep figure before falling back to one scatter
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
 
 // True if `dir` is absent or holds nothing but a lock file.
 bool folder_is_empty(const fs::path& dir) {
@@ -317,6 +314,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
     // an unknown environment is reported when the cells are resolved
   }
   ExperimentSpec probe;
+  if (env_specs) probe.features = find_task(context_env).features;  // the feature parameters of the base task
   ParamList probe_list;
   probe.bind(probe_list);
   const std::vector<ParamSpec> param_specs = probe_list.specs();
@@ -337,7 +335,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
       t.kind = ParamSpec::Kind::kChoice;
       if (a.name == "env") t.valid = "an environment name (one of: " + join_names(environment_ids(), ", ") + ")";
       if (a.name == "backend") t.valid = "a backend name (analytic, bullet, box2d)";
-      if (a.name == "algorithm") t.valid = "an algorithm name (one of: cipg-rrc, cipg-frrc, rlstd-pg, c-pg)";
+      if (a.name == "algorithm") t.valid = "an algorithm name (one of: " + join_names(algorithm_names()) + ")";
       return t;
     }
     if (a.name.rfind(kEnvPrefix, 0) == 0) {
@@ -388,7 +386,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
           value = probe_list.get(a.name);
         } else if (a.name == "algorithm") {
           try {
-            parse_algorithm_kind(value);
+            find_algorithm(value);
           } catch (const InputError& e) {
             throw InputError(origin + ": " + where + ": " + e.what());
           }
@@ -779,25 +777,7 @@ SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>&
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-struct SweepMetric {
-  const char* name;
-  const char* label;
-  double IterationMetrics::*field;
-};
-
-std::vector<SweepMetric> sweep_metrics(const std::string& env) {
-  std::vector<SweepMetric> m;
-  if (env == "chain") {
-    m = {{"mse_vstar", "MSE of V against V*", &IterationMetrics::mse_vstar},
-         {"mse_vpi", "MSE of V against V of the current policy", &IterationMetrics::mse_vpi}};
-  } else {
-    m = {{"mean_steps", "mean steps per episode", &IterationMetrics::mean_steps},
-         {"success_rate", "success rate", &IterationMetrics::success_rate}};
-  }
-  m.push_back({"theta_norm", "||theta||", &IterationMetrics::theta_norm});
-  m.push_back({"u_norm", "||u||", &IterationMetrics::u_norm});
-  return m;
-}
+std::vector<MetricInfo> sweep_metrics(const std::string& env) { return task_metrics(find_task(env), true); }
 
 // One cell's statistics of one metric over its non-diverged runs.
 struct CellMetric {
@@ -853,7 +833,7 @@ void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::
       train += r.train_cpu_seconds;
       eval += r.eval_cpu_seconds;
     }
-    for (const SweepMetric& metric : sweep_metrics(cell.spec.env)) {
+    for (const MetricInfo& metric : sweep_metrics(cell.spec.env)) {
       const CellMetric m = cell_metric(cell.spec, runs[c], metric.field);
       s << cell.index << ',' << cell.folder;
       for (const auto& v : cell.values) s << ',' << v;
@@ -869,22 +849,20 @@ void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::
 std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const fs::path& out,
                                              const std::vector<std::vector<RunResult>>& runs) {
   std::vector<std::string> warnings;
-  std::vector<SweepMetric> metrics;  // union over the cells' environments, in a fixed order
-  for (const char* env : {"chain", "pendulum"})
-    for (const SweepMetric& m : sweep_metrics(env)) {
-      bool used = false, listed = false;
-      for (const auto& cell : plan.cells)
-        for (const SweepMetric& cm : sweep_metrics(cell.spec.env)) used = used || std::string(cm.name) == m.name;
-      for (const auto& l : metrics) listed = listed || std::string(l.name) == m.name;
-      if (used && !listed) metrics.push_back(m);
-    }
+  std::vector<MetricInfo> metrics;  // union over the cells' tasks, in the catalogue's order
+  for (const MetricInfo& m : metric_catalogue()) {
+    bool used = false;
+    for (const auto& cell : plan.cells)
+      for (const MetricInfo& cm : sweep_metrics(cell.spec.env)) used = used || std::string(cm.name) == m.name;
+    if (used) metrics.push_back(m);
+  }
   bool same_iterations = true;
   for (const auto& cell : plan.cells) same_iterations = same_iterations && cell.spec.iterations == plan.cells[0].spec.iterations;
-  for (const SweepMetric& metric : metrics) {
+  for (const MetricInfo& metric : metrics) {
     std::vector<std::optional<CellMetric>> stats(plan.cells.size());
     for (size_t c = 0; c < plan.cells.size(); ++c) {
       bool applies = false;
-      for (const SweepMetric& cm : sweep_metrics(plan.cells[c].spec.env)) applies = applies || std::string(cm.name) == metric.name;
+      for (const MetricInfo& cm : sweep_metrics(plan.cells[c].spec.env)) applies = applies || std::string(cm.name) == metric.name;
       if (applies) stats[c] = cell_metric(plan.cells[c].spec, runs[c], metric.field);
     }
     for (size_t a = 0; a < plan.axes.size(); ++a) {

@@ -25,7 +25,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "experiments/sweep.h"
+#include "sweeps/sweep.h"
 
 namespace cipg {
 

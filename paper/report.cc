@@ -1,4 +1,4 @@
-#include "experiments/report.h"
+#include "paper/report.h"
 
 #include <unistd.h>
 
@@ -20,6 +20,13 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* kAlgorithms[] = {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"};
+
+// iterations of the main experiments on `env` (every algorithm runs the same number)
+int task_iterations(const ReportContext& ctx, const std::string& env) {
+  for (const auto& j : *ctx.jobs)
+    if (j.variant.empty() && j.spec.env == env) return j.spec.iterations;
+  return 0;
+}
 
 // --- looking results up ------------------------------------------------------------------------
 const ReportJob* find_job(const ReportContext& ctx, const std::string& variant, const std::string& env,
@@ -123,6 +130,8 @@ void add_warning(std::vector<std::string>& w, bool ok, const std::string& error)
 }
 
 }  // namespace
+
+std::vector<std::string> paper_algorithms() { return {std::begin(kAlgorithms), std::end(kAlgorithms)}; }
 
 std::vector<AblationVariant> ablation_variants() {
   const std::vector<std::string> all = {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"};
@@ -292,7 +301,7 @@ void write_report(const ReportContext& ctx) {
 
   // ---- Fig. 3 / 4 (chain) ----
   auto chain = [&](const char* a) { return find_job(ctx, "", "chain", "analytic", a); };
-  const int chain_its = ctx.profile.chain_iterations;
+  const int chain_its = task_iterations(ctx, "chain");
   {
     std::string ours;
     bool ok = true;
@@ -355,7 +364,7 @@ void write_report(const ReportContext& ctx) {
     auto pend = [&](const char* a) { return find_job(ctx, "", "pendulum", backend, a); };
     if (!pend("cipg-rrc")) continue;
     const std::string tag = std::string(" [") + backend + "]";
-    const int its = ctx.profile.pendulum_iterations;
+    const int its = task_iterations(ctx, "pendulum");
     const MeanInterval steps = metric_at(pend("cipg-rrc"), 30, &IterationMetrics::mean_steps);
     const MeanInterval succ = metric_at(pend("cipg-rrc"), 30, &IterationMetrics::success_rate);
     const std::string short_profile = "profile has " + std::to_string(its) + " iterations";
@@ -389,7 +398,7 @@ void write_report(const ReportContext& ctx) {
     auto car = [&](const char* a) { return find_job(ctx, "", "mountain_car", backend, a); };
     if (!car("cipg-rrc")) continue;
     const std::string tag = std::string(" [") + backend + "]";
-    const int its = ctx.profile.car_iterations;
+    const int its = task_iterations(ctx, "mountain_car");
     const std::string short_profile = "profile has " + std::to_string(its) + " iterations";
     std::string ours;
     bool ok = true;
@@ -475,12 +484,17 @@ void write_report(const ReportContext& ctx) {
     else ++not_comp;
   }
   md << "# Reproduction report: CIPG with RRC/FRRC critics (Li & Li, TNNLS)\n\n";
-  md << "- command: `" << ctx.options.command_line << "`\n";
+  std::string its_text, samples, ids;
+  for (const auto& id : paper_task_ids()) {
+    const Task& task = find_task(id);
+    ids += (ids.empty() ? "" : "/") + id;
+    its_text += (its_text.empty() ? "" : "/") + std::to_string(ctx.profile.task_iterations(task));
+    samples += (samples.empty() ? "" : "/") + std::to_string(ctx.profile.task_samples(task));
+  }
+  md << "- command: `" << ctx.command_line << "`\n";
   md << "- profile: **" << ctx.profile.name << "** (" << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes
-     << " evaluation episodes, iterations chain/pendulum/car " << ctx.profile.chain_iterations << "/"
-     << ctx.profile.pendulum_iterations << "/" << ctx.profile.car_iterations << ", samples per iteration "
-     << ctx.profile.chain_samples << "/" << ctx.profile.pendulum_samples << "/" << ctx.profile.car_samples
-     << "); backend: " << ctx.options.backend << "; master seed " << ctx.options.seed << "\n";
+     << " evaluation episodes, iterations " << ids << " " << its_text << ", samples per iteration " << samples
+     << "); backend: " << ctx.backend << "; master seed " << ctx.seed << "\n";
   md << "- machine: " << cpu << ", " << sysconf(_SC_NPROCESSORS_ONLN) << " logical CPUs; finished " << date << "\n";
   md << "- wall time " << fmt(ctx.wall_seconds, 4) << " s; " << ctx.computed << " runs computed, " << ctx.reused
      << " reused from an earlier interrupted invocation\n\n";
@@ -509,7 +523,7 @@ void write_report(const ReportContext& ctx) {
   md << "\n## Figures\n\n";
   md << "![Fig. 2](fig2/fig2.png)\n\n![Fig. 3](figures/fig3.png)\n\n![Fig. 4](figures/fig4-cipg-rrc.png)\n\n";
   for (const char* stem : {"fig6", "fig7", "fig9", "fig10"}) md << "![" << stem << "](figures/" << stem << ".png)\n\n";
-  if (ctx.options.backend == "physics")
+  if (ctx.backend == "physics")
     for (const char* stem : {"fig6-bullet", "fig7-bullet", "fig9-box2d", "fig10-box2d"})
       md << "![" << stem << "](figures/" << stem << ".png)\n\n";
   if (!ctx.videos.empty()) {
@@ -564,7 +578,7 @@ void write_report(const ReportContext& ctx) {
       if (v.env == "chain")
         for (const auto& a : v.algorithms) chain_row(v.title, find_job(ctx, v.id, "chain", "analytic", a));
     for (const char* env : {"pendulum", "mountain_car"}) {
-      const int its = std::string(env) == "pendulum" ? ctx.profile.pendulum_iterations : ctx.profile.car_iterations;
+      const int its = task_iterations(ctx, env);
       md << "\n### " << (std::string(env) == "pendulum" ? "Inverted pendulum" : "Mountain car")
          << "\n\n| variant | algorithm | mean steps after " << its << " | success after " << its
          << " |\n|---|---|---|---|\n";

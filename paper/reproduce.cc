@@ -1,5 +1,6 @@
-#include "experiments/reproduce.h"
+#include "paper/reproduce.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -11,14 +12,23 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "envs/registry.h"
-#include "experiments/fig2.h"
+#include "paper/fig2.h"
 #include "experiments/jobs.h"
 #include "experiments/plot.h"
-#include "experiments/report.h"
+#include "paper/report.h"
 #include "experiments/stats.h"
 
 namespace cipg {
 namespace fs = std::filesystem;
+
+int ReproduceProfile::task_iterations(const Task& task) const {
+  if (iterations > 0) return iterations;
+  return std::max(1, static_cast<int>(std::lround(task.protocol.iterations * iteration_fraction)));
+}
+
+int ReproduceProfile::task_samples(const Task& task) const {
+  return samples > 0 ? samples : task.protocol.samples_per_iteration;
+}
 
 ReproduceProfile reproduce_profile(const std::string& name) {
   ReproduceProfile p;
@@ -27,9 +37,7 @@ ReproduceProfile reproduce_profile(const std::string& name) {
   if (name == "quick") {
     p.runs = 5;
     p.eval_episodes = 20;
-    p.chain_iterations = 10;
-    p.pendulum_iterations = 15;
-    p.car_iterations = 10;
+    p.iteration_fraction = 0.5;
     p.fig2_runs = 10;
     p.ablation_runs = 3;
     p.ablation_episodes = 10;
@@ -38,54 +46,40 @@ ReproduceProfile reproduce_profile(const std::string& name) {
   if (name == "tiny") {
     p.runs = 2;
     p.eval_episodes = 2;
-    p.chain_iterations = p.pendulum_iterations = p.car_iterations = 2;
-    p.chain_samples = p.pendulum_samples = p.car_samples = 200;
+    p.iterations = 2;
+    p.samples = 200;
     p.fig2_runs = 2;
     p.fig2_samples = 500;
     p.ablation_runs = 1;
     p.ablation_episodes = 2;
     return p;
   }
-  throw InputError("unknown profile '" + name + "'; valid profiles: paper, quick, tiny");
+  throw InputError("unknown profile '" + name + "'; valid profiles: " + join_names(reproduce_profile_names()));
 }
 
 std::vector<std::string> reproduce_profile_names() { return {"paper", "quick", "tiny"}; }
 
 namespace {
 
-const char* kEnvs[] = {"chain", "pendulum", "mountain_car"};
-
-std::string physics_backend(const std::string& env) {
-  if (env == "pendulum") return "bullet";
-  if (env == "mountain_car") return "box2d";
-  return "analytic";
-}
-
-ParamMap profile_overrides(const ReproduceProfile& p, const std::string& env, unsigned long long seed, bool ablation) {
+ParamMap profile_overrides(const ReproduceProfile& p, const Task& task, unsigned long long seed, bool ablation) {
   ParamMap o;
   o["runs"] = std::to_string(ablation ? p.ablation_runs : p.runs);
   o["eval_episodes"] = std::to_string(ablation ? p.ablation_episodes : p.eval_episodes);
   o["seed"] = std::to_string(seed);
-  if (env == "chain") {
-    o["iterations"] = std::to_string(p.chain_iterations);
-    o["samples_per_iteration"] = std::to_string(p.chain_samples);
-  } else if (env == "pendulum") {
-    o["iterations"] = std::to_string(p.pendulum_iterations);
-    o["samples_per_iteration"] = std::to_string(p.pendulum_samples);
-  } else {
-    o["iterations"] = std::to_string(p.car_iterations);
-    o["samples_per_iteration"] = std::to_string(p.car_samples);
-  }
+  o["iterations"] = std::to_string(p.task_iterations(task));
+  o["samples_per_iteration"] = std::to_string(p.task_samples(task));
   return o;
 }
 
 std::string reproduce_config_text(const ReproduceOptions& o, const ReproduceProfile& p) {
   std::ostringstream s;
   s << "# cipg reproduce invocation\nprofile = \"" << p.name << "\"\nbackend = \"" << o.backend << "\"\nseed = " << o.seed
-    << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << "\nchain_iterations = " << p.chain_iterations
-    << "\npendulum_iterations = " << p.pendulum_iterations << "\ncar_iterations = " << p.car_iterations
-    << "\nchain_samples = " << p.chain_samples << "\npendulum_samples = " << p.pendulum_samples
-    << "\ncar_samples = " << p.car_samples << "\nfig2_runs = " << p.fig2_runs << "\nfig2_samples = " << p.fig2_samples
+    << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << '\n';
+  for (const auto& id : paper_task_ids()) {
+    const Task& task = find_task(id);
+    s << id << "_iterations = " << p.task_iterations(task) << '\n' << id << "_samples = " << p.task_samples(task) << '\n';
+  }
+  s << "fig2_runs = " << p.fig2_runs << "\nfig2_samples = " << p.fig2_samples
     << "\nablations = " << (p.ablations ? "true" : "false") << "\nablation_runs = " << p.ablation_runs
     << "\nablation_episodes = " << p.ablation_episodes << '\n';
   return s.str();
@@ -119,22 +113,22 @@ int reproduce(const ReproduceOptions& o) {
   std::vector<ReportJob> report_jobs;
   auto add = [&](const std::string& variant, const std::string& env, const std::string& backend,
                  const std::string& algorithm, const ParamMap& env_params, ParamMap overrides, bool ablation) {
-    for (const auto& [k, v] : profile_overrides(profile, env, o.seed, ablation))
+    for (const auto& [k, v] : profile_overrides(profile, find_task(env), o.seed, ablation))
       if (!overrides.count(k)) overrides[k] = v;
     ExperimentSpec spec = make_experiment(env, backend, algorithm, env_params, overrides);
     const fs::path dir = variant.empty() ? out / spec.name() : out / "ablations" / variant / spec.name();
     jobs.push_back({spec, dir});
     report_jobs.push_back({variant, spec, dir, {}});
   };
-  for (const char* env : kEnvs) {
+  for (const auto& env : paper_task_ids()) {
+    const Task& task = find_task(env);
     std::vector<std::string> backends = {"analytic"};
-    if (o.backend == "physics" && std::string(env) != "chain") {
-      const std::string pb = physics_backend(env);
-      find_environment(env, pb);  // a clear error if the physics backend is not built
-      backends.push_back(pb);
+    if (o.backend == "physics" && !task.physics_backend.empty()) {
+      find_environment(env, task.physics_backend);  // a clear error if the physics backend is not built
+      backends.push_back(task.physics_backend);
     }
     for (const auto& backend : backends)
-      for (AlgorithmKind k : kAllAlgorithms) add("", env, backend, algorithm_name(k), {}, {}, false);
+      for (const auto& algorithm : paper_algorithms()) add("", env, backend, algorithm, {}, {}, false);
   }
   if (profile.ablations) {
     for (const auto& v : ablation_variants()) {
@@ -174,7 +168,9 @@ int reproduce(const ReproduceOptions& o) {
   for (size_t j = 0; j < jobs.size(); ++j) report_jobs[j].runs = std::move(outcome.runs[j]);
 
   ReportContext ctx;
-  ctx.options = o;
+  ctx.command_line = o.command_line;
+  ctx.backend = o.backend;
+  ctx.seed = o.seed;
   ctx.profile = profile;
   ctx.out = out;
   ctx.fig2 = &fig2_result;

@@ -1,13 +1,13 @@
-#include "experiments/fig2.h"
+#include "paper/fig2.h"
 
 #include <atomic>
 #include <cmath>
 #include <sstream>
-#include <thread>
 
 #include "algorithms/critic.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "core/thread_pool.h"
 #include "envs/chain_walk.h"
 #include "envs/registry.h"
 #include "experiments/plot.h"
@@ -60,7 +60,7 @@ std::vector<std::vector<std::pair<double, double>>> one_run(const Fig2Params& p,
   auto env = make_environment("chain", "analytic", env_params);
   env->seed(derive_seed(seed, 2));
   Rng rng(derive_seed(seed, 1));
-  const auto features = make_feature_map(env->spec(), p.features);
+  const auto features = make_feature_map(p.features, env->spec());
   const int n = features->dim();
   const int n_states = static_cast<int>(env->spec().state.high[0]);
   const auto list = setups(p);
@@ -122,16 +122,17 @@ Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads
   require_input(p.record_every <= p.samples, "figure fig2: record_every (" + std::to_string(p.record_every) +
                                                   ") must not exceed samples (" + std::to_string(p.samples) +
                                                   "): no norm would be recorded");
-  make_feature_map(make_environment("chain", "analytic", env_params)->spec(), p.features);  // validate before the workers
+  make_feature_map(p.features, make_environment("chain", "analytic", env_params)->spec());  // validate before the workers
   std::vector<std::vector<std::vector<std::pair<double, double>>>> per_run(static_cast<size_t>(p.runs));
   std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int r = next++; r < p.runs; r = next++)
-      per_run[static_cast<size_t>(r)] = one_run(p, env_params, derive_seed(p.seed, 0xF162, static_cast<uint64_t>(r)));
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min(resolve_threads(threads), p.runs); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  std::atomic<bool> failed{false};
+  run_workers(
+      std::min(resolve_threads(threads), p.runs),
+      [&] {
+        for (int r = next++; r < p.runs && !failed; r = next++)
+          per_run[static_cast<size_t>(r)] = one_run(p, env_params, derive_seed(p.seed, 0xF162, static_cast<uint64_t>(r)));
+      },
+      [&] { failed = true; });
 
   Fig2Result result;
   const int records = p.samples / p.record_every;

@@ -10,27 +10,9 @@
 #include <vector>
 
 #include "core/params.h"
+#include "paper/profile.h"
 
 namespace cipg {
-
-/// How much of the paper's protocol to run.
-struct ReproduceProfile {
-  std::string name;
-  int runs = 20;              ///< independent runs per experiment [paper]
-  int eval_episodes = 100;    ///< evaluation episodes per iteration [paper]
-  int chain_iterations = 20, pendulum_iterations = 30, car_iterations = 20;  ///< [paper]
-  int chain_samples = 1000, pendulum_samples = 3000, car_samples = 1000;     ///< m [paper]
-  int fig2_runs = 20, fig2_samples = 5000;  ///< [paper]
-  bool ablations = true;      ///< run the OPEN-choice ablations
-  int ablation_runs = 10;
-  int ablation_episodes = 20;
-};
-
-/// The named profiles: "paper" (the paper's protocol; also the default), "quick" (reduced, minutes
-/// less), "tiny" (a smoke test of every artefact in seconds). Throws InputError for other names.
-ReproduceProfile reproduce_profile(const std::string& name);
-/// Names of the profiles.
-std::vector<std::string> reproduce_profile_names();
 
 /// Options of one invocation.
 struct ReproduceOptions {

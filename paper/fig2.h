@@ -10,6 +10,7 @@
 #include "algorithms/features.h"
 #include "core/params.h"
 #include "experiments/stats.h"
+#include "tasks/task.h"
 
 namespace cipg {
 
@@ -26,7 +27,7 @@ struct Fig2Params {
   double rc_xi = 0.2;          ///< [paper]
   double rrc_xi = 1e-4;        ///< [paper]
   double frrc_xi = 1e-4;       ///< [paper]; FRRC is run with both weights (literal xi and 2n xi)
-  FeatureParams features;
+  FeatureLayout features = find_task("chain").features;  ///< the chain task's layout (chain_sigma)
 
   /// Registers the fields for listing, validation and assignment.
   void bind(ParamList& p);

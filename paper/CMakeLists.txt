@@ -1,0 +1,3 @@
+# The paper: Fig. 2, `cipg reproduce` and REPORT.md as a table of the paper's claims, on the run engine.
+add_library(cipg_paper STATIC fig2.cc reproduce.cc report.cc)
+target_link_libraries(cipg_paper PUBLIC cipg_experiments)

@@ -1,0 +1,94 @@
+#pragma once
+// The task table: one entry per problem, holding everything about the problem that is not about an
+// engine: its protocol (samples, iterations, gamma, beta_c, xi per algorithm, evaluation), its
+// feature layout, the metrics it reports, the backends it has and its cost for the scheduler.
+//
+// An environment id names a task; the (environment, backend) pairs of envs/registry.h are the
+// engines that simulate it. User code adds a problem with register_environment (one entry per
+// backend) and register_task, without editing cipg's files (docs/extending.md).
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "algorithms/algorithm.h"
+#include "algorithms/features.h"
+#include "envs/environment.h"
+
+namespace cipg {
+
+/// The experimental protocol of a task: the paper's where the paper gives one.
+struct TaskProtocol {
+  int samples_per_iteration = 1000;  ///< m: i.i.d. training samples per iteration
+  int iterations = 20;               ///< policy iterations per run
+  double gamma = 0.9;                ///< discount
+  double beta_c = 100;               ///< actor step-size constant (samples)
+  /// critic_xi per algorithm name; an algorithm not listed uses its registry default.
+  std::vector<std::pair<std::string, double>> xi;
+  int eval_episodes = 100;           ///< evaluation episodes per iteration
+  int eval_max_steps = 0;            ///< evaluation episode limit; 0 = the environment's
+};
+
+/// Errors of a critic's values against the exact ones, for tasks with an exact model.
+struct ValueErrors {
+  double mse_vstar = 0;                     ///< mean over states of (V_hat - V*)^2
+  double mse_vpi = 0;                       ///< mean over states of (V_hat - V^pi)^2
+  std::vector<double> action0_probability;  ///< pi(action 0 | s) per state
+};
+
+/// Relative cost of a task's runs, for the scheduler and progress estimates.
+struct TaskCost {
+  double features = 12;     ///< n used in the per-sample cost (RRC's update is O(n^2))
+  double eval_steps = 0;    ///< typical evaluation episode length (0: no episodes are evaluated)
+};
+
+/// One problem.
+struct Task {
+  std::string id;                     ///< the environment id
+  std::string title;                  ///< one line for listings and reports
+  TaskProtocol protocol;
+  FeatureLayout features;
+  /// What it reports per iteration (names from experiments/metrics.h: mean_steps, success_rate,
+  /// mse_vstar, mse_vpi).
+  std::vector<std::string> metrics;
+  TaskCost cost;
+  bool paper = false;                 ///< part of the paper's experiments (cipg reproduce runs it)
+  std::string physics_backend;        ///< the backend `reproduce --backend physics` adds ("" = none)
+  /// Exact value errors of `critic` and `policy` on `env` (empty where no exact model exists).
+  std::function<ValueErrors(const Environment& env, const FeatureMap& features, const Critic& critic,
+                            const GibbsPolicy& policy, double gamma)>
+      value_errors;
+  /// A rule on the algorithm parameters beyond their ranges; returns an error text or "".
+  std::function<std::string(const AlgorithmParams& params)> check_params;
+
+  /// The algorithm parameters of `algorithm` under this protocol (samples, gamma, beta_c, xi).
+  AlgorithmParams algorithm_params(const AlgorithmEntry& algorithm) const;
+  /// The registered backends of this task's environment.
+  std::vector<std::string> backends() const;
+  /// True if the task reports metric `name`.
+  bool reports(std::string_view name) const;
+};
+
+/// Every registered task, in listing order (references stay valid).
+const std::deque<Task>& task_registry();
+/// Adds a task; throws std::invalid_argument if its id is taken or empty. Register before running
+/// experiments, and register its environment's backends with register_environment.
+void register_task(Task task);
+/// The task of environment `id`; an unknown id is an InputError listing the valid ones.
+const Task& find_task(std::string_view id);
+/// The feature map of the task of `spec.id` with the task's default layout.
+std::unique_ptr<FeatureMap> make_task_features(const EnvSpec& spec);
+/// The parameters of algorithm `algorithm` under the protocol of task `env`.
+AlgorithmParams task_algorithm_params(std::string_view algorithm, std::string_view env);
+/// Algorithm `algorithm` for an environment of `spec` with `features`, with `params`.
+std::unique_ptr<Algorithm> make_algorithm(std::string_view algorithm, const AlgorithmParams& params, const EnvSpec& spec,
+                                          const FeatureMap& features);
+
+/// Ids of the tasks that are part of the paper's experiments, in listing order.
+std::vector<std::string> paper_task_ids();
+
+}  // namespace cipg

@@ -1,0 +1,93 @@
+#include "tasks/task_table.h"
+
+#include <numbers>
+
+namespace cipg {
+namespace {
+
+// critic_xi of the paper's four: 1e-4 for the CIPG critics and TD(0) (which ignores it), 1 for RLSTD.
+const std::vector<std::pair<std::string, double>> kPaperXi = {
+    {"c-pg", 1e-4}, {"rlstd-pg", 1.0}, {"cipg-rrc", 1e-4}, {"cipg-frrc", 1e-4}};
+
+RbfAxis axis(int component, std::vector<double> centers, double scale, std::string param, std::string unit,
+             std::string doc) {
+  RbfAxis a;
+  a.component = component;
+  a.centers = std::move(centers);
+  a.scale = scale;
+  a.scale_param = std::move(param);
+  a.scale_unit = std::move(unit);
+  a.scale_doc = std::move(doc);
+  return a;
+}
+
+FeatureLayout rbf(std::vector<RbfAxis> axes, double sigma, std::string param, std::string doc) {
+  FeatureLayout f;
+  f.axes = std::move(axes);
+  f.sigma = sigma;
+  f.sigma_param = std::move(param);
+  f.sigma_doc = std::move(doc);
+  return f;
+}
+
+Task chain() {
+  Task t;
+  t.id = "chain";
+  t.title = "20-state chain walk (paper Sec. V.A, Figs. 2-4)";
+  t.protocol = {1000, 20, 0.9, 100, kPaperXi, 100, 0};  // [paper]
+  // n = N/2 + 2 = 12: [1, RBFs at s = 1, 3, ..., N + 1]; sigma is OPEN (unreadable in the OCR)
+  RbfAxis states;
+  states.grid_step = 2;
+  states.grid_beyond_high = 1;
+  states.grid_bound_param = "num_states";
+  t.features = rbf({states}, 4.0, "chain_sigma", "RBF width of the chain features (OPEN in the paper)");
+  t.features.sigma_unit = "states";
+  t.metrics = {"mse_vstar", "mse_vpi"};
+  t.cost = {12, 0};
+  t.paper = true;
+  t.value_errors = chain_value_errors;
+  t.check_params = [](const AlgorithmParams& p) -> std::string {
+    if (p.gamma < 1) return "";
+    return "gamma = 1 is invalid on the chain (it never terminates, so V* and V^pi are undefined); expected gamma in "
+           "[0, 1)";
+  };
+  return t;
+}
+
+Task pendulum() {
+  Task t;
+  t.id = "pendulum";
+  t.title = "inverted pendulum on a cart (paper Sec. V.B, Figs. 6-7)";
+  t.protocol = {3000, 30, 0.96, 1000, kPaperXi, 100, 0};  // [paper]; xi OPEN (given for Figs. 2-4 only)
+  // n = 10: [1, 9 RBFs on {-0.5, 0, 0.5}^2 of (theta / (pi/2), theta_dot / 2)]
+  t.features = rbf({axis(0, {-0.5, 0.0, 0.5}, std::numbers::pi / 2, "pendulum_theta_scale", "rad", "theta normalisation"),
+                    axis(1, {-0.5, 0.0, 0.5}, 2.0, "pendulum_rate_scale", "rad/s", "theta_dot normalisation")},
+                   0.5, "pendulum_sigma", "RBF width of the pendulum features");
+  t.metrics = {"mean_steps", "success_rate"};
+  t.cost = {10, 300};
+  t.paper = true;
+  t.physics_backend = "bullet";
+  return t;
+}
+
+Task mountain_car() {
+  Task t;
+  t.id = "mountain_car";
+  t.title = "mountain car (paper Sec. V.C, Figs. 9-10)";
+  t.protocol = {1000, 20, 0.99, 1000, kPaperXi, 100, 0};  // [paper]; gamma and xi OPEN
+  // n = 13: [1, 12 RBFs on {-1.1, -0.6, -0.1, 0.4} x {-0.7, 0, 0.7} of (x, v / 0.07)]
+  t.features = rbf({axis(0, {-1.1, -0.6, -0.1, 0.4}, 1.0, "car_position_scale", "unit", "x normalisation"),
+                    axis(1, {-0.7, 0.0, 0.7}, 0.07, "car_velocity_scale", "unit/step", "v normalisation")},
+                   0.5, "car_sigma", "RBF width of the mountain-car features");
+  t.metrics = {"mean_steps", "success_rate"};
+  t.cost = {13, 600};
+  t.paper = true;
+  t.physics_backend = "box2d";
+  return t;
+}
+
+}  // namespace
+
+std::vector<Task> builtin_tasks() { return {chain(), pendulum(), mountain_car()}; }
+
+}  // namespace cipg
