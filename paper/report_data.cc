@@ -1,0 +1,106 @@
+#include "paper/report_data.h"
+
+#include <cmath>
+#include <iterator>
+#include <sstream>
+
+namespace cipg {
+namespace report {
+
+int task_iterations(const ReportContext& ctx, const std::string& env) {
+  for (const auto& j : *ctx.jobs)
+    if (j.variant.empty() && j.spec.env == env) return j.spec.iterations;
+  return 0;
+}
+
+const ReportJob* find_job(const ReportContext& ctx, const std::string& variant, const std::string& env,
+                          const std::string& backend, const std::string& algorithm) {
+  for (const auto& j : *ctx.jobs)
+    if (j.variant == variant && j.spec.env == env && j.spec.backend == backend && j.spec.algorithm == algorithm)
+      return &j;
+  return nullptr;
+}
+
+MeanInterval metric_at(const ReportJob* job, int iteration, double IterationMetrics::*field) {
+  if (!job) return mean_interval({});
+  std::vector<double> v;
+  for (const auto& r : job->runs)
+    if (!r.diverged && iteration < static_cast<int>(r.iterations.size())) v.push_back(r.iterations[iteration].*field);
+  return mean_interval(v);
+}
+
+double metric_mean_over(const ReportJob* job, int from, int to, double IterationMetrics::*field) {
+  double sum = 0;
+  int n = 0;
+  for (int it = from; it <= to; ++it) {
+    const MeanInterval m = metric_at(job, it, field);
+    if (m.n > 0) {
+      sum += m.mean;
+      ++n;
+    }
+  }
+  return n ? sum / n : kNaN;
+}
+
+std::vector<double> optimal_action_probability(const ReportJob* job, int iteration) {
+  std::vector<double> out;
+  if (!job) return out;
+  std::vector<std::vector<double>> per_state;
+  for (const auto& r : job->runs) {
+    if (r.diverged || iteration >= static_cast<int>(r.iterations.size())) continue;
+    const auto& left = r.iterations[iteration].left_probability;
+    per_state.resize(left.size());
+    const size_t n = left.size();
+    for (size_t s = 0; s < n; ++s) per_state[s].push_back(2 * s < n ? left[s] : 1.0 - left[s]);
+  }
+  for (const auto& v : per_state) out.push_back(mean_interval(v).mean);
+  return out;
+}
+
+double mean_train_seconds(const ReportJob* job) {
+  if (!job || job->runs.empty()) return kNaN;
+  double s = 0;
+  for (const auto& r : job->runs) s += r.train_cpu_seconds;
+  return s / static_cast<double>(job->runs.size());
+}
+
+Fig2Checkpoints fig2_checkpoints(const Fig2Params& params) {
+  const int end = params.samples;
+  return {std::max(params.record_every, end / 10), std::max(params.record_every, end / 5), end};
+}
+
+double fig2_norm_at(const Fig2Result& f2, const std::string& critic, int k) {
+  const NormCurve& c = f2.curve(critic);
+  for (size_t i = 0; i < f2.sample_counts.size(); ++i)
+    if (f2.sample_counts[i] >= k) return c.theta_norm[i].mean;
+  return c.theta_norm.back().mean;
+}
+
+std::span<const PaperTime> paper_table1() {
+  static const PaperTime times[] = {{"chain", {kNaN, kNaN, 5.27, 3.68}},
+                                    {"pendulum", {30.39, 40.34, 127.08, 47.89}},
+                                    {"mountain_car", {4.29, 5.16, 10.67, 6.53}}};
+  return times;
+}
+
+std::string fmt(double x, int digits) {
+  if (!std::isfinite(x)) return "n/a";
+  std::ostringstream s;
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+std::string fmt_mi(const MeanInterval& m, int digits) {
+  if (m.n == 0) return "n/a";
+  if (m.n < 2) return fmt(m.mean, digits);
+  return fmt(m.mean, digits) + " [" + fmt(m.low, digits) + ", " + fmt(m.high, digits) + "]";
+}
+
+}  // namespace report
+
+std::vector<std::string> paper_algorithms() {
+  return {std::begin(report::kAlgorithms), std::end(report::kAlgorithms)};
+}
+
+}  // namespace cipg
