@@ -4,8 +4,12 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "envs/acrobot.h"
 #include "envs/box2d_mountain_car.h"
+#include "envs/bullet_acrobot.h"
+#include "envs/bullet_cartpole.h"
 #include "envs/bullet_pendulum.h"
+#include "envs/cartpole.h"
 #include "envs/chain_walk.h"
 #include "envs/mountain_car.h"
 #include "envs/pendulum.h"
@@ -27,8 +31,18 @@ std::deque<EnvironmentEntry> build_registry() {
   r.push_back(environment_entry<MountainCarParams, MountainCar>("mountain_car", "analytic", "mountain car, eq. 33", {}));
   r.push_back(environment_entry<Box2DMountainCarParams, Box2DMountainCar>(
       "mountain_car", "box2d", "the same car sliding on a hill simulated by Box2D 2.4.1", {}));
+  r.push_back(environment_entry<CartPoleParams, CartPole>("cartpole", "analytic",
+                                                          "Gymnasium CartPole-v1 (Euler, tau 0.02 s, 500 steps)", {}));
+  r.push_back(environment_entry<BulletCartPoleParams, BulletCartPole>(
+      "cartpole", "bullet", "CartPole-v1's cart and pole simulated by Bullet 3.24 (btMultiBody)", {}));
+  r.push_back(environment_entry<AcrobotParams, Acrobot>("acrobot", "analytic",
+                                                        "Gymnasium Acrobot-v1 (book dynamics, one RK4 step of 0.2 s)",
+                                                        {{"torque_noise", "0"}}));
+  r.push_back(environment_entry<BulletAcrobotParams, BulletAcrobot>(
+      "acrobot", "bullet", "Acrobot-v1's two links simulated by Bullet 3.24 (btMultiBody)", {{"torque_noise", "0"}}));
   for (auto& e : r)
     if (e.backend != "analytic") e.sample_cost = 20;  // an engine step costs about 20 analytic ones
+  r[r.size() - 1].sample_cost = 400;                   // the Bullet acrobot takes 35 substeps (~78 us a step)
   return r;
 }
 

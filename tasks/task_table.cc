@@ -86,8 +86,44 @@ Task mountain_car() {
   return t;
 }
 
+// Gymnasium's CartPole-v1: 82 features, RBFs on a 3^4 grid of the scaled observation
+//   (x / 2.4, x_dot / 2, theta / 0.2094, theta_dot / 3), centres {-1, 0, 1}, sigma 0.5 [choice]
+Task cartpole() {
+  Task t;
+  t.id = "cartpole";
+  t.title = "Gymnasium CartPole-v1 (not in the paper)";
+  t.protocol = {1000, 20, 0.95, 1000, kPaperXi, 100, 0};  // [choice] (docs/tasks.md)
+  const std::vector<double> c = {-1.0, 0.0, 1.0};
+  t.features = rbf({axis(0, c, 2.4, "cartpole_x_scale", "m", "x normalisation"),
+                    axis(1, c, 2.0, "cartpole_velocity_scale", "m/s", "x_dot normalisation"),
+                    axis(2, c, 12 * 2 * std::numbers::pi / 360, "cartpole_theta_scale", "rad", "theta normalisation"),
+                    axis(3, c, 3.0, "cartpole_rate_scale", "rad/s", "theta_dot normalisation")},
+                   0.5, "cartpole_sigma", "RBF width of the cart-pole features");
+  t.metrics = {"mean_steps", "success_rate"};
+  t.cost = {82, 200};
+  return t;
+}
+
+// Gymnasium's Acrobot-v1: 37 features, RBFs on (cos th1, sin th1) at {-1, 1} and (dth1 / pi,
+//   dth2 / 2pi) at {-1, 0, 1}, sigma 0.75 [choice]: what an energy-pumping policy needs (the sign of
+//   dth1 and where link 1 points); the second link's angle is left out to keep n small
+Task acrobot() {
+  Task t;
+  t.id = "acrobot";
+  t.title = "Gymnasium Acrobot-v1 (not in the paper)";
+  t.protocol = {1000, 20, 0.95, 1000, kPaperXi, 100, 0};  // [choice] (docs/tasks.md)
+  const std::vector<double> unit = {-1.0, 1.0}, c = {-1.0, 0.0, 1.0};
+  t.features = rbf({axis(0, unit, 1.0, "", "", ""), axis(1, unit, 1.0, "", "", ""),
+                    axis(4, c, std::numbers::pi, "acrobot_rate1_scale", "rad/s", "dtheta1 normalisation"),
+                    axis(5, c, 2 * std::numbers::pi, "acrobot_rate2_scale", "rad/s", "dtheta2 normalisation")},
+                   0.75, "acrobot_sigma", "RBF width of the acrobot features");
+  t.metrics = {"mean_steps", "success_rate"};
+  t.cost = {37, 300};
+  return t;
+}
+
 }  // namespace
 
-std::vector<Task> builtin_tasks() { return {chain(), pendulum(), mountain_car()}; }
+std::vector<Task> builtin_tasks() { return {chain(), pendulum(), mountain_car(), cartpole(), acrobot()}; }
 
 }  // namespace cipg

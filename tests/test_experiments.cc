@@ -88,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"float_for_int", "env = \"chain\"\nalgorithm = \"c-pg\"\nruns = 2.5\n", "'runs' = '2.5' is invalid"},
         BadConfig{"out_of_range", "env = \"chain\"\nalgorithm = \"c-pg\"\ngamma = 1.5\n", "'gamma' = '1.5' is invalid; expected a finite number in [0, 1]"},
         BadConfig{"nan", "env = \"chain\"\nalgorithm = \"c-pg\"\nbeta0 = nan\n", "key 'beta0' is not finite"},
-        BadConfig{"unknown_env", "env = \"acrobot\"\nalgorithm = \"c-pg\"\n", "unknown environment 'acrobot'"},
+        BadConfig{"unknown_env", "env = \"pong\"\nalgorithm = \"c-pg\"\n", "unknown environment 'pong'"},
         BadConfig{"unknown_algorithm", "env = \"chain\"\nalgorithm = \"ppo\"\n", "unknown algorithm 'ppo'"},
         BadConfig{"unknown_env_param", "env = \"chain\"\nalgorithm = \"c-pg\"\n[env_params]\nslip = 0.2\n", "unknown key 'env_params.slip'"},
         BadConfig{"bool_type", "env = \"chain\"\nalgorithm = \"c-pg\"\neval_greedy = 1\n", "key 'eval_greedy' has a number value; expected true or false"},
