@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <sstream>
 
@@ -63,6 +64,15 @@ void ensure_writable_directory(const fs::path& dir, const std::string& what) {
   fs::create_directories(dir, ec);
   if (ec) throw InputError(what + " '" + dir.string() + "' cannot be created: " + ec.message());
   if (::access(dir.c_str(), W_OK) != 0) throw InputError(what + " '" + dir.string() + "' is not writable");
+}
+
+bool folder_is_empty(const fs::path& dir, std::initializer_list<std::string_view> ignored) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return true;
+  if (!fs::is_directory(dir, ec)) return false;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (std::find(ignored.begin(), ignored.end(), e.path().filename().string()) == ignored.end()) return false;
+  return true;
 }
 
 }  // namespace cipg

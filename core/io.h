@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 
 namespace cipg {
 
@@ -35,5 +37,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 std::string read_file(const std::filesystem::path& path, const std::string& what);
 /// Creates `dir` (and parents) if needed and checks it is writable; throws InputError naming `what`.
 void ensure_writable_directory(const std::filesystem::path& dir, const std::string& what);
+/// True if `dir` is absent, or a folder holding nothing but entries named in `ignored` (".lock");
+/// false if it is something else than a folder. A folder that cannot be listed counts as empty.
+bool folder_is_empty(const std::filesystem::path& dir, std::initializer_list<std::string_view> ignored = {});
 
 }  // namespace cipg

@@ -14,11 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool folder_is_empty(const fs::path& dir) {
-  std::error_code ec;
-  return !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) == fs::directory_iterator());
-}
-
 std::string run_list(const std::vector<int>& runs) {
   std::string out;
   for (size_t i = 0; i < runs.size(); ++i) out += (i ? ", " : "") + std::to_string(runs[i]);

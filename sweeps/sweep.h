@@ -167,6 +167,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::filesystem::path& out, 
 SweepOutcome merge_sweep_parts(const std::filesystem::path& out, const std::vector<std::filesystem::path>& parts,
                                bool figures = true);
 
+/// Writes cells.csv: one row per cell (index, folder, seed, axis values, runs).
+void write_sweep_cells(const SweepPlan& plan, const std::filesystem::path& out);
 /// Writes the tidy summary.csv of complete cells (`runs[c]` = the runs of cell c, in run order).
 void write_sweep_summary(const SweepPlan& plan, const std::filesystem::path& out,
                          const std::vector<std::vector<RunResult>>& runs);

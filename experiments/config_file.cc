@@ -1,0 +1,124 @@
+#include "experiments/config_file.h"
+
+#include <sstream>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "core/toml_text.h"
+#include "envs/registry.h"
+#include "tasks/task.h"
+
+namespace cipg {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string toml_value(const std::string& text, ParamSpec::Kind kind) {
+  if (kind == ParamSpec::Kind::kChoice) return "\"" + text + "\"";
+  return text;
+}
+
+// TOML scalar -> text, checking the type against the parameter's kind (any scalar without a spec).
+std::string scalar_text(const toml::node& node, const std::string& key, const ParamSpec* spec,
+                        const std::string& origin) {
+  const TomlParamText value = toml_param_text(node, spec ? std::optional(spec->kind) : std::nullopt);
+  if (value.fit == TomlParamText::Fit::kNotFinite) throw InputError(origin + ": key '" + key + "' is not finite");
+  if (value.fit == TomlParamText::Fit::kWrongType) {
+    const char* got = node.is_string() ? "string" : node.is_boolean() ? "boolean" : node.is_number() ? "number" : "non-scalar";
+    throw InputError(origin + ": key '" + key + "' has a " + got + " value; expected " +
+                     (spec ? spec->valid_values() : std::string("a number, boolean or string")));
+  }
+  return value.text;
+}
+
+}  // namespace
+
+std::string experiment_config_toml(const ExperimentSpec& spec) {
+  std::ostringstream out;
+  out << "# cipg experiment configuration (resolved: every parameter with its value)\n";
+  out << "env = \"" << spec.env << "\"\nbackend = \"" << spec.backend << "\"\nalgorithm = \"" << spec.algorithm << "\"\n";
+  ExperimentSpec copy = spec;
+  ParamList list;
+  copy.bind(list);
+  const auto specs = list.specs();
+  size_t i = 0;
+  for (const auto& [name, value] : list.ordered_values()) out << name << " = " << toml_value(value, specs[i++].kind) << '\n';
+  out << "\n[env_params]\n";
+  const EnvironmentEntry& entry = find_environment(spec.env, spec.backend);
+  const auto env_specs = entry.params();
+  for (const auto& [name, value] : entry.resolve(spec.env_params)) {
+    ParamSpec::Kind kind = ParamSpec::Kind::kReal;
+    for (const auto& ps : env_specs)
+      if (ps.name == name) kind = ps.kind;
+    out << name << " = " << toml_value(value, kind) << '\n';
+  }
+  return out.str();
+}
+
+ExperimentSpec parse_experiment_config(const std::string& text, const std::string& origin,
+                                       const ParamMap& env_overrides, const ParamMap& overrides) {
+  const toml::table table = parse_toml_text(text, origin);
+  auto text_of = [&](const char* key, const std::string& fallback) -> std::string {
+    const toml::node* node = table.get(key);
+    if (!node) return fallback;
+    if (!node->is_string()) throw InputError(origin + ": key '" + std::string(key) + "' must be a string");
+    return node->as_string()->get();
+  };
+  const std::string env = text_of("env", "");
+  if (env.empty()) throw InputError(origin + ": key 'env' is required (one of: " + join_names(environment_ids()) + ")");
+  const std::string backend = text_of("backend", "analytic");
+  const std::string algorithm = text_of("algorithm", "");
+  if (algorithm.empty())
+    throw InputError(origin + ": key 'algorithm' is required (one of: " + join_names(algorithm_names()) + ")");
+
+  // parameter kinds for type checking
+  const auto env_specs = find_environment(env, backend).params();
+  ExperimentSpec probe;
+  probe.features = find_task(env).features;
+  ParamList probe_list;
+  probe.bind(probe_list);
+  const auto param_specs = probe_list.specs();
+  auto find_spec = [](const std::vector<ParamSpec>& specs, const std::string& key) -> const ParamSpec* {
+    for (const auto& s : specs)
+      if (s.name == key) return &s;
+    return nullptr;
+  };
+
+  ParamMap params, env_params;
+  for (const auto& [k, node] : table) {
+    const std::string key(k.str());
+    if (key == "env" || key == "backend" || key == "algorithm") continue;
+    if (key == "env_params") {
+      const toml::table* t = node.as_table();
+      if (!t) throw InputError(origin + ": 'env_params' must be a table ([env_params])");
+      for (const auto& [ek, enode] : *t) {
+        const std::string ekey(ek.str());
+        const ParamSpec* s = find_spec(env_specs, ekey);
+        if (!s) {
+          std::string valid;
+          for (const auto& es : env_specs) valid += (valid.empty() ? "" : ", ") + es.name;
+          throw InputError(origin + ": unknown key 'env_params." + ekey + "'; valid " + env + " parameters: " + valid);
+        }
+        env_params[ekey] = scalar_text(enode, "env_params." + ekey, s, origin);
+      }
+      continue;
+    }
+    const ParamSpec* s = find_spec(param_specs, key);
+    if (!s)
+      throw InputError(origin + ": unknown key '" + key + "'; valid keys: env, backend, algorithm, [env_params], " +
+                       probe_list.names());
+    params[key] = scalar_text(node, key, s, origin);
+  }
+  for (const auto& [k, v] : env_overrides) env_params[k] = v;
+  for (const auto& [k, v] : overrides) params[k] = v;
+  return make_experiment(env, backend, algorithm, env_params, params);
+}
+
+ExperimentSpec load_experiment_config(const fs::path& file, const ParamMap& env_overrides, const ParamMap& overrides) {
+  return parse_experiment_config(read_file(file, "config file"), file.string(), env_overrides, overrides);
+}
+
+}  // namespace cipg

@@ -1,0 +1,46 @@
+#pragma once
+// Internal to experiments/ (run_records.cc, policy_file.cc): the JSON form of a parameter matrix
+// and the file name of run N, shared by the per-run records and the policy files.
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+namespace cipg::result_json {
+
+/// "run_007.json": the name of run `run`'s record (runs/) and policy (policies/).
+inline std::string run_file_name(int run) {
+  std::ostringstream name;
+  name << "run_" << std::setw(3) << std::setfill('0') << run << ".json";
+  return name.str();
+}
+
+/// A matrix as {"rows", "cols", "column_major": [...]}.
+inline nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json data = nlohmann::json::array();
+  for (Eigen::Index c = 0; c < m.cols(); ++c)
+    for (Eigen::Index r = 0; r < m.rows(); ++r) data.push_back(m(r, c));
+  return {{"rows", m.rows()}, {"cols", m.cols()}, {"column_major", data}};
+}
+
+/// The matrix of matrix_json; throws std::runtime_error (or a json exception) if it is inconsistent
+/// or holds a non-finite entry.
+inline Eigen::MatrixXd matrix_from(const nlohmann::json& j) {
+  const auto rows = j.at("rows").get<Eigen::Index>(), cols = j.at("cols").get<Eigen::Index>();
+  const auto& data = j.at("column_major");
+  if (rows < 0 || cols < 0 || rows > 100000 || cols > 1000 || static_cast<Eigen::Index>(data.size()) != rows * cols)
+    throw std::runtime_error("matrix has inconsistent dimensions");
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < rows * cols; ++i) {
+    m(i % rows, i / rows) = data.at(static_cast<size_t>(i)).get<double>();
+    if (!std::isfinite(m(i % rows, i / rows))) throw std::runtime_error("matrix has a non-finite entry");
+  }
+  return m;
+}
+
+}  // namespace cipg::result_json
