@@ -26,7 +26,7 @@ struct EvaluationParams {
 
 /// Everything that defines an experiment; make_experiment fills in the task's protocol.
 struct ExperimentSpec {
-  std::string env = "chain";
+  std::string env;  ///< the environment id (a task of tasks/task.h)
   std::string backend = "analytic";
   std::string algorithm = "cipg-rrc";
   ParamMap env_params;      ///< environment parameters (validated by the registry)

@@ -177,7 +177,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"missing_policy", {"render", "--env", "chain", "--policy", "p.json", "--out", "DIR/x.mp4"}, "policy file 'p.json' cannot be read"},
         BadRender{"no_actions", {"render", "--env", "chain", "--out", "DIR/x.mp4"}, "render: give exactly one of --actions or --policy"},
         BadRender{"bad_state", chain({"--state", "0", "--out", "DIR/x.mp4"}), "component 's' = 0 is outside"},
-        BadRender{"unknown_env", {"render", "--env", "cartpole", "--actions", "0", "--out", "DIR/x.mp4"}, "unknown environment 'cartpole'"},
+        BadRender{"unknown_env", {"render", "--env", "pong", "--actions", "0", "--out", "DIR/x.mp4"}, "unknown environment 'pong'"},
         BadRender{"bad_preset", chain({"--preset", "warp9", "--out", "DIR/x.mp4"}), "the encoder rejects the settings (preset 'warp9'"},
         BadRender{"bad_crf", chain({"--crf", "60", "--out", "DIR/x.mp4"}), "crf 60 is invalid; expected 0 to 51"},
         BadRender{"stdout", chain({"--out", "-"}), "output '-': frames cannot go to standard output"},

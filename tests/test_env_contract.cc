@@ -49,7 +49,7 @@ TEST_P(EnvContract, SpecIsConsistent) {
   EXPECT_EQ(s.id, GetParam().id);
   EXPECT_EQ(s.backend, GetParam().backend);
   EXPECT_GE(s.num_actions(), 2);
-  EXPECT_GE(s.state.dim(), s.observation.dim());
+  EXPECT_GE(s.observation.dim(), 1);  // an observation may embed the state (the acrobot's cos/sin)
   EXPECT_GT(s.max_episode_steps, 0);
   for (int i = 0; i < s.observation.dim(); ++i) EXPECT_LT(s.observation.low[i], s.observation.high[i]);
 }
@@ -197,10 +197,10 @@ INSTANTIATE_TEST_SUITE_P(AllEnvironments, EnvContract, ::testing::ValuesIn(all_c
 
 TEST(Registry, UnknownNamesListTheValidChoices) {
   try {
-    make_environment("cartpole", "analytic");
+    make_environment("pong", "analytic");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("valid environments: chain, pendulum, mountain_car"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("valid environments: chain, pendulum, mountain_car, cartpole, acrobot"), std::string::npos);
   }
   try {
     make_environment("chain", "bullet");

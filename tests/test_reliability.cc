@@ -146,7 +146,7 @@ TEST_P(BadInputs, ExitWithCode2AndAClearMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Commands, BadInputs,
     ::testing::Values(
-        BadInput{"run_unknown_env", {"run", "--env", "cartpole", "--algorithm", "c-pg", "-o", "@DIR/o"}, "unknown environment 'cartpole'"},
+        BadInput{"run_unknown_env", {"run", "--env", "pong", "--algorithm", "c-pg", "-o", "@DIR/o"}, "unknown environment 'pong'"},
         BadInput{"run_unknown_algorithm", {"run", "--env", "chain", "--algorithm", "ppo", "-o", "@DIR/o"}, "unknown algorithm 'ppo'; valid algorithms: c-pg, rlstd-pg, cipg-rrc, cipg-frrc"},
         BadInput{"run_unknown_backend", {"run", "--env", "pendulum", "--backend", "mujoco", "--algorithm", "c-pg", "-o", "@DIR/o"}, "has no backend 'mujoco'"},
         BadInput{"run_unknown_param", {"run", "--env", "chain", "--algorithm", "c-pg", "-s", "lr=1", "-o", "@DIR/o"}, "unknown parameter 'lr'; valid parameters: runs"},
