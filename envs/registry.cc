@@ -40,9 +40,9 @@ std::deque<EnvironmentEntry> build_registry() {
                                                         {{"torque_noise", "0"}}));
   r.push_back(environment_entry<BulletAcrobotParams, BulletAcrobot>(
       "acrobot", "bullet", "Acrobot-v1's two links simulated by Bullet 3.24 (btMultiBody)", {{"torque_noise", "0"}}));
-  for (auto& e : r)
-    if (e.backend != "analytic") e.sample_cost = 20;  // an engine step costs about 20 analytic ones
-  r[r.size() - 1].sample_cost = 400;                   // the Bullet acrobot takes 35 substeps (~78 us a step)
+  // scheduler cost of one step relative to an analytic one: an engine step costs about 20, the
+  // Bullet acrobot's 35 substeps (78 us a step) about 400
+  for (auto& e : r) e.sample_cost = e.backend == "analytic" ? 0 : e.id == "acrobot" ? 400 : 20;
   return r;
 }
 

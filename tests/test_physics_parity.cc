@@ -657,10 +657,16 @@ TEST(Box2DMountainCar, ListsTheAnalyticParametersPlusTheWorlds) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Both: step() allocates nothing once warm
+// Every registered environment: step() and set_state() allocate nothing once warm
 // ------------------------------------------------------------------------------------------------
 
-class PhysicsHotLoop : public ::testing::TestWithParam<std::array<const char*, 2>> {};
+class PhysicsHotLoop : public ::testing::TestWithParam<std::array<std::string, 2>> {};
+
+std::vector<std::array<std::string, 2>> every_environment() {
+  std::vector<std::array<std::string, 2>> out;
+  for (const auto& e : environment_registry()) out.push_back({e.id, e.backend});
+  return out;
+}
 
 TEST_P(PhysicsHotLoop, StepAndSetStateDoNotAllocate) {
   if (!testing::allocation_counting_available()) GTEST_SKIP() << "allocation counting needs the plain allocator";
@@ -684,10 +690,8 @@ TEST_P(PhysicsHotLoop, StepAndSetStateDoNotAllocate) {
   EXPECT_EQ(testing::allocation_count() - before, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, PhysicsHotLoop,
-                         ::testing::Values(std::array<const char*, 2>{"pendulum", "bullet"},
-                                           std::array<const char*, 2>{"mountain_car", "box2d"}),
-                         [](const auto& param_info) { return std::string(param_info.param[1]); });
+INSTANTIATE_TEST_SUITE_P(Backends, PhysicsHotLoop, ::testing::ValuesIn(every_environment()),
+                         [](const auto& param_info) { return param_info.param[0] + "_" + param_info.param[1]; });
 
 }  // namespace
 }  // namespace cipg
