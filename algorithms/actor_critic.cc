@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace cipg {
 namespace {
@@ -67,6 +68,9 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
   }
   const double g = params_.gamma;
   for (int k = 0; k < params_.samples_per_iteration; ++k) {
+    // every 1024 samples: an interrupt abandons the iteration (false without a fault; the run
+    // engine drops the run). A relaxed load: no allocation, no effect on the samples.
+    if ((k & 1023) == 1023 && interrupt_requested()) return false;
     env.sample_state(rng, state_);
     env.set_state(state_);
     env.observe(obs_);

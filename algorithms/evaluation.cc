@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "core/interrupt.h"
+
 namespace cipg {
 
 EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const GibbsPolicy& policy, int episodes,
@@ -16,6 +18,7 @@ EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const
   long long total_steps = 0;
   int successes = 0;
   double total_return = 0;
+  InterruptPoll<1024> poll;  // every 1024 steps, across episodes
   for (int e = 0; e < episodes; ++e) {
     env.reset(obs);
     StepResult r;
@@ -32,6 +35,10 @@ EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const
       r = env.step(action, obs);
       total_return += r.reward;
       ++steps;
+      if (poll.poll()) {
+        stats.interrupted = true;
+        return stats;
+      }
     } while (!r.done());
     total_steps += steps;
     if ((spec.goal == EnvSpec::Goal::kSurvive && r.truncated) || (spec.goal == EnvSpec::Goal::kReach && r.terminated))

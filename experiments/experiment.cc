@@ -95,6 +95,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   Rng train_rng = training_streams(result.seed, *train_env);
   const bool episodic = eval_env->spec().goal != EnvSpec::Goal::kNone;
 
+  bool interrupted = false;  // an evaluation or training iteration stopped by an interrupt
   auto evaluate = [&](int iteration) {
     const double t0 = thread_cpu_seconds();
     IterationMetrics m;
@@ -109,6 +110,10 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       const EpisodeStats st = evaluate_policy(*eval_env, *features, algorithm->policy(), spec.evaluation.episodes,
                                               derive_seed(result.seed, kEvalStream, static_cast<uint64_t>(iteration)),
                                               spec.evaluation.greedy);
+      if (st.interrupted) {
+        interrupted = true;
+        return;
+      }
       m.mean_steps = st.mean_steps;
       m.success_rate = st.success_rate;
     }
@@ -124,8 +129,8 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
 
   evaluate(0);
   Eigen::MatrixXd last_completed_policy = algorithm->policy().parameters();
-  bool finished = true;
-  for (int it = 1; it <= spec.iterations; ++it) {
+  bool finished = !interrupted;
+  for (int it = 1; it <= spec.iterations && finished; ++it) {
     if (keep_going && !keep_going()) {
       finished = false;
       break;
@@ -133,6 +138,10 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
     const double t0 = thread_cpu_seconds();
     const bool ok = algorithm->train_iteration(*train_env, *features, train_rng);
     result.train_cpu_seconds += thread_cpu_seconds() - t0;
+    if (!ok && !algorithm->fault()) {  // stopped mid-iteration by an interrupt: abandon the run
+      finished = false;
+      break;
+    }
     if (!ok) {
       result.diverged = true;
       result.fault = algorithm->fault();
@@ -141,6 +150,10 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
     }
     last_completed_policy = algorithm->policy().parameters();
     evaluate(it);
+    if (interrupted) {  // the evaluation was cut short: its metrics are not recorded
+      finished = false;
+      break;
+    }
     if (on_iteration) on_iteration(it);
   }
   result.final_policy = std::move(last_completed_policy);  // a diverged iteration's U may be non-finite

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/interrupt.h"  // install_interrupt_handlers, interrupt_requested, request_interrupt
 #include "experiments/experiment.h"
 
 namespace cipg {
@@ -34,12 +35,6 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
 /// Relative cost estimate of one run, for scheduling and the progress estimate.
 double estimated_cost(const ExperimentSpec& spec);
 
-/// Installs SIGINT and SIGTERM handlers that request a clean stop.
-void install_interrupt_handlers();
-/// True once SIGINT or SIGTERM was received (or request_interrupt() called).
-bool interrupt_requested();
-/// Requests a clean stop (as a signal would).
-void request_interrupt();
 /// Number of threads `requested` resolves to (0 = hardware concurrency, at least 1).
 int resolve_threads(int requested);
 

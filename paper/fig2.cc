@@ -6,7 +6,9 @@
 
 #include "algorithms/critic.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/io.h"
+#include "core/output_folder.h"
 #include "core/thread_pool.h"
 #include "envs/chain_walk.h"
 #include "envs/registry.h"
@@ -75,6 +77,7 @@ std::vector<std::vector<std::pair<double, double>>> one_run(const Fig2Params& p,
   Eigen::VectorXd phi(n), phi_next(n);
   double state[1], obs[1];
   for (int k = 1; k <= p.samples; ++k) {
+    if ((k & 1023) == 0 && interrupt_requested()) return {};  // run_fig2 throws Interrupted
     env->sample_state(rng, {state, 1});
     env->set_state({state, 1});
     features->compute({state, 1}, phi);
@@ -129,10 +132,11 @@ Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads
   run_workers(
       std::min(resolve_threads(threads), p.runs),
       [&] {
-        for (int r = next++; r < p.runs && !failed; r = next++)
+        for (int r = next++; r < p.runs && !failed && !interrupt_requested(); r = next++)
           per_run[static_cast<size_t>(r)] = one_run(p, env_params, derive_seed(p.seed, 0xF162, static_cast<uint64_t>(r)));
       },
       [&] { failed = true; });
+  if (interrupt_requested()) throw Interrupted();  // some runs are missing or cut short
 
   Fig2Result result;
   const int records = p.samples / p.record_every;
@@ -177,7 +181,10 @@ std::string fig2_config_text(const Fig2Params& params, const ParamMap& env_param
 
 std::vector<std::string> write_fig2(const fs::path& dir, const Fig2Params& params, const ParamMap& env_params,
                                     const Fig2Result& r) {
+  require_folder_kind(dir, FolderKind::kFig2, "figure fig2");  // never into a run, sweep or reproduction
   ensure_writable_directory(dir, "output folder");
+  // config.toml first: it marks the folder as Fig. 2's (core/output_folder.h) even if a later write fails
+  write_file_atomic(dir / "config.toml", fig2_config_text(params, env_params));
   std::vector<std::string> warnings;
   std::ostringstream csv;
   csv << "samples";
@@ -215,7 +222,6 @@ std::vector<std::string> write_fig2(const fs::path& dir, const Fig2Params& param
   }
   std::string error;
   if (!write_figure(f, dir / "fig2", &error)) warnings.push_back(error);
-  write_file_atomic(dir / "config.toml", fig2_config_text(params, env_params));
   return warnings;
 }
 

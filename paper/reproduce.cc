@@ -7,12 +7,16 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/io.h"
+#include "core/output_folder.h"
 #include "envs/registry.h"
 #include "paper/fig2.h"
+#include "experiments/config_file.h"
 #include "experiments/jobs.h"
 #include "experiments/plot.h"
 #include "paper/report.h"
@@ -93,22 +97,10 @@ int reproduce(const ReproduceOptions& o) {
                 "reproduce: unknown backend '" + o.backend + "'; valid backends: analytic, physics");
   const auto wall_start = std::chrono::steady_clock::now();
   const fs::path out = o.out;
-  ensure_writable_directory(out, "output folder");
   const std::string invocation = reproduce_config_text(o, profile);
   const fs::path invocation_path = out / "reproduce.toml";
-  std::error_code ec;
-  if (o.resume) {
-    if (fs::exists(invocation_path, ec) && read_file(invocation_path, "reproduce.toml") != invocation)
-      throw InputError("cannot resume into '" + out.string() +
-                       "': it was started with a different profile, backend or seed (see its reproduce.toml)");
-  } else if (fs::exists(out, ec) && fs::directory_iterator(out, ec) != fs::directory_iterator()) {
-    throw InputError("output folder '" + out.string() +
-                     "' already holds results; pass --resume to finish them, or choose another --out");
-  }
-  write_file_atomic(invocation_path, invocation);
-  write_file_atomic(out / "STATUS", "running\n");
 
-  // --- the experiments --------------------------------------------------------------------------
+  // --- the experiments (built, not run: nothing is written before everything is validated) ---
   std::vector<ExperimentJob> jobs;
   std::vector<ReportJob> report_jobs;
   auto add = [&](const std::string& variant, const std::string& env, const std::string& backend,
@@ -135,13 +127,58 @@ int reproduce(const ReproduceOptions& o) {
       for (const auto& alg : v.algorithms) add(v.id, v.env, "analytic", alg, v.env_params, v.params, true);
     }
   }
-
-  // --- Fig. 2 (fast; recomputed on resume, deterministic) -------------------------------------
   Fig2Params fig2;
   fig2.runs = profile.fig2_runs;
   fig2.samples = profile.fig2_samples;
   fig2.seed = o.seed;
-  const Fig2Result fig2_result = run_fig2(fig2, {}, o.threads);
+
+  // --- validate everything before the first write (and again under the folder's lock) ----------
+  // The folder must be a reproduction's (reproduce.toml; core/output_folder.h) or empty; resuming
+  // needs the same reproduce.toml and, in every experiment folder already there, the same config.
+  auto validate = [&] {
+    require_folder_kind(out, FolderKind::kReproduction, "reproduce");
+    if (folder_kind(out) == FolderKind::kEmpty) return;
+    if (!o.resume)
+      throw InputError("output folder '" + out.string() +
+                       "' already holds results; pass --resume to finish them, or choose another --out");
+    if (read_file(invocation_path, "reproduce.toml") != invocation)
+      throw InputError("cannot resume into '" + out.string() +
+                       "': it was started with a different profile, backend or seed (see its reproduce.toml)");
+    std::error_code ec;
+    for (const auto& job : jobs) {
+      require_folder_kind(job.dir, FolderKind::kRun, "reproduce");
+      const fs::path config = job.dir / "config.toml";
+      if (fs::exists(config, ec) && read_file(config, "config") != experiment_config_toml(job.spec))
+        throw InputError("cannot resume into '" + out.string() + "': the configuration of " +
+                         job.dir.lexically_relative(out).string() +
+                         " differs from this invocation's (its config.toml); nothing was written; choose another --out");
+    }
+    require_folder_kind(out / "fig2", FolderKind::kFig2, "reproduce");
+  };
+  validate();
+  ensure_writable_directory(out, "output folder");
+  const FolderLock lock(out);  // refuses a second run or reproduce on this folder
+  validate();                  // another process may have written between the check and the lock
+  write_file_atomic(invocation_path, invocation);
+  write_file_atomic(out / "STATUS", "running\n");
+
+  // An interrupt in any phase: STATUS "incomplete" (with what is missing) and exit code 130.
+  auto stop_interrupted = [&](const std::string& phase, const std::string& details, size_t computed) {
+    write_file_atomic(out / "STATUS", "incomplete: interrupted " + phase + "\n" + details +
+                                          "run the same command with --resume to compute only what is missing\n");
+    std::cerr << "cipg: interrupted " << phase << "; " << computed << " runs finished and kept in " << out.string()
+              << " (see STATUS); rerun with --resume\n";
+    return 130;
+  };
+
+  // --- Fig. 2 (fast; recomputed on resume, deterministic) -------------------------------------
+  std::optional<Fig2Result> fig2_computed;
+  try {
+    fig2_computed = run_fig2(fig2, {}, o.threads);
+  } catch (const Interrupted&) {
+    return stop_interrupted("during Fig. 2", "", 0);
+  }
+  const Fig2Result& fig2_result = *fig2_computed;
   std::vector<std::string> warnings = write_fig2(out / "fig2", fig2, {}, fig2_result);
 
   RunnerOptions ro;
@@ -152,18 +189,13 @@ int reproduce(const ReproduceOptions& o) {
   for (auto& w : outcome.warnings) warnings.push_back(w);
 
   if (!outcome.complete) {
-    std::ostringstream status;
-    status << "incomplete: interrupted\n";
+    std::ostringstream missing;
     for (size_t j = 0; j < jobs.size(); ++j) {
-      const int missing = jobs[j].spec.runs - static_cast<int>(outcome.runs[j].size());
-      if (missing > 0) status << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << missing << " of "
-                              << jobs[j].spec.runs << " runs missing\n";
+      const int n = jobs[j].spec.runs - static_cast<int>(outcome.runs[j].size());
+      if (n > 0) missing << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << n << " of "
+                         << jobs[j].spec.runs << " runs missing\n";
     }
-    status << "run the same command with --resume to compute only the missing runs\n";
-    write_file_atomic(out / "STATUS", status.str());
-    std::cerr << "cipg: interrupted; " << outcome.computed << " runs finished and kept in " << out.string()
-              << " (see STATUS); rerun with --resume\n";
-    return 130;
+    return stop_interrupted("during the runs", missing.str(), outcome.computed);
   }
   for (size_t j = 0; j < jobs.size(); ++j) report_jobs[j].runs = std::move(outcome.runs[j]);
 
@@ -176,17 +208,24 @@ int reproduce(const ReproduceOptions& o) {
   ctx.fig2 = &fig2_result;
   ctx.fig2_params = fig2;
   ctx.jobs = &report_jobs;
-  ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   ctx.computed = outcome.computed;
   ctx.reused = outcome.reused;
   for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
+  if (interrupt_requested())
+    return stop_interrupted("while drawing the figures", "  the figures and REPORT.md\n", outcome.computed);
   if (o.make_videos) {
     try {
       ctx.videos = o.make_videos(out);
     } catch (const std::exception& e) {
       warnings.push_back(std::string("videos were not rendered: ") + e.what());
     }
+    if (interrupt_requested())  // the video being drawn was discarded; the report would lack it
+      return stop_interrupted("while rendering the videos",
+                              "  videos (" + std::to_string(ctx.videos.size()) + " made) and REPORT.md\n",
+                              outcome.computed);
   }
+  // every phase, the videos included
+  ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   ctx.warnings = warnings;
   write_report(ctx);
   write_file_atomic(out / "STATUS", "complete\n");

@@ -2,10 +2,6 @@
 // folder, local runs and merges of parts.
 #include "sweeps/sweep.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -68,39 +64,6 @@ std::vector<ExperimentJob> sweep_jobs(const SweepPlan& plan, const fs::path& out
   jobs.reserve(plan.cells.size());
   for (const auto& cell : plan.cells) jobs.push_back({cell.spec, out / cell.folder});
   return jobs;
-}
-
-SweepFolderLock::SweepFolderLock(const fs::path& dir) {
-  const fs::path path = dir / ".lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError("output folder '" + dir.string() + "': cannot create its lock file " + path.string());
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char pid[32] = {};
-    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError("output folder '" + dir.string() + "' is in use by another cipg process" +
-                     (n > 0 ? " (pid " + std::string(pid, static_cast<size_t>(n)) + ")" : std::string()) +
-                     "; wait for it to end (or stop it) before resuming");
-  }
-  const std::string me = std::to_string(::getpid());
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
-    // the pid is only informative
-  }
-}
-
-SweepFolderLock::SweepFolderLock(SweepFolderLock&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
-
-SweepFolderLock& SweepFolderLock::operator=(SweepFolderLock&& other) noexcept {
-  if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = std::exchange(other.fd_, -1);
-  }
-  return *this;
-}
-
-SweepFolderLock::~SweepFolderLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
 SweepFolderLock prepare_sweep_folder(const SweepPlan& plan, const fs::path& out, bool resume,
@@ -213,6 +176,9 @@ SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>&
     if (fs::exists(out, ec) && fs::equivalent(out, p, ec))
       throw InputError("sweep merge: the output folder '" + out.string() + "' is also an input; choose a new folder");
   }
+  if (!folder_is_empty(out, {".lock"}))  // merge has no --resume: say so instead of prepare_sweep_folder's hint
+    throw InputError("sweep merge: output folder '" + out.string() +
+                     "' already holds results; merge into a new or empty folder");
   const SweepPlan plan = load_sweep(parts[0] / "sweep.toml");
   std::vector<std::optional<SweepShard>> shards;
   for (size_t i = 0; i < parts.size(); ++i) {

@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "core/output_folder.h"
 #include "core/params.h"
 #include "experiments/experiment.h"
 #include "experiments/jobs.h"
@@ -130,22 +131,9 @@ struct SweepOutcome {
 /// The experiment jobs (one per cell) of `plan` under `out`.
 std::vector<ExperimentJob> sweep_jobs(const SweepPlan& plan, const std::filesystem::path& out);
 
-/// Exclusive use of a sweep output folder by one process (an flock on OUT/.lock, released when
-/// the object is destroyed or the process dies), so a resumed sweep cannot race a stray writer.
-class SweepFolderLock {
- public:
-  /// Takes the lock; throws InputError naming the folder if another process holds it.
-  explicit SweepFolderLock(const std::filesystem::path& dir);
-  SweepFolderLock(SweepFolderLock&& other) noexcept;
-  SweepFolderLock& operator=(SweepFolderLock&& other) noexcept;
-  SweepFolderLock(const SweepFolderLock&) = delete;
-  SweepFolderLock& operator=(const SweepFolderLock&) = delete;
-  /// Releases the lock.
-  ~SweepFolderLock();
-
- private:
-  int fd_ = -1;
-};
+/// Exclusive use of a sweep output folder (core/output_folder.h: an flock on OUT/.lock, shared
+/// with `run` and `reproduce`).
+using SweepFolderLock = FolderLock;
 
 /// Creates the sweep folder (sweep.toml, cells.csv, SHARD) or, with `resume`, checks that it holds
 /// the same cells and shard, and locks it for the caller. Throws InputError if it holds results

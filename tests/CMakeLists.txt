@@ -29,6 +29,8 @@ cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_expe
 cipg_test(test_budget SOURCES test_budget.cc LIBS cipg_experiments)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_reliability cipg)
+cipg_test(test_reliability_signals SOURCES test_reliability_signals.cc cli_harness.cc LIBS cipg_core)
+add_dependencies(test_reliability_signals cipg)
 cipg_test(test_sweep SOURCES test_sweep.cc cli_harness.cc LIBS cipg_sweep)
 add_dependencies(test_sweep cipg)
 cipg_test(test_render SOURCES test_render.cc test_cli_render.cc cli_harness.cc LIBS cipg_render PkgConfig::FFMPEG)

@@ -1,9 +1,9 @@
 // `cipg render`: evaluation episodes drawn off-screen (render/) into a video or PNG frames.
-#include <csignal>
 #include <iostream>
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/env_text.h"
 #include "envs/registry.h"
 #include "experiments/results_io.h"
@@ -14,31 +14,6 @@
 
 namespace cipg::cli {
 namespace {
-
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_interrupt(int) { g_interrupted = 1; }
-
-// Catches SIGINT/SIGTERM for its lifetime so an interrupted render can discard its output cleanly.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupted = 0;
-    struct sigaction action = {};
-    action.sa_handler = on_interrupt;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~InterruptGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  struct sigaction old_int_ = {}, old_term_ = {};
-};
 
 void require_range(int value, int low, int high, const std::string& option, const std::string& note = "") {
   require_input(value >= low && value <= high, "render: " + option + " " + std::to_string(value) +
@@ -87,9 +62,9 @@ int run_render(const RenderOptions& o) {
   video.crf = o.crf;
   std::unique_ptr<FrameSink> sink = open_frame_sink(o.out, o.width, o.height, video);
 
-  InterruptGuard guard;
-  const bool complete = render_episodes(*env, source, options, renderer, *sink, [] { return g_interrupted == 0; });
-  if (!complete || g_interrupted) {
+  install_interrupt_handlers();  // SIGINT/SIGTERM: polled before every frame (core/interrupt.h)
+  const bool complete = render_episodes(*env, source, options, renderer, *sink, [] { return !interrupt_requested(); });
+  if (!complete || interrupt_requested()) {
     sink.reset();  // discards the temporary video or the frames written so far
     std::cerr << "render: interrupted; no output written\n";
     return 130;

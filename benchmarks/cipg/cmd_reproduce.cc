@@ -7,7 +7,7 @@
 #include "envs/registry.h"
 #include "paper/reproduce.h"
 #include "experiments/results_io.h"
-#include "experiments/runner.h"
+#include "core/interrupt.h"
 #include "render/episodes.h"
 
 namespace cipg::cli {

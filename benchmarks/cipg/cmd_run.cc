@@ -3,6 +3,9 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
+#include "core/io.h"
+#include "core/output_folder.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
 #include "experiments/jobs.h"
@@ -45,12 +48,30 @@ int run_run(const RunOptions& o) {
     return 0;
   }
   const std::string out = o.out.empty() ? default_output_folder("run-" + spec.name()) : o.out;
+  // Validate the folder before the first write (and again under its lock): empty, or with
+  // --resume a run folder of the same configuration; never a reproduction, sweep or Fig. 2 folder.
+  auto validate = [&] {
+    require_folder_kind(out, FolderKind::kRun, "run");
+    if (folder_kind(out) == FolderKind::kEmpty) return;
+    if (!o.resume)
+      throw InputError("output folder '" + out +
+                       "' already holds results; pass --resume to finish them, or choose another --out");
+    if (read_file(std::filesystem::path(out) / "config.toml", "config") != experiment_config_toml(spec))
+      throw InputError("cannot resume into '" + out +
+                       "': its config.toml differs from this invocation's configuration; nothing was written");
+  };
+  validate();
+  ensure_writable_directory(out, "output folder");
+  const FolderLock lock(out);  // refuses a second run or reproduce on this folder
+  validate();
   RunnerOptions ro;
   ro.threads = o.threads;
   ro.progress = o.progress;
   ro.label = spec.name();
   install_interrupt_handlers();
-  const JobsOutcome outcome = execute_jobs({{spec, out}}, ro, o.resume);
+  // resume = true: the folder was checked above to be empty (.lock aside) or this run's, and
+  // resuming an empty folder is a fresh start (prepare_jobs would count .lock as results)
+  const JobsOutcome outcome = execute_jobs({{spec, out}}, ro, /*resume=*/true);
   for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
   if (!outcome.complete) {
     std::cerr << "cipg: interrupted; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";

@@ -1,0 +1,41 @@
+#pragma once
+// The process-wide stop request: SIGINT and SIGTERM set one flag, and every long loop (training
+// samples, evaluation episodes, Fig. 2 samples, rendered frames, the run pool) polls it, so an
+// interrupt is honoured within a bounded time wherever it lands (docs/determinism.md gives the
+// measured worst case). Polling is a relaxed atomic load: it allocates nothing and changes no
+// result, so the hot loops stay bit-identical.
+
+#include <atomic>
+#include <stdexcept>
+
+namespace cipg {
+
+namespace detail {
+extern std::atomic<bool> g_interrupt_requested;
+}  // namespace detail
+
+/// Installs SIGINT and SIGTERM handlers that request a clean stop.
+void install_interrupt_handlers();
+/// True once SIGINT or SIGTERM was received (or request_interrupt() called). Cheap enough for hot
+/// loops (a relaxed load); poll it every ~1000 iterations.
+inline bool interrupt_requested() { return detail::g_interrupt_requested.load(std::memory_order_relaxed); }
+/// Requests a clean stop (as a signal would).
+void request_interrupt();
+
+/// Polls interrupt_requested() every `Period` calls (a power of two) of poll(): for loops whose
+/// body is too cheap to load the flag every time.
+template <unsigned Period = 1024>
+struct InterruptPoll {
+  static_assert((Period & (Period - 1)) == 0, "Period must be a power of two");
+  unsigned count = 0;
+  bool poll() { return (++count & (Period - 1)) == 0 && interrupt_requested(); }
+};
+
+/// Thrown by a phase that was interrupted and has no partial result to return (Fig. 2); callers
+/// that own a STATUS file turn it into STATUS "incomplete" and exit code 130.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+}  // namespace cipg
