@@ -105,7 +105,7 @@ void ParamList::integer(std::string name, int& field, std::string unit, std::str
 
 void ParamList::unsigned64(std::string name, unsigned long long& field, std::string doc) {
   ParamSpec spec{name, ParamSpec::Kind::kInteger, "", std::move(doc), {0, 1.8446744073709552e19}, {},
-                 std::to_string(field)};
+                 std::to_string(field), true};
   entries_.push_back({spec, [&field] { return std::to_string(field); },
                       [&field, spec](std::string_view value, std::string_view context) {
                         unsigned long long v = 0;

@@ -35,6 +35,9 @@ struct ParamSpec {
   Range range;
   std::vector<std::string> choices;
   std::string default_text;
+  /// A 64-bit unsigned integer (seeds): its values reach 2^64 - 1, beyond TOML's integers (int64),
+  /// so configuration files write values >= 2^63 as strings and read both forms.
+  bool unsigned64 = false;
 
   /// Human-readable statement of the valid values ("a number in [0, 1]", "one of a, b").
   std::string valid_values() const;

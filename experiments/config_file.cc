@@ -1,5 +1,6 @@
 #include "experiments/config_file.h"
 
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -16,15 +17,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string toml_value(const std::string& text, ParamSpec::Kind kind) {
-  if (kind == ParamSpec::Kind::kChoice) return "\"" + text + "\"";
-  return text;
-}
-
 // TOML scalar -> text, checking the type against the parameter's kind (any scalar without a spec).
 std::string scalar_text(const toml::node& node, const std::string& key, const ParamSpec* spec,
                         const std::string& origin) {
-  const TomlParamText value = toml_param_text(node, spec ? std::optional(spec->kind) : std::nullopt);
+  const TomlParamText value =
+      toml_param_text(node, spec ? std::optional(spec->kind) : std::nullopt, spec && spec->unsigned64);
   if (value.fit == TomlParamText::Fit::kNotFinite) throw InputError(origin + ": key '" + key + "' is not finite");
   if (value.fit == TomlParamText::Fit::kWrongType) {
     const char* got = node.is_string() ? "string" : node.is_boolean() ? "boolean" : node.is_number() ? "number" : "non-scalar";
@@ -39,21 +36,24 @@ std::string scalar_text(const toml::node& node, const std::string& key, const Pa
 std::string experiment_config_toml(const ExperimentSpec& spec) {
   std::ostringstream out;
   out << "# cipg experiment configuration (resolved: every parameter with its value)\n";
-  out << "env = \"" << spec.env << "\"\nbackend = \"" << spec.backend << "\"\nalgorithm = \"" << spec.algorithm << "\"\n";
+  ParamSpec name_spec;
+  name_spec.kind = ParamSpec::Kind::kChoice;
+  out << "env = " << toml_param_value(spec.env, name_spec) << "\nbackend = " << toml_param_value(spec.backend, name_spec)
+      << "\nalgorithm = " << toml_param_value(spec.algorithm, name_spec) << '\n';
   ExperimentSpec copy = spec;
   ParamList list;
   copy.bind(list);
   const auto specs = list.specs();
   size_t i = 0;
-  for (const auto& [name, value] : list.ordered_values()) out << name << " = " << toml_value(value, specs[i++].kind) << '\n';
+  for (const auto& [name, value] : list.ordered_values()) out << name << " = " << toml_param_value(value, specs[i++]) << '\n';
   out << "\n[env_params]\n";
   const EnvironmentEntry& entry = find_environment(spec.env, spec.backend);
   const auto env_specs = entry.params();
   for (const auto& [name, value] : entry.resolve(spec.env_params)) {
-    ParamSpec::Kind kind = ParamSpec::Kind::kReal;
-    for (const auto& ps : env_specs)
-      if (ps.name == name) kind = ps.kind;
-    out << name << " = " << toml_value(value, kind) << '\n';
+    ParamSpec ps;  // a real unless the environment says otherwise
+    for (const auto& s : env_specs)
+      if (s.name == name) ps = s;
+    out << name << " = " << toml_param_value(value, ps) << '\n';
   }
   return out.str();
 }
@@ -103,6 +103,11 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
           throw InputError(origin + ": unknown key 'env_params." + ekey + "'; valid " + env + " parameters: " + valid);
         }
         env_params[ekey] = scalar_text(enode, "env_params." + ekey, s, origin);
+        try {
+          (void)find_environment(env, backend).resolve({{ekey, env_params[ekey]}});
+        } catch (const InputError& e) {
+          throw InputError(origin + ": env_params." + ekey + ": " + e.what());
+        }
       }
       continue;
     }
@@ -111,14 +116,45 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
       throw InputError(origin + ": unknown key '" + key + "'; valid keys: env, backend, algorithm, [env_params], " +
                        probe_list.names());
     params[key] = scalar_text(node, key, s, origin);
+    probe_list.set(key, params[key], origin);  // a bad value names the file
   }
+  const bool from_file_only = env_overrides.empty() && overrides.empty();
   for (const auto& [k, v] : env_overrides) env_params[k] = v;
   for (const auto& [k, v] : overrides) params[k] = v;
-  return make_experiment(env, backend, algorithm, env_params, params);
+  try {
+    return make_experiment(env, backend, algorithm, env_params, params);
+  } catch (const InputError& e) {
+    // what the file alone says wrong (a combination of values) names the file
+    const std::string msg = e.what();
+    if (!from_file_only || msg.rfind(origin, 0) == 0) throw;
+    throw InputError(origin + ": " + msg);
+  }
+}
+
+std::string read_input_file(const fs::path& path, const std::string& what, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw InputError(what + " '" + path.string() + "' is a folder; expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(what + " '" + path.string() + "' cannot be read (missing or not permitted)");
+  std::string text;
+  char buffer[1 << 16];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    text.append(buffer, static_cast<size_t>(in.gcount()));
+    if (text.size() > max_bytes) {
+      const std::uintmax_t mib = max_bytes >> 20;
+      throw InputError(what + " '" + path.string() + "' is larger than " +
+                       (mib << 20 == max_bytes ? std::to_string(mib) + " MiB" : std::to_string(max_bytes) + " bytes") +
+                       ", the limit for a " + what + "; it cannot be one cipg wrote");
+    }
+  }
+  if (in.bad()) throw InputError(what + " '" + path.string() + "' cannot be read (I/O error)");
+  return text;
 }
 
 ExperimentSpec load_experiment_config(const fs::path& file, const ParamMap& env_overrides, const ParamMap& overrides) {
-  return parse_experiment_config(read_file(file, "config file"), file.string(), env_overrides, overrides);
+  return parse_experiment_config(read_input_file(file, "config file"), file.string(), env_overrides, overrides);
 }
 
 }  // namespace cipg

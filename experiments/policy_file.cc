@@ -29,10 +29,16 @@ void write_policy_file(const fs::path& path, const ExperimentSpec& spec, const R
   write_file_atomic(path, j.dump(1) + "\n");
 }
 
-PolicyFile read_policy_file(const fs::path& path) { return parse_policy_text(read_file(path, "policy file"), path.string()); }
+PolicyFile read_policy_file(const fs::path& path) {
+  return parse_policy_text(read_input_file(path, "policy file"), path.string());
+}
 
 PolicyFile parse_policy_text(const std::string& text, const std::string& origin) {
   const fs::path path(origin);
+  if (text.size() > kMaxInputFileBytes)
+    throw InputError("policy file '" + path.string() + "' is larger than 16 MiB, the limit for a policy file");
+  if (const std::string nesting = result_json::nesting_error(text); !nesting.empty())
+    throw InputError("policy file '" + path.string() + "' is malformed: " + nesting);
   PolicyFile p;
   try {
     const json j = json::parse(text);

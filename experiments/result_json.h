@@ -20,6 +20,32 @@ inline std::string run_file_name(int run) {
   return name.str();
 }
 
+/// Deepest JSON nesting cipg reads: its policy files and run records nest 4 levels.
+inline constexpr int kMaxNesting = 64;
+
+/// Empty if `text` nests arrays and objects at most kMaxNesting deep, else what is wrong
+/// ("nested deeper than 64 levels (line N)"). A cheap pre-scan that skips strings: nlohmann's
+/// parser is iterative but destroying a deep value recurses once per level.
+inline std::string nesting_error(const std::string& text) {
+  int depth = 0;
+  size_t line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '"') {
+      for (++i; i < text.size() && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        return "nested deeper than " + std::to_string(kMaxNesting) + " levels (line " + std::to_string(line) + ")";
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return "";
+}
+
 /// A matrix as {"rows", "cols", "column_major": [...]}.
 inline nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   nlohmann::json data = nlohmann::json::array();

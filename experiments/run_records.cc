@@ -1,6 +1,8 @@
 #include "experiments/run_records.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -23,6 +25,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A metric as JSON: null when it is not finite (no evaluation, or undefined for the task).
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 double number(const json& j) { return j.is_null() ? kNaN : j.get<double>(); }
+
+// The largest record `spec` can produce: 16 MiB for the configuration, the final policy and the
+// run's scalars, plus 512 KiB per iteration (its metrics and up to 10000 chain-state probabilities
+// at 25 bytes each take at most ~260 KiB).
+std::uintmax_t max_record_bytes(const ExperimentSpec& spec) {
+  return kMaxInputFileBytes + (static_cast<std::uintmax_t>(std::max(spec.iterations, 0)) + 1) * (std::uintmax_t{512} << 10);
+}
 
 }  // namespace
 
@@ -68,7 +77,8 @@ std::optional<RunResult> read_run_record(const fs::path& dir, const ExperimentSp
   const fs::path path = run_record_path(dir, run);
   std::error_code ec;
   if (!fs::exists(path, ec)) return std::nullopt;
-  RunResult r = parse_run_record(read_file(path, "run record"), spec, "run record '" + path.string() + "'");
+  RunResult r = parse_run_record(read_input_file(path, "run record", max_record_bytes(spec)), spec,
+                                 "run record '" + path.string() + "'");
   if (r.run != run)
     throw InputError("run record '" + path.string() + "' holds run " + std::to_string(r.run) +
                      "; delete it to recompute that run");
@@ -76,6 +86,11 @@ std::optional<RunResult> read_run_record(const fs::path& dir, const ExperimentSp
 }
 
 RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, const std::string& origin) {
+  if (text.size() > max_record_bytes(spec))
+    throw InputError(origin + " is larger than " + std::to_string(max_record_bytes(spec) >> 20) +
+                     " MiB, more than a record of this configuration can hold; delete it to recompute that run");
+  if (const std::string nesting = result_json::nesting_error(text); !nesting.empty())
+    throw InputError(origin + " is malformed (" + nesting + "); delete it to recompute that run");
   json j;
   try {
     j = json::parse(text);
@@ -107,7 +122,9 @@ RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, 
       it.theta_norm = number(m.at("theta_norm"));
       it.u_norm = number(m.at("u_norm"));
       it.train_cpu_seconds = m.at("train_cpu_seconds").get<double>();
-      it.left_probability = m.at("left_probability").get<std::vector<double>>();
+      const json& left = m.at("left_probability");
+      if (!left.is_array()) throw std::runtime_error("left_probability is not an array");
+      for (const auto& x : left) it.left_probability.push_back(number(x));  // null: not finite
       r.iterations.push_back(std::move(it));
     }
     r.final_policy = result_json::matrix_from(j.at("final_policy"));

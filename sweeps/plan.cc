@@ -3,6 +3,7 @@
 #include "sweeps/sweep.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -52,6 +53,7 @@ struct AxisTarget {
   std::string valid;     // "a finite number in [0, 1]"
   bool checked = true;   // false: an env parameter of an environment that could not be looked up
   bool experiment_param = false;
+  bool unsigned64 = false;  // a seed: a string of digits fits too (the form for values >= 2^63)
 };
 
 // A value of an axis given in the file.
@@ -82,7 +84,8 @@ std::string scalar_text(const toml::node& node, const AxisTarget& target, const 
                         const std::string& origin) {
   using Fit = TomlParamText::Fit;
   // unchecked: any scalar, even one that is not finite (the cell's resolution judges it)
-  const TomlParamText value = toml_param_text(node, target.checked ? std::optional(target.kind) : std::nullopt);
+  const TomlParamText value =
+      toml_param_text(node, target.checked ? std::optional(target.kind) : std::nullopt, target.unsigned64);
   if (value.fit == Fit::kOk || (!target.checked && value.fit == Fit::kNotFinite)) return value.text;
   if (value.fit == Fit::kNotFinite) throw InputError(origin + ": " + where + " is not finite");
   throw InputError(origin + ": " + where + " has " + node_type(node) + " value; expected " +
@@ -173,9 +176,23 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
           plan.random_samples = static_cast<int>(v->get());
           has_samples = true;
         } else if (rkey == "seed") {
+          // an integer, or a string of digits for the seeds TOML integers cannot hold (>= 2^63)
           const auto v = rnode.as_integer();
-          if (!v || v->get() < 0) throw InputError(origin + ": sweep.random.seed must be a non-negative integer");
-          random_seed = static_cast<unsigned long long>(v->get());
+          const auto digits_node = rnode.as_string();
+          const std::string digits_text = digits_node ? digits_node->get() : std::string();
+          unsigned long long seed = 0;
+          const bool digits =
+              !digits_text.empty() && digits_text.find_first_not_of("0123456789") == std::string::npos;
+          const char* first = digits_text.data();
+          const char* last = first + digits_text.size();
+          if (v && v->get() >= 0) {
+            seed = static_cast<unsigned long long>(v->get());
+          } else if (!digits || std::from_chars(first, last, seed).ec != std::errc()) {
+            throw InputError(origin +
+                             ": sweep.random.seed must be an integer in [0, 18446744073709551615] (from 2^63 on, "
+                             "as a string: seed = \"18446744073709551615\")");
+          }
+          random_seed = seed;
         } else if (rkey == "uniform" || rkey == "log_uniform") {
           const toml::table* t = rnode.as_table();
           if (!t)
@@ -279,6 +296,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
         t.kind = s.kind;
         t.valid = s.valid_values();
         t.experiment_param = true;
+        t.unsigned64 = s.unsigned64;
         return t;
       }
     throw InputError(origin + ": unknown axis '" + a.key + "'; valid axes: " + valid_axes());
@@ -463,6 +481,6 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
   return plan;
 }
 
-SweepPlan load_sweep(const fs::path& file) { return parse_sweep(read_file(file, "sweep file"), file.string()); }
+SweepPlan load_sweep(const fs::path& file) { return parse_sweep(read_input_file(file, "sweep file"), file.string()); }
 
 }  // namespace cipg

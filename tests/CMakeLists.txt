@@ -29,6 +29,8 @@ cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_expe
 cipg_test(test_budget SOURCES test_budget.cc LIBS cipg_experiments)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_reliability cipg)
+cipg_test(test_reliability_input SOURCES test_reliability_input.cc cli_harness.cc LIBS cipg_experiments)
+add_dependencies(test_reliability_input cipg)
 cipg_test(test_reliability_signals SOURCES test_reliability_signals.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_reliability_signals cipg)
 cipg_test(test_sweep SOURCES test_sweep.cc cli_harness.cc LIBS cipg_sweep)

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <iostream>
 
 #include "benchmarks/cipg/commands.h"
@@ -15,6 +16,51 @@ namespace {
 
 /// Valid worker-thread counts: 0 means all cores.
 const CLI::Range kThreads(0, 4096);
+
+// A seed option: decimal digits only, 0 to `max` (CLI11 itself would wrap -1 to 2^64 - 1 and clamp
+// values beyond the type to its largest).
+CLI::Validator seed_check(const std::string& max) {
+  return CLI::Validator(
+      [max](std::string& value) -> std::string {
+        const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+        const size_t first = std::min(value.find_first_not_of('0'), value.size() - 1);  // leading zeros
+        const std::string significant = digits ? value.substr(first) : value;
+        if (!digits || significant.size() > max.size() || (significant.size() == max.size() && significant > max))
+          return "'" + value + "' is invalid; expected an integer in [0, " + max + "]";
+        value = significant;  // "010" is ten, not CLI11's octal eight
+        return "";
+      },
+      "");
+}
+
+// Every option that takes a value: an empty value is refused (it would silently mean "not given");
+// an integer is decimal: 0x10, 0b1 and 0o7 are refused and leading zeros do not make octal.
+void check_option_values(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    if (opt->get_type_size_max() == 0) continue;  // a flag
+    const std::string type = opt->get_type_name();  // "INT", or "INT:" and the checks' descriptions
+    if (type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0) {
+      opt->transform(CLI::Validator(
+          [](std::string& value) -> std::string {
+            const size_t sign = !value.empty() && (value[0] == '-' || value[0] == '+') ? 1 : 0;
+            if (value.size() > sign + 1 && value[sign] == '0') {
+              if (std::isalpha(static_cast<unsigned char>(value[sign + 1])))
+                return "'" + value + "' is not a decimal integer (hexadecimal, octal and binary forms are not accepted)";
+              const size_t first = std::min(value.find_first_not_of('0', sign), value.size() - 1);
+              value = value.substr(0, sign) + value.substr(first);
+            }
+            return "";
+          },
+          ""));
+    }
+    opt->transform(CLI::Validator(  // first of all checks (a transform goes in front)
+        [](std::string& value) -> std::string {
+          return value.empty() ? "an empty value is not accepted; give a value or leave the option out" : "";
+        },
+        ""));
+  }
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) check_option_values(*sub);
+}
 
 // ", bullet (pendulum, cartpole), box2d (mountain_car)": the non-analytic backends and their environments
 std::string physics_backends_text() {
@@ -46,7 +92,8 @@ void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   cmd->add_option("--actions", o.actions, "Action sequence: indices or names, 'a*k' repeats (e.g. 2*10,0*5)");
   cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` or `cipg reproduce`");
   cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
-  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start state, noise)");
+  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start state, noise), 0 to 2^64 - 1")
+      ->transform(seed_check("18446744073709551615"));
   cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
   cmd->add_option("--max-steps", o.max_steps, "Step limit (default: the environment's)")->check(CLI::Range(1, 100000000));
   cmd->add_option("-o,--out", o.out, "Output CSV file, '-' for standard output");
@@ -90,7 +137,7 @@ void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
   cmd->add_option("--backend", o.backend, "analytic (default) or physics (pendulum on Bullet, car on Box2D, beside analytic)");
   cmd->add_option("-o,--out", o.out, "Output folder (default results/reproduce-<profile>-<time>)");
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
-  cmd->add_option("--seed", o.seed, "Master seed (default 1)");
+  cmd->add_option("--seed", o.seed, "Master seed, 0 to 2^63 - 1 (default 1)")->transform(seed_check("9223372036854775807"));
   cmd->add_flag("--resume", o.resume, "Finish an interrupted reproduction in --out, computing only missing runs");
   cmd->add_flag("!--no-videos", o.videos, "Do not render videos of the final policies (OSMesa)");
   cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
@@ -129,7 +176,8 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
   cmd->add_option("--actions", o.actions, "Action sequence replayed in every episode (e.g. 2*10,0*5)");
   cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` or `cipg reproduce` (policies/run_NNN.json)");
   cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
-  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start states, noise)");
+  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start states, noise), 0 to 2^64 - 1")
+      ->transform(seed_check("18446744073709551615"));
   cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
   cmd->add_option("--episodes", o.episodes, "Number of episodes, drawn one after the other (1-1000)");
   cmd->add_option("--max-steps", o.max_steps, "Step limit per episode (default: the environment's)");
@@ -167,6 +215,7 @@ int main(int argc, char** argv) {
   add_rollout(app, rollout);
   cipg::cli::EnvsOptions envs;
   add_envs(app, envs);
+  check_option_values(app);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;
     bool known = false;

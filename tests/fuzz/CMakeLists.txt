@@ -5,3 +5,7 @@ foreach(target fuzz_config fuzz_state_actions fuzz_policy)
   target_link_libraries(${target} PRIVATE cipg_experiments)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# sweep files (sweeps/plan.cc): corpus tests/fuzz/corpus/sweep
+add_executable(fuzz_sweep fuzz_sweep.cc)
+target_link_libraries(fuzz_sweep PRIVATE cipg_sweep)
+target_link_options(fuzz_sweep PRIVATE -fsanitize=fuzzer)
