@@ -1,52 +1,293 @@
 #include "core/io.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <mutex>
+#include <set>
 #include <sstream>
+#include <streambuf>
+#include <vector>
 
 #include "core/error.h"
 
 namespace cipg {
 namespace fs = std::filesystem;
 
+namespace io_detail {
+
+/// A write-only stream buffer over a file descriptor that keeps the first error (errno) instead
+/// of losing it the way std::ofstream does.
+class FdBuffer : public std::streambuf {
+ public:
+  FdBuffer(int fd, bool owned) : fd_(fd), owned_(owned), buffer_(size_t{1} << 16) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  ~FdBuffer() override { close(); }
+
+  int error() const { return error_; }
+
+  /// Flushes and closes an owned descriptor; returns the first error (0 if none).
+  int close() {
+    drain();
+    if (owned_ && fd_ >= 0) {
+      if (::close(fd_) != 0 && error_ == 0 && errno != EINTR) error_ = errno;
+      fd_ = -1;
+    }
+    return error_;
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+    return c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    if (error_) return 0;
+    if (n <= epptr() - pptr()) {
+      std::memcpy(pptr(), s, static_cast<size_t>(n));
+      pbump(static_cast<int>(n));
+      return n;
+    }
+    if (!drain() || !write_all(s, static_cast<size_t>(n))) return 0;
+    return n;
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  bool drain() {
+    if (error_) return false;
+    const size_t n = static_cast<size_t>(pptr() - pbase());
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return n == 0 || write_all(buffer_.data(), n);
+  }
+  bool write_all(const char* s, size_t n) {
+    if (fd_ < 0) {
+      error_ = EBADF;
+      return false;
+    }
+    while (n > 0) {
+      const ssize_t w = ::write(fd_, s, n);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        return false;
+      }
+      s += w;
+      n -= static_cast<size_t>(w);
+    }
+    return true;
+  }
+
+  int fd_;
+  bool owned_;
+  int error_ = 0;
+  std::vector<char> buffer_;
+};
+
+}  // namespace io_detail
+
 namespace {
+
 std::atomic<unsigned> temp_counter{0};
+
+// The temporaries this process has open, so remove_stale_temporaries never takes a live one for
+// a dead process's (a resumed process may reuse the killed one's PID, in a container).
+std::mutex live_lock;
+std::set<std::string>& live_temporaries() {
+  static std::set<std::string> live;
+  return live;
 }
 
-AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
-  const fs::path dir = path_.parent_path().empty() ? fs::path(".") : path_.parent_path();
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw InputError("output '" + path_.string() + "': folder '" + dir.string() + "' does not exist");
-  temp_ = dir / ("." + path_.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                 std::to_string(temp_counter++));
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError("output '" + path_.string() + "': cannot write in folder '" + dir.string() + "'");
+std::string kind_name(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+}  // namespace
+
+std::string error_reason(int errnum) {
+  std::string s = std::strerror(errnum);
+  if (s.size() > 1 && std::isupper(static_cast<unsigned char>(s[0])) && std::islower(static_cast<unsigned char>(s[1])))
+    s[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(s[0])));
+  return s;
+}
+
+AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)), target_(path_) {
+  const std::string name = "output '" + path_.string() + "'";
+  if (path_.empty() || path_.filename().empty()) throw InputError(name + " is not a file path");
+  int fd = -1;
+  mode_t keep_mode = 0;
+  struct stat st {};
+  if (::lstat(path_.c_str(), &st) != 0) {
+    if (errno != ENOENT) throw InputError(name + " cannot be examined: " + error_reason(errno));
+  } else {
+    if (S_ISLNK(st.st_mode)) {
+      std::error_code ec;
+      const fs::path to = fs::read_symlink(path_, ec);
+      if (::stat(path_.c_str(), &st) != 0)
+        throw InputError(name + " is a symbolic link to '" + to.string() + "', which " +
+                         (errno == ENOENT ? std::string("does not exist") : error_reason(errno)) +
+                         "; give the path of the file itself");
+      if (S_ISREG(st.st_mode)) {
+        target_ = fs::canonical(path_, ec);
+        if (ec) throw InputError(name + " is a symbolic link that cannot be resolved: " + ec.message());
+      }
+    }
+    if (S_ISREG(st.st_mode)) {
+      keep_mode = st.st_mode & 07777;
+    } else if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+      fd = ::open(path_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);  // a FIFO waits for its reader, as with tee
+      if (fd < 0) throw InputError(name + " (" + (S_ISFIFO(st.st_mode) ? "a FIFO" : "a character device") +
+                                   ") cannot be opened for writing: " + error_reason(errno));
+    } else {
+      throw InputError(name + " exists and is " + kind_name(st.st_mode) +
+                       "; cipg replaces regular files and writes through character devices (/dev/null) and FIFOs only");
+    }
+  }
+  if (fd < 0) {  // a regular file, or none yet: a temporary sibling of the target
+    const fs::path dir = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw InputError(name + ": folder '" + dir.string() + "' does not exist");
+    for (;;) {
+      temp_ = dir / ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                     std::to_string(temp_counter++));
+      fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd >= 0 || errno != EEXIST) break;
+    }
+    if (fd < 0) {
+      const int e = errno;
+      temp_.clear();
+      if (e == EACCES || e == EPERM || e == EROFS)
+        throw InputError(name + ": cannot write in folder '" + dir.string() + "' (" + error_reason(e) + ")");
+      throw OutputError("cannot write '" + path_.string() + "': " + error_reason(e));
+    }
+    // a replaced file keeps its permissions (best effort: on failure the temporary's default mode)
+    if (keep_mode != 0 && ::fchmod(fd, keep_mode) != 0) keep_mode = 0;
+    std::lock_guard<std::mutex> g(live_lock);
+    live_temporaries().insert(temp_.string());
+  }
+  buf_ = std::make_unique<io_detail::FdBuffer>(fd, true);
+  out_ = std::make_unique<std::ostream>(buf_.get());
 }
 
 AtomicFile::~AtomicFile() {
-  if (!committed_) {
-    out_.close();
-    std::error_code ec;
-    fs::remove(temp_, ec);
+  if (buf_) buf_->close();
+  if (!temp_.empty()) {
+    if (!committed_) ::unlink(temp_.c_str());
+    std::lock_guard<std::mutex> g(live_lock);
+    live_temporaries().erase(temp_.string());
   }
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  out_.close();
-  if (!ok || out_.fail()) throw std::runtime_error("write failed: " + path_.string());
-  fs::rename(temp_, path_);
+  if (committed_) throw std::logic_error("AtomicFile::commit called twice for " + path_.string());
+  out_->flush();
+  int err = buf_->close();
+  if (err == 0 && out_->bad()) err = EIO;
+  if (err == 0 && !temp_.empty() && ::rename(temp_.c_str(), target_.c_str()) != 0) err = errno;
+  if (err != 0) {
+    if (!temp_.empty()) ::unlink(temp_.c_str());  // no partial or empty file stays behind
+    throw OutputError("cannot write '" + path_.string() + "': " + error_reason(err));
+  }
   committed_ = true;
+}
+
+StandardOutput::StandardOutput() {
+  std::cout.flush();
+  std::fflush(stdout);
+  buf_ = std::make_unique<io_detail::FdBuffer>(STDOUT_FILENO, false);
+  out_ = std::make_unique<std::ostream>(buf_.get());
+}
+
+StandardOutput::~StandardOutput() { out_->flush(); }
+
+void StandardOutput::commit() {
+  out_->flush();
+  int err = buf_->error();
+  if (err == 0 && out_->bad()) err = EIO;
+  if (err != 0) throw OutputError("standard output: " + error_reason(err));
+}
+
+namespace {
+io_detail::FdBuffer* checked_cout = nullptr;  // never destroyed: std::cout is flushed at exit
+}
+
+void use_checked_standard_output() {
+  if (checked_cout) return;
+  std::cout.flush();
+  checked_cout = new io_detail::FdBuffer(STDOUT_FILENO, false);
+  std::cout.rdbuf(checked_cout);
+}
+
+void check_standard_output() {
+  std::cout.flush();
+  if (checked_cout && checked_cout->error() != 0)
+    throw OutputError("standard output: " + error_reason(checked_cout->error()));
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) || std::cout.bad();
+  if (failed) throw OutputError("standard output: " + (errno ? error_reason(errno) : std::string("write error")));
 }
 
 void write_file_atomic(const fs::path& path, const std::string& content) {
   AtomicFile f(path);
-  f.stream() << content;
+  f.stream().write(content.data(), static_cast<std::streamsize>(content.size()));
   f.commit();
+}
+
+bool overwrite_in_place(const fs::path& path, const std::string& content) noexcept {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) return false;
+  io_detail::FdBuffer buf(fd, true);
+  buf.sputn(content.data(), static_cast<std::streamsize>(content.size()));
+  return buf.close() == 0;
+}
+
+size_t remove_stale_temporaries(const fs::path& dir) {
+  size_t removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const size_t tmp = name.rfind(".tmp.");
+    if (name.size() < 2 || name[0] != '.' || tmp == std::string::npos || tmp == 0) continue;
+    const std::string_view tail = std::string_view(name).substr(tmp + 5);
+    const size_t dot = tail.find('.');
+    if (dot == std::string_view::npos || !all_digits(tail.substr(0, dot)) || !all_digits(tail.substr(dot + 1))) continue;
+    if (tail.size() - dot > 12 || dot > 9) continue;  // not a PID and counter of ours
+    std::error_code type_ec;
+    if (!e.is_regular_file(type_ec)) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(std::string(tail.substr(0, dot))));
+    if (pid == ::getpid()) {
+      std::lock_guard<std::mutex> g(live_lock);
+      if (live_temporaries().count(e.path().string())) continue;
+    } else if (pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM)) {
+      continue;  // that process still runs: its temporary is live
+    }
+    std::error_code rm;
+    if (fs::remove(e.path(), rm)) ++removed;
+  }
+  return removed;
 }
 
 std::string read_file(const fs::path& path, const std::string& what) {

@@ -1,19 +1,47 @@
 #pragma once
-// Files that are either complete or absent: writes go to a temporary sibling that is renamed over
-// the target on commit(), so a killed process never leaves a half-written result.
+// The one writer of cipg's output files, and checked standard output.
+//
+// Every file cipg writes goes through AtomicFile (or write_file_atomic), which applies one rule to
+// what already sits at the path (docs/determinism.md, "Writing a path"):
+//   absent, or a regular file    written to a temporary sibling ".NAME.tmp.PID.N" that is renamed
+//                                over the path on commit(): complete or absent, never half-written
+//   a symbolic link              followed: its final target is written as above (the link stays);
+//                                a link to nothing is refused
+//   a character device or FIFO   written through in place, not atomically (/dev/null, /dev/stdout,
+//                                a pipe), the way `cp` and `tee` do; never replaced by a file
+//   anything else                refused (exit 2) naming the path: a folder, a block device, a socket
+// Write errors (a full disk, an I/O error) throw OutputError with the system's reason ("no space
+// left on device"); the temporary file is removed, so no empty or partial file is left behind.
+
+#include <sys/types.h>
 
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
 namespace cipg {
 
-/// An output file written atomically (temporary file + rename on commit).
+/// Writing an output failed for a reason of the machine, not of the input (a full disk, an I/O
+/// error): the message names the output and the system's reason. The executable exits 1.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace io_detail {
+class FdBuffer;
+}
+
+/// An output file written by the rule above (atomically unless it is a device or FIFO).
 class AtomicFile {
  public:
-  /// Opens a temporary file beside `path`; throws InputError if the folder is not writable.
+  /// Examines `path` and opens the temporary file (or the device); throws InputError if the path
+  /// is refused by the rule or its folder is missing or not writable, OutputError on other failures.
   explicit AtomicFile(std::filesystem::path path);
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -21,18 +49,56 @@ class AtomicFile {
   ~AtomicFile();
 
   /// The stream to write to.
-  std::ostream& stream() { return out_; }
-  /// Flushes, closes and renames the temporary file over the target; throws on I/O failure.
+  std::ostream& stream() { return *out_; }
+  /// Flushes and closes, then renames the temporary file over the target; throws OutputError
+  /// naming the path and the reason if any write, the close or the rename failed.
   void commit();
+  /// True if the output is written in place (a character device or FIFO), not replaced.
+  bool in_place() const { return temp_.empty(); }
 
  private:
-  std::filesystem::path path_, temp_;
-  std::ofstream out_;
+  std::filesystem::path path_, target_, temp_;
+  std::unique_ptr<io_detail::FdBuffer> buf_;
+  std::unique_ptr<std::ostream> out_;
   bool committed_ = false;
 };
 
-/// Writes `content` to `path` atomically.
+/// Standard output as a checked stream (for subcommands that print data): writes go to file
+/// descriptor 1 through a buffer that keeps the first error. Flushes std::cout first.
+class StandardOutput {
+ public:
+  StandardOutput();
+  StandardOutput(const StandardOutput&) = delete;
+  StandardOutput& operator=(const StandardOutput&) = delete;
+  ~StandardOutput();
+  std::ostream& stream() { return *out_; }
+  /// Flushes; throws OutputError "standard output: <reason>" if any write failed.
+  void commit();
+
+ private:
+  std::unique_ptr<io_detail::FdBuffer> buf_;
+  std::unique_ptr<std::ostream> out_;
+};
+
+/// Routes std::cout through a buffer over file descriptor 1 that keeps the first write error, so
+/// check_standard_output can name its reason (std::cout's own buffer loses errno). Call once, at
+/// the start of main, before anything is printed.
+void use_checked_standard_output();
+/// Flushes std::cout and C stdout; throws OutputError "standard output: <reason>" if a write to
+/// them failed (the executable's last check before exiting).
+void check_standard_output();
+
+/// Writes `content` to `path` by the rule above.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+/// For status files only, when write_file_atomic failed for lack of space: overwrites an existing
+/// regular file in place (truncating first frees its space). Returns false if that failed too.
+bool overwrite_in_place(const std::filesystem::path& path, const std::string& content) noexcept;
+/// Removes the temporaries ".NAME.tmp.PID.N" of processes that no longer run (left by kill -9)
+/// directly inside `dir`; returns how many were removed. Temporaries of live processes are kept.
+size_t remove_stale_temporaries(const std::filesystem::path& dir);
+/// The system's reason for `errnum`, in the lower case of cipg's messages ("no space left on device").
+std::string error_reason(int errnum);
+
 /// Reads a whole file; throws InputError naming `what` if it cannot be read.
 std::string read_file(const std::filesystem::path& path, const std::string& what);
 /// Creates `dir` (and parents) if needed and checks it is writable; throws InputError naming `what`.

@@ -20,6 +20,40 @@ std::string run_list(const std::vector<int>& runs) {
   return out;
 }
 
+// A STATUS file, atomically if possible; on a full disk, overwritten in place (truncating it frees
+// the space the new text needs), since a torn STATUS still says "not complete".
+void write_status(const fs::path& dir, const std::string& text) {
+  try {
+    write_file_atomic(dir / "STATUS", text);
+  } catch (const OutputError&) {
+    if (!overwrite_in_place(dir / "STATUS", text)) throw;
+  }
+}
+
+std::string incomplete_status(const ExperimentJob& job, const std::vector<int>& missing, const std::string& failure) {
+  if (missing.empty())  // every run finished; the tables, figures or STATUS could not be written
+    return "incomplete: every run is finished, but writing the results stopped\nstopped by an error: " + failure +
+           "\nrun the same command with --resume to write them\n";
+  std::string text = "incomplete: " + std::to_string(missing.size()) + " of " + std::to_string(job.spec.runs) +
+                     " runs missing (" + run_list(missing) + ")\n";
+  if (!failure.empty()) text += "stopped by an error: " + failure + "\n";
+  return text + "run the same command with --resume to compute only these\n";
+}
+
+// The record's promise kept: its policy file exists, parses, and holds this run's final policy
+// under this configuration (the record is written after the policy, so a missing one means the
+// policy was lost later: to a full disk, or by hand).
+bool policy_matches_record(const ExperimentJob& job, const std::string& config, const RunResult& rec) {
+  try {
+    const PolicyFile p = read_policy_file(policy_file_path(job.dir, rec.run));
+    const int iterations = rec.iterations.empty() ? 0 : rec.iterations.back().iteration;
+    return p.run == rec.run && p.iterations == iterations && experiment_config_toml(p.spec) == config &&
+           p.u.rows() == rec.final_policy.rows() && p.u.cols() == rec.final_policy.cols() && p.u == rec.final_policy;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs) {
@@ -73,6 +107,9 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
       throw InputError("output folder '" + job.dir.string() +
                        "' already holds results; pass --resume to finish them, or choose another --out");
     ensure_writable_directory(job.dir, "output folder");
+    if (resume)  // temporaries of a killed process (kill -9 gives no chance to remove them)
+      for (const fs::path& d : {job.dir, job.dir / "runs", job.dir / "policies", job.dir / "figures"})
+        remove_stale_temporaries(d);
     std::error_code ec;
     if (resume && fs::exists(config_path, ec)) {
       if (read_file(config_path, "config") != config)
@@ -87,7 +124,8 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
         continue;
       }
       if (resume) {
-        if (auto rec = read_run_record(job.dir, job.spec, r)) {
+        auto rec = read_run_record(job.dir, job.spec, r);
+        if (rec && policy_matches_record(job, config, *rec)) {
           progress.slots[j][static_cast<size_t>(r)] = std::move(*rec);
           ++progress.reused;
           continue;
@@ -96,8 +134,9 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
       progress.tasks.push_back({&job.spec, r});
       progress.task_job.push_back(j);
     }
-    write_file_atomic(job.dir / "STATUS", "running\n");
+    write_status(job.dir, "running\n");
   }
+  progress.finished.assign(jobs.size(), 0);
   return progress;
 }
 
@@ -106,9 +145,10 @@ void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunR
   const ExperimentJob& target = jobs.at(job);
   const int run = result.run;
   if (run < 0 || run >= target.spec.runs) throw std::logic_error("store_finished_run: run index out of range");
-  write_run_record(target.dir, target.spec, result);
+  // the record last: it is what --resume trusts, so every artefact it promises exists before it
   ensure_writable_directory(target.dir / "policies", "output folder");
   write_policy_file(policy_file_path(target.dir, run), target.spec, result);
+  write_run_record(target.dir, target.spec, result);
   progress.slots[job][static_cast<size_t>(run)] = std::move(result);
   ++progress.computed;
 }
@@ -133,32 +173,58 @@ JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& pr
     }
     if (held.empty() && missing.empty()) continue;  // no run of this job belongs here (a shard)
     if (missing.empty() && elsewhere.empty()) {
-      write_result_tables(jobs[j].dir, jobs[j].spec, outcome.runs[j]);
-      if (figures)
-        for (auto& w : write_experiment_figures(jobs[j], outcome.runs[j])) outcome.warnings.push_back(w);
-      write_file_atomic(jobs[j].dir / "STATUS", "complete\n");
+      try {
+        write_result_tables(jobs[j].dir, jobs[j].spec, outcome.runs[j]);
+        if (figures)
+          for (auto& w : write_experiment_figures(jobs[j], outcome.runs[j])) outcome.warnings.push_back(w);
+        write_status(jobs[j].dir, "complete\n");
+      } catch (const std::exception& e) {
+        mark_jobs_failed(jobs, progress, e.what());
+        throw;
+      }
     } else if (missing.empty()) {
-      write_file_atomic(jobs[j].dir / "STATUS", "partial: this folder holds runs " + run_list(held) + " of " +
-                                                    std::to_string(jobs[j].spec.runs) +
-                                                    " (one shard of a sweep; `cipg sweep merge` combines the shards)\n");
+      write_status(jobs[j].dir, "partial: this folder holds runs " + run_list(held) + " of " +
+                                    std::to_string(jobs[j].spec.runs) +
+                                    " (one shard of a sweep; `cipg sweep merge` combines the shards)\n");
     } else {
       outcome.complete = false;
-      write_file_atomic(jobs[j].dir / "STATUS",
-                        "incomplete: " + std::to_string(missing.size()) + " of " + std::to_string(jobs[j].spec.runs) +
-                            " runs missing (" + run_list(missing) +
-                            ")\nrun the same command with --resume to compute only these\n");
+      write_status(jobs[j].dir, incomplete_status(jobs[j], missing, ""));
     }
+    if (j < progress.finished.size()) progress.finished[j] = 1;
   }
   std::sort(outcome.warnings.begin(), outcome.warnings.end());
   outcome.warnings.erase(std::unique(outcome.warnings.begin(), outcome.warnings.end()), outcome.warnings.end());
   return outcome;
 }
 
+void mark_jobs_failed(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, const std::string& failure) noexcept {
+  for (size_t j = 0; j < jobs.size() && j < progress.slots.size(); ++j) {
+    if (j < progress.finished.size() && progress.finished[j]) continue;
+    std::vector<int> missing;
+    bool here = false;
+    for (size_t r = 0; r < progress.slots[j].size(); ++r) {
+      here = here || progress.owned[j][r];
+      if (progress.owned[j][r] && !progress.slots[j][r]) missing.push_back(static_cast<int>(r));
+    }
+    if (!here) continue;  // no folder of this job here (a shard)
+    try {
+      write_status(jobs[j].dir, incomplete_status(jobs[j], missing, failure));
+    } catch (...) {  // best effort: the error itself is what the caller reports
+    }
+    if (j < progress.finished.size()) progress.finished[j] = 1;
+  }
+}
+
 JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
                          bool figures) {
   JobsProgress progress = prepare_jobs(jobs, resume);
-  run_tasks(progress.tasks, options,
-            [&](size_t i, RunResult&& r) { store_finished_run(jobs, progress.task_job[i], std::move(r), progress); });
+  try {
+    run_tasks(progress.tasks, options,
+              [&](size_t i, RunResult&& r) { store_finished_run(jobs, progress.task_job[i], std::move(r), progress); });
+  } catch (const std::exception& e) {
+    mark_jobs_failed(jobs, progress, e.what());
+    throw;
+  }
   return finish_jobs(jobs, progress, figures);
 }
 

@@ -40,6 +40,8 @@ struct JobsOutcome {
 
 /// Runs every missing run of every job in one parallel pool, writing as it goes. With `resume`
 /// false a job folder must be empty or absent; with `resume` true its config.toml must match.
+/// An error while writing (OutputError: a full disk) marks the unfinished jobs "incomplete" and
+/// propagates.
 /// (prepare_jobs, run_tasks over the missing runs with store_finished_run, then finish_jobs.)
 JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
                          bool figures = true);
@@ -54,6 +56,7 @@ struct JobsProgress {
   std::vector<size_t> task_job;                              ///< job index of each task
   size_t computed = 0;                                       ///< runs stored by store_finished_run
   size_t reused = 0;                                         ///< runs read back from earlier records
+  std::vector<char> finished;                                ///< per job: 1 once its STATUS is final
 };
 
 /// Predicate: does this invocation own run `run` of job `job`? (Empty = owns every run.)
@@ -62,9 +65,12 @@ using RunOwnership = std::function<bool(size_t job, int run)>;
 /// Creates (or, with `resume`, checks) each job folder and its config.toml, reads back the owned
 /// runs that already have records, and lists the owned runs still to compute. Throws InputError
 /// if a folder holds results and `resume` is false, or holds a different configuration.
+/// With `resume`, a record counts only if every artefact it promises is there (its policy file
+/// parses and holds the record's policy); temporaries left by a killed process are removed.
 JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, const RunOwnership& owned = {});
 
-/// Writes the record and policy file of a finished run of job `job` (atomically) and keeps it.
+/// Writes the policy file and then the record of a finished run of job `job` (each atomically; the
+/// record last, so a record on disk means its run is whole) and keeps it.
 void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunResult&& result,
                         JobsProgress& progress);
 
@@ -72,6 +78,10 @@ void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunR
 /// whose owned runs are finished but which has runs owned elsewhere (a shard) gets STATUS
 /// "partial"; any other job gets STATUS "incomplete" naming the missing runs.
 JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, bool figures = true);
+
+/// After an error (a full disk, say) stopped the work: STATUS "incomplete", naming the missing runs
+/// and the error, for every job whose STATUS is not final yet. Best effort; never throws.
+void mark_jobs_failed(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, const std::string& failure) noexcept;
 
 /// Writes the per-experiment figures of finished runs into dir/figures; returns warnings.
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs);

@@ -2,6 +2,7 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/io.h"
 #include "envs/registry.h"
 
 namespace cipg::cli {
@@ -30,22 +31,25 @@ std::unique_ptr<Environment> make_cli_environment(const std::string& env, const 
 
 int run_envs(const EnvsOptions& o) {
   if (!o.env.empty()) find_environment(o.env, environment_backends(o.env).empty() ? "" : environment_backends(o.env)[0]);
+  StandardOutput stdout_file;
+  std::ostream& out = stdout_file.stream();
   for (const auto& e : environment_registry()) {
     if (!o.env.empty() && e.id != o.env) continue;
     if (o.markdown) {
-      std::cout << "### " << e.id << " (" << e.backend << ")\n\n" << e.summary << "\n\n";
-      std::cout << "| parameter | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
+      out << "### " << e.id << " (" << e.backend << ")\n\n" << e.summary << "\n\n";
+      out << "| parameter | default | unit | valid | meaning |\n|---|---|---|---|---|\n";
       for (const auto& p : e.params())
-        std::cout << "| `" << p.name << "` | " << p.default_text << " | " << p.unit << " | " << p.valid_values()
+        out << "| `" << p.name << "` | " << p.default_text << " | " << p.unit << " | " << p.valid_values()
                   << " | " << p.doc << " |\n";
-      std::cout << '\n';
+      out << '\n';
     } else {
-      std::cout << e.id << "  [backend " << e.backend << "]  " << e.summary << '\n';
+      out << e.id << "  [backend " << e.backend << "]  " << e.summary << '\n';
       for (const auto& p : e.params())
-        std::cout << "    " << p.name << " = " << p.default_text << (p.unit.empty() ? "" : " " + p.unit) << "    "
+        out << "    " << p.name << " = " << p.default_text << (p.unit.empty() ? "" : " " + p.unit) << "    "
                   << p.doc << "; " << p.valid_values() << '\n';
     }
   }
+  stdout_file.commit();
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/io.h"
 #include "paper/fig2.h"
 
 namespace cipg::cli {
@@ -14,7 +15,9 @@ int run_figure(const FigureOptions& o) {
   const std::string out = o.out.empty() ? default_output_folder("fig2") : o.out;
   const Fig2Result result = run_fig2(params, env_params, o.threads);
   for (const auto& w : write_fig2(out, params, env_params, result)) std::cerr << "cipg: warning: " << w << '\n';
-  std::cout << "Fig. 2: ||theta|| at 500 / 2000 / " << params.samples << " samples (mean over " << params.runs
+  StandardOutput stdout_file;
+  std::ostream& text = stdout_file.stream();
+  text << "Fig. 2: ||theta|| at 500 / 2000 / " << params.samples << " samples (mean over " << params.runs
             << " runs)\n";
   auto at = [&](const NormCurve& c, int k) {
     for (size_t i = 0; i < result.sample_counts.size(); ++i)
@@ -22,15 +25,16 @@ int run_figure(const FigureOptions& o) {
     return c.theta_norm.back().mean;
   };
   for (const auto& c : result.curves)
-    std::cout << "  " << c.critic << " (xi " << c.xi << "): " << at(c, 500) << " / " << at(c, 2000) << " / "
+    text << "  " << c.critic << " (xi " << c.xi << "): " << at(c, 500) << " / " << at(c, 2000) << " / "
               << at(c, params.samples) << (c.diverged_runs ? "  [" + std::to_string(c.diverged_runs) + " runs diverged]" : "")
               << '\n';
-  std::cout << "crossings of the mean curves:\n";
+  text << "crossings of the mean curves:\n";
   for (const auto& c : result.crossings)
-    std::cout << "  " << c.a << " x " << c.b << ": "
+    text << "  " << c.a << " x " << c.b << ": "
               << (c.sample < 0 ? std::string("none") : "at " + std::to_string(static_cast<int>(c.sample + 0.5)) + " samples")
               << '\n';
-  std::cout << "written to " << out << '\n';
+  text << "written to " << out << '\n';
+  stdout_file.commit();
   return 0;
 }
 

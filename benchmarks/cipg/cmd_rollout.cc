@@ -31,12 +31,16 @@ int run_rollout(const RolloutOptions& o) {
   env->reset(o.seed, obs);
   if (!o.state.empty()) env->set_state(parse_state(spec, o.state));
 
-  std::ostringstream csv;
-  const RolloutSummary summary = write_rollout_csv(*env, source, max_steps, csv);
+  // streamed to its destination, so memory does not grow with the episode
+  RolloutSummary summary;
   if (o.out == "-") {
-    std::cout << csv.str();
+    StandardOutput out;
+    summary = write_rollout_csv(*env, source, max_steps, out.stream());
+    out.commit();
   } else {
-    write_file_atomic(o.out, csv.str());
+    AtomicFile out(o.out);
+    summary = write_rollout_csv(*env, source, max_steps, out.stream());
+    out.commit();
   }
   std::cerr << "rollout: " << summary.steps << " steps, return " << summary.total_reward
             << (summary.terminated ? ", terminated" : summary.truncated ? ", truncated" : "") << '\n';

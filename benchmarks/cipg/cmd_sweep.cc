@@ -2,6 +2,7 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/io.h"
 #include "sweeps/sweep.h"
 #include "sweeps/sweep_mpi.h"
 
@@ -22,14 +23,17 @@ int run_sweep(const SweepCliOptions& o) {
 
   if (o.list_cells) {
     const SweepPlan plan = load_sweep(o.spec);
-    std::cout << "cell,folder,seed";
-    for (const auto& axis : plan.axes) std::cout << ',' << axis.name;
-    std::cout << ",runs\n";
+    StandardOutput stdout_file;
+    std::ostream& text = stdout_file.stream();
+    text << "cell,folder,seed";
+    for (const auto& axis : plan.axes) text << ',' << axis.name;
+    text << ",runs\n";
     for (const auto& cell : plan.cells) {
-      std::cout << cell.index << ',' << cell.folder << ',' << cell.spec.seed;
-      for (const auto& v : cell.values) std::cout << ',' << v;
-      std::cout << ',' << cell.spec.runs << '\n';
+      text << cell.index << ',' << cell.folder << ',' << cell.spec.seed;
+      for (const auto& v : cell.values) text << ',' << v;
+      text << ',' << cell.spec.runs << '\n';
     }
+    stdout_file.commit();
     return 0;
   }
 

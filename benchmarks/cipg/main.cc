@@ -9,6 +9,7 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/io.h"
 #include "envs/registry.h"
 #include "algorithms/algorithm.h"
 
@@ -195,6 +196,7 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cipg::use_checked_standard_output();  // write errors on stdout keep their reason (checked at the end)
   CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cipg 0.1.0");
@@ -228,25 +230,37 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const cipg::cli::RunResult& r) {
-    return r.exit_code;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "cipg: error: " << e.what() << "\nRun with --help for usage.\n";
-    return 2;
-  } catch (const cipg::InputError& e) {
+  const int code = [&] {
+    try {
+      app.parse(argc, argv);
+    } catch (const cipg::cli::RunResult& r) {
+      return r.exit_code;
+    } catch (const CLI::CallForHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      std::cerr << "cipg: error: " << e.what() << "\nRun with --help for usage.\n";
+      return 2;
+    } catch (const cipg::InputError& e) {
+      std::cerr << "cipg: error: " << e.what() << '\n';
+      return 2;
+    } catch (const cipg::OutputError& e) {  // the machine's fault, not the input's: a full disk
+      std::cerr << "cipg: error: " << e.what() << '\n';
+      return 1;
+    } catch (const std::exception& e) {
+      std::cerr << "cipg: internal error: " << e.what() << '\n';
+      return 1;
+    }
+    return 0;
+  }();
+  try {  // whatever was printed reached standard output (`cipg envs > /dev/full` fails)
+    cipg::check_standard_output();
+  } catch (const cipg::OutputError& e) {
     std::cerr << "cipg: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "cipg: internal error: " << e.what() << '\n';
-    return 1;
+    return code != 0 ? code : 1;
   }
-  return 0;
+  return code;
 }
