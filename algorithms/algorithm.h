@@ -79,7 +79,8 @@ class Algorithm {
   virtual ~Algorithm() = default;
 
   /// Trains one policy iteration on `env` with `features` and the training RNG `rng`; returns false
-  /// (and records fault()) on a numerical fault, after which it is not called again.
+  /// and records fault() on a numerical fault (it is not called again), or returns false without a
+  /// fault when it stopped early because interrupt_requested() (core/interrupt.h) became true.
   virtual bool train_iteration(Environment& env, const FeatureMap& features, Rng& rng) = 0;
   /// The policy to evaluate and save: pi(a|s) = softmax_a(phi(s)^T U).
   virtual const GibbsPolicy& policy() const = 0;

@@ -205,6 +205,10 @@ namespace {
 
 void validate(const Box2DMountainCarParams& p) {
   const std::string where = "mountain_car (box2d): ";
+  require_input(p.gravity_term > 0 && p.hill_amplitude > 0 && p.hill_frequency > 0,
+                where + "gravity_term = " + format_double(p.gravity_term) +
+                    " is invalid here: the Box2D world takes its time scale tau = sqrt(gravity_term s / (g A f)) "
+                    "from it, so gravity_term, hill_amplitude and hill_frequency must be > 0");
   const double span = p.metres_per_unit * (p.goal_position - p.min_position + 0.2);
   require_input(span / p.terrain_segments > 4 * b2_linearSlop,
                 where + "terrain_segments too many for the track: edges must be longer than " +

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include "core/error.h"
 #include "experiments/runner.h"
@@ -58,12 +59,15 @@ std::string format_bytes(double b) {
 }
 
 void check_budget(const WorkEstimate& e, const BudgetLimits& limits, bool force, const std::string& what) {
-  if (force) return;
   const double wall = e.cpu_seconds / std::max(1, limits.threads);
   const double max_bytes = limits.max_bytes > 0 ? limits.max_bytes : 0.5 * physical_memory_bytes();
   const std::string estimate = std::to_string(e.runs) + " runs, about " + format_seconds(e.cpu_seconds) +
                                " of CPU (" + format_seconds(wall) + " on " + std::to_string(std::max(1, limits.threads)) +
                                " threads) and " + format_bytes(e.bytes) + " of results in memory";
+  if (force || wall > kAnnounceWallSeconds)  // long work never starts without a word
+    std::cerr << "cipg: " << what << ": the estimate is " << estimate << (force ? " (--force: no bound applies)" : "")
+              << '\n';
+  if (force) return;
   if (e.bytes > max_bytes)
     throw InputError(what + ": the estimate is " + estimate + ", above the memory bound of " + format_bytes(max_bytes) +
                      " (half of this machine's); reduce runs, iterations or cells, or pass --force to start anyway");

@@ -31,8 +31,11 @@ struct BudgetLimits {
   double max_bytes = 0;               ///< refuse above this memory; 0 = half the machine's physical memory
 };
 
+/// Expected wall time above which the estimate is printed on stderr before the work starts.
+inline constexpr double kAnnounceWallSeconds = 600;
+
 /// Throws InputError naming `what`, the estimate and the bound exceeded, unless the estimate fits
-/// `limits` or `force` is set (`--force`).
+/// `limits` or `force` is set (`--force`); prints the estimate when the work is long or forced.
 void check_budget(const WorkEstimate& estimate, const BudgetLimits& limits, bool force, const std::string& what);
 
 /// "3.2 h", "45 s", "12 d": a duration for messages.

@@ -84,8 +84,9 @@ struct RunResult {
 /// Seed of run `run` of an experiment: shared by every algorithm (common random numbers).
 unsigned long long run_seed(const ExperimentSpec& spec, int run);
 
-/// Runs run `run` of `spec`; `keep_going` is polled between iterations (returning false abandons
-/// the run, which is then reported with fewer iterations and `complete` false).
+/// Runs run `run` of `spec`; `keep_going` is polled between iterations, and the interrupt flag
+/// (core/interrupt.h) inside training and evaluation every 1024 samples or steps; either abandons
+/// the run, which is then reported with fewer iterations and `complete` false.
 RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going,
                          bool* complete = nullptr, const std::function<void(int)>& on_iteration = {});
 

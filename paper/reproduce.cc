@@ -17,6 +17,7 @@
 #include "envs/registry.h"
 #include "paper/fig2.h"
 #include "experiments/config_file.h"
+#include "experiments/budget.h"
 #include "experiments/jobs.h"
 #include "experiments/plot.h"
 #include "paper/report.h"
@@ -156,6 +157,11 @@ int reproduce(const ReproduceOptions& o) {
     require_folder_kind(out / "fig2", FolderKind::kFig2, "reproduce");
   };
   validate();
+  {
+    std::vector<const ExperimentSpec*> specs;
+    for (const auto& j : jobs) specs.push_back(&j.spec);
+    check_budget(estimate_work(specs), {resolve_threads(o.threads)}, o.force, "reproduce");
+  }
   ensure_writable_directory(out, "output folder");
   const FolderLock lock(out);  // refuses a second run or reproduce on this folder
   validate();                  // another process may have written between the check and the lock

@@ -21,6 +21,7 @@ struct ReproduceOptions {
   std::filesystem::path out;
   int threads = 0;
   bool resume = false;
+  bool force = false;  ///< start even when the budget estimate exceeds its bounds
   bool progress = true;
   unsigned long long seed = 1;
   std::string command_line;  ///< recorded in REPORT.md

@@ -78,7 +78,7 @@ SweepFolderLock prepare_sweep_folder(const SweepPlan& plan, const fs::path& out,
   const std::string shard_text = shard.enabled ? shard.text() + "\n" : "";
   std::error_code ec;
   if (resume && fs::exists(sweep_file, ec)) {
-    const SweepPlan old = parse_sweep(read_file(sweep_file, "sweep file"), sweep_file.string());
+    const SweepPlan old = parse_sweep(read_input_file(sweep_file, "sweep file"), sweep_file.string());
     if (auto diff = plan_difference(old, plan))
       throw InputError("cannot resume into '" + out.string() + "': its sweep.toml defines different cells (" + *diff +
                        "); resume with the same sweep file, or choose another --out");

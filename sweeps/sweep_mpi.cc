@@ -577,7 +577,7 @@ MpiSweepReport run_sweep_mpi(const fs::path& spec_file, const fs::path& out, con
     std::string text, origin = spec_file.string();
     if (root) {
       try {
-        text = read_file(spec_file, "sweep file");
+        text = read_input_file(spec_file, "sweep file");
         plan = parse_sweep(text, origin);
         lock.emplace(prepare_sweep_folder(plan, out, options.resume, options.shard));
         jobs = sweep_jobs(plan, out);

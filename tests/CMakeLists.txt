@@ -26,7 +26,8 @@ cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_
 add_dependencies(test_experiments cipg)
 # The user's view: a toy environment, task and algorithm registered from outside the library.
 cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments)
-cipg_test(test_budget SOURCES test_budget.cc LIBS cipg_experiments)
+cipg_test(test_budget SOURCES test_budget.cc cli_harness.cc LIBS cipg_experiments)
+add_dependencies(test_budget cipg)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_reliability cipg)
 cipg_test(test_reliability_input SOURCES test_reliability_input.cc cli_harness.cc LIBS cipg_experiments)

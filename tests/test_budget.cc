@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "experiments/budget.h"
 #include "experiments/runner.h"
+#include "tests/cli_harness.h"
 
 namespace cipg {
 namespace {
@@ -54,6 +55,30 @@ TEST(Budget, FormatsDurationsAndSizes) {
   EXPECT_EQ(format_seconds(10 * 86400), "10 days");
   EXPECT_EQ(format_bytes(2.5e9), "2.5 GB");
   EXPECT_EQ(format_bytes(12e6), "12 MB");
+}
+
+// On the real executable: nothing is written before the refusal; --force starts (and says the estimate).
+TEST(Budget, TheExecutableRefusesBeforeWritingAndForceOverrides) {
+  const std::string dir = testing::make_temp_dir("budget");
+  const auto r = testing::run_cipg({"run", "--env", "mountain_car", "--algorithm", "c-pg", "--runs", "1000000", "-o",
+                                    dir + "/o"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("run: the estimate is 1000000 runs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o"));
+  const auto e = testing::run_cipg({"run", "--env", "chain", "--algorithm", "c-pg", "-s", "eval_episodes=10000000",
+                                    "-s", "eval_max_steps=100000000", "-o", dir + "/e"});
+  EXPECT_EQ(e.exit_code, 0) << e.err;  // the chain has no episodes to evaluate: nothing to refuse
+  const auto sweep = testing::run_cipg({"reproduce", "--profile", "tiny", "--no-videos", "--no-progress", "--force",
+                                        "-o", dir + "/f"});
+  EXPECT_EQ(sweep.exit_code, 0) << sweep.err;
+  EXPECT_NE(sweep.err.find("reproduce: the estimate is 58 runs"), std::string::npos) << sweep.err;
+  EXPECT_NE(sweep.err.find("(--force: no bound applies)"), std::string::npos) << sweep.err;
+  const auto car = testing::run_cipg({"run", "--env", "mountain_car", "--algorithm", "c-pg", "-s",
+                                      "eval_episodes=10000000", "-o", dir + "/c"});
+  EXPECT_EQ(car.exit_code, 2) << car.err;
+  EXPECT_NE(car.err.find("above the bound of"), std::string::npos) << car.err;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

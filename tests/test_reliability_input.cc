@@ -144,11 +144,6 @@ TEST(RoundTrip, ConfigurationOverTheFullRangeOfEveryParameter) {
       }
       for (const ParamSpec& s : entry.params()) {
         for (const std::string& value : candidates(s)) {
-          // known, not of this test: Box2D asserts (abort) on gravity_term = 0 (a NaN velocity)
-          if (entry.backend == "box2d" && s.name == "gravity_term") {
-            double v = 1;
-            if (parse_double(value, v) && v == 0) continue;
-          }
           ExperimentSpec spec;
           try {
             spec = make_experiment(entry.id, entry.backend, algorithm, {{s.name, value}}, {});

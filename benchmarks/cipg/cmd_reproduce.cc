@@ -77,6 +77,7 @@ int run_reproduce(const ReproduceCliOptions& o) {
   r.out = o.out.empty() ? default_output_folder("reproduce-" + o.profile) : o.out;
   r.threads = o.threads;
   r.resume = o.resume;
+  r.force = o.force;
   r.progress = o.progress;
   r.seed = static_cast<unsigned long long>(o.seed);
   r.command_line = o.command_line;

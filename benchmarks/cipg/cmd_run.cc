@@ -8,6 +8,7 @@
 #include "core/output_folder.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
+#include "experiments/budget.h"
 #include "experiments/jobs.h"
 #include "experiments/results_io.h"
 
@@ -61,6 +62,7 @@ int run_run(const RunOptions& o) {
                        "': its config.toml differs from this invocation's configuration; nothing was written");
   };
   validate();
+  check_budget(estimate_work({&spec}), {resolve_threads(o.threads)}, o.force, "run");
   ensure_writable_directory(out, "output folder");
   const FolderLock lock(out);  // refuses a second run or reproduce on this folder
   validate();

@@ -3,6 +3,8 @@
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "experiments/budget.h"
+#include "experiments/runner.h"
 #include "sweeps/sweep.h"
 #include "sweeps/sweep_mpi.h"
 
@@ -45,6 +47,12 @@ int run_sweep(const SweepCliOptions& o) {
                                  "would compute the whole sweep; "
                                : "--mpi on, but this cipg was built without MPI; ") +
                      "rebuild with libopenmpi-dev installed (CMake option CIPG_WITH_MPI), or use --shard i/N slices");
+  {  // the budget before any work: every cell's runs (a shard or an MPI rank computes part of them)
+    const SweepPlan plan = load_sweep(o.spec);
+    std::vector<const ExperimentSpec*> specs;
+    for (const auto& cell : plan.cells) specs.push_back(&cell.spec);
+    check_budget(estimate_work(specs), {resolve_threads(o.threads < 0 ? 0 : o.threads)}, o.force, "sweep");
+  }
   const std::string stem = std::filesystem::path(o.spec).stem().string();
   const std::string out = o.out.empty() ? default_output_folder("sweep-" + stem) : o.out;
   install_interrupt_handlers();

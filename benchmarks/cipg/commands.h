@@ -55,6 +55,7 @@ struct RunOptions {
   int threads = 0;
   std::string out;
   bool resume = false;
+  bool force = false;  ///< start even when the budget estimate exceeds its bounds
   bool list_params = false;
   bool progress = true;
 };
@@ -77,6 +78,7 @@ struct ReproduceCliOptions {
   std::string out;
   int threads = 0;
   bool resume = false;
+  bool force = false;  ///< start even when the budget estimate exceeds its bounds
   long long seed = 1;
   bool progress = true;
   bool videos = true;
@@ -90,6 +92,7 @@ struct SweepCliOptions {
   std::string spec;        ///< sweep file (TOML)
   std::string out;         ///< output folder
   bool resume = false;
+  bool force = false;  ///< start even when the budget estimate exceeds its bounds
   int threads = -1;        ///< -1: all cores locally; under MPI the node's cores divided by its ranks
   std::string shard;       ///< "i/N": only the runs with global index mod N == i
   std::string mpi = "auto";  ///< auto (MPI when started by an MPI launcher), on, off

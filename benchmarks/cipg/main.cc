@@ -115,6 +115,7 @@ void add_run(CLI::App& app, cipg::cli::RunOptions& o) {
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("-o,--out", o.out, "Output folder (default results/run-<experiment>-<time>)");
   cmd->add_flag("--resume", o.resume, "Finish the missing runs of an interrupted output folder");
+  cmd->add_flag("--force", o.force, "Start even when the estimated time (24 h) or memory (half of RAM) bound is exceeded");
   cmd->add_flag("--list-params", o.list_params, "Print every experiment parameter with its resolved value and exit");
   cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_run(o)}; });
@@ -140,6 +141,7 @@ void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("--seed", o.seed, "Master seed, 0 to 2^63 - 1 (default 1)")->transform(seed_check("9223372036854775807"));
   cmd->add_flag("--resume", o.resume, "Finish an interrupted reproduction in --out, computing only missing runs");
+  cmd->add_flag("--force", o.force, "Start even when the estimated time (24 h) or memory (half of RAM) bound is exceeded");
   cmd->add_flag("!--no-videos", o.videos, "Do not render videos of the final policies (OSMesa)");
   cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_reproduce(o)}; });
@@ -151,6 +153,7 @@ void add_sweep(CLI::App& app, cipg::cli::SweepCliOptions& o, cipg::cli::SweepMer
   cmd->add_option("spec", o.spec, "Sweep file: a `cipg run` TOML configuration plus [sweep.grid] / [sweep.random]");
   cmd->add_option("-o,--out", o.out, "Output folder (default results/sweep-<file>-<time>)");
   cmd->add_flag("--resume", o.resume, "Finish an interrupted sweep in --out, computing only the missing runs");
+  cmd->add_flag("--force", o.force, "Start even when the estimated time (24 h) or memory (half of RAM) bound is exceeded");
   cmd->add_option("-j,--threads", o.threads,
                   "Worker threads (default: all cores; under MPI, per rank: the node's cores divided by its ranks)");
   cmd->add_option("--shard", o.shard, "Compute only slice i/N (runs whose global index mod N == i) into --out");
