@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <thread>
 
 #include "core/output_folder.h"
@@ -184,10 +183,13 @@ TEST(Signals, HonouredInTheVideoPhaseOfReproduce) {
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_text(out + "/STATUS"), "complete\n");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.err, m, std::regex("reproduction complete in ([0-9]+) s"))) << r.err;
+  // std::regex is avoided: GCC 12 warns (maybe-uninitialized, an error here) inside <regex> under the sanitizers
+  const std::string key = "reproduction complete in ";
+  const size_t at = r.err.find(key);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const double reported = std::stod(r.err.substr(at + key.size()));
   // nothing is computed on resume: the videos are most of the wall time, and the message counts them
-  EXPECT_GE(std::stod(m[1]) + 1.5, wall) << r.err;
+  EXPECT_GE(reported + 1.5, wall) << r.err;
   int videos = 0;
   for (const auto& e : fs::directory_iterator(out + "/videos")) videos += e.path().extension() == ".mp4" ? 1 : 0;
   EXPECT_EQ(videos, 4);  // chain, pendulum, mountain car, the pendulum ablation (analytic backend)
