@@ -1,5 +1,5 @@
 #pragma once
-// The four actor-critic methods of the paper (SPEC.md section 4), driving any environment through
+// The four actor-critic methods of the paper (docs/algorithms.md), driving any environment through
 // the one interface with the paper's i.i.d. samples: draw s from the training distribution, set
 // it, take a ~ pi(.|s), step once, read r and s'.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Linear critics V(s) = theta^T phi(s) (SPEC.md section 2): RLSTD, RC, RRC, FRRC and TD(0).
+// Linear critics V(s) = theta^T phi(s) (docs/algorithms.md): RLSTD, RC, RRC, FRRC and TD(0).
 //
 // Every least-squares critic keeps P, the inverse of its state matrix, as one dense matrix
 // (n x n for RLSTD, 2n x 2n for the RC family) updated in place by general (non-symmetric)

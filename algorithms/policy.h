@@ -1,5 +1,5 @@
 #pragma once
-// The Gibbs (softmax) actor of the paper (eq. 22, 29; SPEC.md section 3).
+// The Gibbs (softmax) actor of the paper (eq. 22, 29; docs/algorithms.md).
 //
 // State-action features put phi_s (n) into the block of action a of an (n m)-vector, so the
 // logits are l_a = u_a^T phi_s with u = [u_1; ...; u_m] stored as an n x m matrix U (column a = u_a):

@@ -18,7 +18,7 @@
 
 namespace cipg {
 
-/// Parameters of the cart-pole; defaults reproduce the paper (SPEC.md section 5).
+/// Parameters of the cart-pole; defaults reproduce the paper (docs/models.md).
 struct PendulumParams {
   double gravity = 9.8;          ///< m/s^2 [paper reads 9.84 in the OCR; SPEC choice 9.8]
   double pole_mass = 2.0;        ///< m, kg [paper]

@@ -1,6 +1,6 @@
 #pragma once
 // One experiment = one algorithm on one environment/backend, repeated over independent runs,
-// evaluated after every iteration with the paper's protocol (SPEC.md sections 4-6).
+// evaluated after every iteration with the paper's protocol (docs/algorithms.md, docs/reproduction.md).
 
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to paper/: the paper's headline claims (SPEC.md section 6) as a table. Each claim is
+// Internal to paper/: the paper's headline claims (docs/reproduction.md) as a table. Each claim is
 // the paper's figure, its wording and its number, plus a check that reads our results from the
 // report context and returns our number(s) and the verdict. REPORT.md lists the evaluated table.
 

@@ -149,7 +149,7 @@ void write_fig2_numbers(std::ostream& md, const ReportContext& ctx) {
 }
 
 void write_open_choices(std::ostream& md) {
-  md << "## OPEN choices used (SPEC.md)\n\n"
+  md << "## OPEN choices used (docs/reproduction.md)\n\n"
         "| choice | value here |\n|---|---|\n"
         "| chain reward timing | entered (r_{t+1} = r(s_{t+1})) |\n"
         "| chain feature width sigma | 4 |\n"

@@ -1,6 +1,6 @@
 #pragma once
 // The reproduction's figures (the paper's Figs. 3-4, 6-7, 9-10) and REPORT.md: each headline
-// claim of the paper (SPEC.md section 6) beside our figure with a verdict, Table I as measured
+// claim of the paper (docs/reproduction.md) beside our figure with a verdict, Table I as measured
 // here, the OPEN choices used, the ablations and every diverged run.
 
 #include <filesystem>

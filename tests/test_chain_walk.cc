@@ -23,7 +23,7 @@ TEST(ChainWalk, TransitionRowsSumToOne) {
   }
 }
 
-// V* of SPEC.md section 5 (values given to 3 decimals there).
+// V* of the chain as our reading of the paper gives it (3 decimals; docs/models.md).
 TEST(ChainWalk, OptimalValueMatchesTheSpec) {
   const double gamma = 0.9;
   const Eigen::VectorXd entered = chain_optimal_value(ChainWalk(with_timing(ChainParams::RewardTiming::kEntered)).tabular(), gamma);

@@ -1,4 +1,4 @@
-// Critics against the batch solutions of their linear systems (SPEC.md section 2).
+// Critics against the batch solutions of their linear systems (docs/algorithms.md).
 //
 // Tolerance rule. A recursive inverse carries the rounding of every earlier step, so its error is
 // bounded by the worst conditioning it went through, not by the final one: with P0 = I / xi and
