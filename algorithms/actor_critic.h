@@ -25,7 +25,7 @@ namespace cipg {
 enum class ActorCriticVariant { kCipgRrc, kCipgFrrc, kRlstdPg, kCpg };
 
 /// The registry entries of the four, in the paper's order of presentation: c-pg, rlstd-pg,
-/// cipg-rrc, cipg-frrc (xi defaults: 1 for RLSTD-PG, 1e-4 for the others [paper]).
+/// cipg-rrc, cipg-frrc (xi defaults: 1 for RLSTD-PG, 1e-4 for the others [paper on the chain, OPEN elsewhere]).
 std::vector<AlgorithmEntry> actor_critic_entries();
 
 /// One of the paper's actor-critic learners (see the file comment).

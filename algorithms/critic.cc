@@ -17,7 +17,7 @@ void CriticParams::bind(ParamList& p) {
   p.real("critic_xi", xi, "", "l2 regularisation parameter xi (P0 = I/xi)", {1e-300, 1e300});
   p.real("critic_min_denominator", min_denominator, "", "fault when |1 + v^T P u| falls below it", {1e-300, 1});
   p.enumeration("critic_frrc_weight", frrc_weight, {"literal", "2n"},
-                "FRRC weight per update: xi (literal) or 2n xi (OPEN)");
+                "FRRC weight per update: 2n xi (default; RRC's total ridge, the paper's Fig. 2 argument) or xi (literal) (OPEN)");
   p.real("critic_td_alpha0", td_alpha0, "", "TD(0) step-size scale alpha0", {0, 1e6});
   p.real("critic_td_alpha_c", td_alpha_c, "", "TD(0) step-size constant alpha_c", {1e-12, 1e12});
 }

@@ -38,9 +38,9 @@ enum class CriticKind { kRlstd, kRc, kRrc, kFrrc, kTd0 };
 /// Parameters of every critic; unused fields are ignored by a given kind.
 struct CriticParams {
   enum class FrrcWeight { kLiteral, kTwoN };
-  double xi = 1e-4;                 ///< l2 regularisation: P0 = I / xi [paper]
+  double xi = 1e-4;                 ///< l2 regularisation: P0 = I / xi [paper on the chain; OPEN on other tasks]
   double min_denominator = 1e-10;   ///< |1 + v^T P u| below this is a fault (Assumption 3)
-  FrrcWeight frrc_weight = FrrcWeight::kLiteral;  ///< OPEN (frrc weight): xi or 2n xi per update
+  FrrcWeight frrc_weight = FrrcWeight::kTwoN;  ///< OPEN (frrc weight): 2n xi (default, the paper's Fig. 2 argument) or xi per update
   double td_alpha0 = 0.1;           ///< TD(0) step size alpha_t = alpha0 alpha_c / (alpha_c + t^(2/3)) [choice]
   double td_alpha_c = 1000;         ///< [choice]
 

@@ -1,30 +1,26 @@
 #include "paper/ablations.h"
 
+#include <algorithm>
+
+#include "paper/readings.h"
 #include "paper/report_data.h"
 
 namespace cipg {
 
 std::vector<AblationVariant> ablation_variants() {
   const std::vector<std::string> all = paper_algorithms();
+  const std::vector<std::string> cipg = {"cipg-rrc", "cipg-frrc"};
   return {
-      {"chain-sigma3", "chain feature width sigma = 3 (default 4)", "chain", all, {}, {{"chain_sigma", "3"}}},
-      {"chain-sigma5", "chain feature width sigma = 5 (default 4)", "chain", all, {}, {{"chain_sigma", "5"}}},
+      {"chain-sigma3", "chain feature width sigma = 3 (default 4)", "chain", all, {}, {{"chain_sigma", "3"}}, ""},
+      {"chain-sigma5", "chain feature width sigma = 5 (default 4)", "chain", all, {}, {{"chain_sigma", "5"}}, ""},
       {"chain-reward-left", "chain reward of the state left (default: entered)", "chain", all,
-       {{"reward_timing", "left"}}, {}},
-      {"chain-frrc-2n", "FRRC weight 2n xi per update (default: literal xi)", "chain", {"cipg-frrc"}, {},
-       {{"critic_frrc_weight", "2n"}}},
-      {"pendulum-beta-iteration", "pendulum, beta_t clock = iterations (default: samples)", "pendulum", all, {},
-       {{"beta_clock", "iteration"}}},
-      {"pendulum-greedy", "pendulum, greedy evaluation policy (default: stochastic)", "pendulum", all, {},
-       {{"eval_greedy", "true"}}},
-      {"pendulum-beta-iteration-greedy", "pendulum, beta_t clock = iterations and greedy evaluation", "pendulum", all,
-       {}, {{"beta_clock", "iteration"}, {"eval_greedy", "true"}}},
-      {"car-beta-iteration", "mountain car, beta_t clock = iterations (default: samples)", "mountain_car", all, {},
-       {{"beta_clock", "iteration"}}},
-      {"car-greedy", "mountain car, greedy evaluation policy (default: stochastic)", "mountain_car", all, {},
-       {{"eval_greedy", "true"}}},
-      {"car-rrc-xi1e-6", "mountain car, CIPG-RRC with xi = 1e-6 (default 1e-4): a weaker sustained ridge",
-       "mountain_car", {"cipg-rrc"}, {}, {{"critic_xi", "1e-06"}}},
+       {{"reward_timing", "left"}}, {}, ""},
+      {"chain-frrc-literal", "FRRC weight xi per update, read literally (default: 2n xi)", "chain", {"cipg-frrc"}, {},
+       {{"critic_frrc_weight", "literal"}}, ""},
+      {"car-xi1e-6", "mountain car, CIPG critics with xi = 1e-6 (default 1e-4; OPEN for this task)", "mountain_car",
+       cipg, {}, {{"critic_xi", "1e-06"}}, ""},
+      {"car-xi1e-6-iteration", "mountain car, xi = 1e-6 with the iteration clock", "mountain_car", cipg, {},
+       {{"critic_xi", "1e-06"}, {"beta_clock", "iteration"}}, "iteration-clock"},
   };
 }
 
@@ -48,28 +44,44 @@ void write_chain_table(std::ostream& md, const ReportContext& ctx) {
        << " | " << fmt(metric_at(job, chain_its, &IterationMetrics::mse_vstar).mean) << " | " << count(6) << " | "
        << count(chain_its) << " |\n";
   };
-  for (const char* a : kAlgorithms) row("baseline (sigma 4, entered, literal)", find_job(ctx, "", "chain", "analytic", a));
+  for (const char* a : kAlgorithms) row("baseline (sigma 4, entered, 2n xi)", find_job(ctx, "", "chain", "analytic", a));
   for (const auto& v : ablation_variants())
     if (v.env == "chain")
       for (const auto& a : v.algorithms) row(v.title, find_job(ctx, v.id, "chain", "analytic", a));
 }
 
-// an episodic task: mean steps and success rate after the last iteration
-void write_episodic_table(std::ostream& md, const ReportContext& ctx, const std::string& env,
-                          const std::string& title) {
+// an episodic task: mean steps and success rate after iteration `early` and after the last; each
+// variant's rows follow the rows of the reading it is compared with
+void write_episodic_table(std::ostream& md, const ReportContext& ctx, const std::string& env, const std::string& title,
+                          int early) {
   const int its = task_iterations(ctx, env);
-  md << "\n### " << title << "\n\n| variant | algorithm | mean steps after " << its << " | success after " << its
-     << " |\n|---|---|---|---|\n";
+  early = std::min(early, its);
+  md << "\n### " << title << "\n\n| variant | algorithm | mean steps after " << early << " | success after " << early
+     << " | mean steps after " << its << " | success after " << its << " |\n|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& variant, const ReportJob* job) {
     if (!job) return;
-    md << "| " << variant << " | " << job->spec.algorithm << " | "
-       << fmt_mi(metric_at(job, its, &IterationMetrics::mean_steps), 4) << " | "
-       << fmt_mi(metric_at(job, its, &IterationMetrics::success_rate)) << " |\n";
+    md << "| " << variant << " | " << job->spec.algorithm;
+    for (int it : {early, its})
+      md << " | " << fmt_mi(metric_at(job, it, &IterationMetrics::mean_steps), 4) << " | "
+         << fmt_mi(metric_at(job, it, &IterationMetrics::success_rate));
+    md << " |\n";
   };
-  for (const char* a : kAlgorithms) row("baseline", find_job(ctx, "", env, "analytic", a));
+  std::vector<std::string> shown;  // readings whose rows are already in the table
+  auto reading_rows = [&](const std::string& id) {
+    for (const auto& s : shown)
+      if (s == id) return;
+    shown.push_back(id);
+    for (const Reading& r : paper_readings())
+      if (r.id == id || (id.empty() && reading_variant(r).empty()))
+        for (const char* a : kAlgorithms)
+          row("reading: " + r.id + " (" + r.settings + ")", find_job(ctx, reading_variant(r), env, "analytic", a));
+  };
+  reading_rows("");
   for (const auto& v : ablation_variants())
-    if (v.env == env)
+    if (v.env == env) {
+      reading_rows(v.baseline_reading);
       for (const auto& a : v.algorithms) row(v.title, find_job(ctx, v.id, env, "analytic", a));
+    }
 }
 
 }  // namespace
@@ -77,11 +89,9 @@ void write_episodic_table(std::ostream& md, const ReportContext& ctx, const std:
 void write_ablation_tables(std::ostream& md, const ReportContext& ctx) {
   md << "## Ablations of the OPEN choices\n\nEach row reruns experiments with one choice changed ("
      << ctx.profile.ablation_runs << " runs, " << ctx.profile.ablation_episodes
-     << " evaluation episodes); the baseline rows are the main experiments above.\n\n";
+     << " evaluation episodes); the rows marked \"reading\" are the main experiments of that reading (" << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes << " episodes).\n\n";
   write_chain_table(md, ctx);
-  const std::pair<const char*, const char*> episodic[] = {{"pendulum", "Inverted pendulum"},
-                                                          {"mountain_car", "Mountain car"}};
-  for (const auto& [env, title] : episodic) write_episodic_table(md, ctx, env, title);
+  write_episodic_table(md, ctx, "mountain_car", "Mountain car", 3);  // Figs. 9-10 read after 3 iterations
   md << "\n";
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "paper/readings.h"
 #include "paper/report_data.h"
 
 namespace cipg::report {
@@ -32,7 +33,7 @@ void append(std::string& list, const std::string& sep, const std::string& item) 
 }
 
 // --- Fig. 2: norms of the critics' weights under a uniform random policy -------------------------
-std::optional<ClaimOutcome> fig2_norms_grow(const ReportContext& ctx) {
+std::optional<ClaimOutcome> fig2_norms_grow(const ReportContext& ctx, const std::string&) {
   const Fig2Result& f2 = *ctx.fig2;
   const Fig2Checkpoints k = fig2_checkpoints(ctx.fig2_params);
   const double rl = fig2_norm_at(f2, "rlstd", k.end) / fig2_norm_at(f2, "rlstd", k.early);
@@ -42,12 +43,12 @@ std::optional<ClaimOutcome> fig2_norms_grow(const ReportContext& ctx) {
                 rl > 1.02 && rc > 1.02);
 }
 
-std::optional<ClaimOutcome> fig2_norms_flat(const ReportContext& ctx) {
+std::optional<ClaimOutcome> fig2_norms_flat(const ReportContext& ctx, const std::string&) {
   const Fig2Result& f2 = *ctx.fig2;
   const Fig2Checkpoints k = fig2_checkpoints(ctx.fig2_params);
   std::string ours;
   bool flat = true;
-  for (const char* c : {"rrc", "frrc", "frrc-2n"}) {
+  for (const char* c : {"rrc", "frrc", "frrc-literal"}) {
     const double change = fig2_norm_at(f2, c, k.end) / fig2_norm_at(f2, c, k.mid) - 1;
     append(ours, ", ", std::string(c) + " " + fmt(100 * change, 2) + "%");
     flat = flat && std::fabs(change) < 0.15;
@@ -57,7 +58,7 @@ std::optional<ClaimOutcome> fig2_norms_flat(const ReportContext& ctx) {
 
 // RC crosses RRC and `frrc` (one of the FRRC curves) near k = 2000
 ClaimCheck fig2_crossing(std::string frrc) {
-  return [frrc](const ReportContext& ctx) -> std::optional<ClaimOutcome> {
+  return [frrc](const ReportContext& ctx, const std::string&) -> std::optional<ClaimOutcome> {
     const Fig2Result& f2 = *ctx.fig2;
     const int k_end = fig2_checkpoints(ctx.fig2_params).end;
     auto crossing = [&](const std::string& a, const std::string& b) {
@@ -75,41 +76,41 @@ ClaimCheck fig2_crossing(std::string frrc) {
 }
 
 // --- Figs. 3-4: chain walk ------------------------------------------------------------------------
-const ReportJob* chain(const ReportContext& ctx, const char* algorithm) {
-  return find_job(ctx, "", "chain", "analytic", algorithm);
+const ReportJob* chain(const ReportContext& ctx, const std::string& v, const char* algorithm) {
+  return find_job(ctx, v, "chain", "analytic", algorithm);
 }
 
-std::optional<ClaimOutcome> chain_ls_mse_after_4(const ReportContext& ctx) {
+std::optional<ClaimOutcome> chain_ls_mse_after_4(const ReportContext& ctx, const std::string& v) {
   std::string ours;
   bool ok = true;
   for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    const MeanInterval m = metric_at(chain(ctx, a), 4, &IterationMetrics::mse_vstar);
+    const MeanInterval m = metric_at(chain(ctx, v, a), 4, &IterationMetrics::mse_vstar);
     append(ours, "; ", std::string(a) + " " + fmt_mi(m));
     ok = ok && about(m.mean, 0.2);
   }
   return judged_after(ours, task_iterations(ctx, "chain"), 4, ok);
 }
 
-std::optional<ClaimOutcome> chain_cpg_mse_after_20(const ReportContext& ctx) {
-  const MeanInterval cpg = metric_at(chain(ctx, "c-pg"), 20, &IterationMetrics::mse_vstar);
+std::optional<ClaimOutcome> chain_cpg_mse_after_20(const ReportContext& ctx, const std::string& v) {
+  const MeanInterval cpg = metric_at(chain(ctx, v, "c-pg"), 20, &IterationMetrics::mse_vstar);
   return judged_after("c-pg " + fmt_mi(cpg), task_iterations(ctx, "chain"), 20, about(cpg.mean, 0.7));
 }
 
-std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx) {
+std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx, const std::string& v) {
   const int its = task_iterations(ctx, "chain");
   std::string ls_vs;
   bool smaller = true;
-  const double cpg_end = metric_at(chain(ctx, "c-pg"), its, &IterationMetrics::mse_vstar).mean;
+  const double cpg_end = metric_at(chain(ctx, v, "c-pg"), its, &IterationMetrics::mse_vstar).mean;
   for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    const double v = metric_at(chain(ctx, a), its, &IterationMetrics::mse_vstar).mean;
-    append(ls_vs, ", ", std::string(a) + " " + fmt(v));
-    smaller = smaller && v < cpg_end;
+    const double mse = metric_at(chain(ctx, v, a), its, &IterationMetrics::mse_vstar).mean;
+    append(ls_vs, ", ", std::string(a) + " " + fmt(mse));
+    smaller = smaller && mse < cpg_end;
   }
   return judged("after iteration " + std::to_string(its) + ": " + ls_vs + " vs c-pg " + fmt(cpg_end), smaller);
 }
 
-std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& ctx) {
-  const auto p6 = optimal_action_probability(chain(ctx, "cipg-rrc"), 6);
+std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& ctx, const std::string& v) {
+  const auto p6 = optimal_action_probability(chain(ctx, v, "cipg-rrc"), 6);
   int good = 0;
   double worst = 1;
   for (double p : p6) {
@@ -122,12 +123,12 @@ std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& 
                       task_iterations(ctx, "chain"), 6, good * 10 >= 9 * static_cast<int>(p6.size()));
 }
 
-std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx) {
+std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx, const std::string& v) {
   std::string best;
   double rrc_mean = kNaN, other_max = -1;
   bool first = true;  // the first algorithm listed is CIPG-RRC
   for (const char* a : {"cipg-rrc", "rlstd-pg", "c-pg"}) {
-    const auto p2 = optimal_action_probability(chain(ctx, a), 2);
+    const auto p2 = optimal_action_probability(chain(ctx, v, a), 2);
     double m = 0;
     for (double p : p2) m += p;
     m = p2.empty() ? kNaN : m / static_cast<double>(p2.size());
@@ -142,22 +143,25 @@ std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx) {
 
 // --- per-backend claims ------------------------------------------------------------------------------
 // A check of the experiments on one backend.
-using BackendCheck = std::optional<ClaimOutcome> (*)(const ReportContext&, const std::string& backend);
+using BackendCheck = std::optional<ClaimOutcome> (*)(const ReportContext&, const std::string& backend,
+                                                     const std::string& v);
 
 // `check` on `backend`, applying when CIPG-RRC ran on `env` there.
 ClaimCheck when_ran(std::string env, std::string backend, BackendCheck check) {
-  return [env, backend, check](const ReportContext& ctx) -> std::optional<ClaimOutcome> {
-    if (!find_job(ctx, "", env, backend, "cipg-rrc")) return std::nullopt;
-    return check(ctx, backend);
+  return [env, backend, check](const ReportContext& ctx, const std::string& v) -> std::optional<ClaimOutcome> {
+    if (!find_job(ctx, v, env, backend, "cipg-rrc")) return std::nullopt;
+    return check(ctx, backend, v);
   };
 }
 
-const ReportJob* pend(const ReportContext& ctx, const std::string& backend, const char* algorithm) {
-  return find_job(ctx, "", "pendulum", backend, algorithm);
+const ReportJob* pend(const ReportContext& ctx, const std::string& backend, const std::string& v,
+                      const char* algorithm) {
+  return find_job(ctx, v, "pendulum", backend, algorithm);
 }
 
-const ReportJob* car(const ReportContext& ctx, const std::string& backend, const char* algorithm) {
-  return find_job(ctx, "", "mountain_car", backend, algorithm);
+const ReportJob* car(const ReportContext& ctx, const std::string& backend, const std::string& v,
+                     const char* algorithm) {
+  return find_job(ctx, v, "mountain_car", backend, algorithm);
 }
 
 // --- Figs. 6-7: inverted pendulum, per backend ------------------------------------------------------
@@ -167,37 +171,38 @@ std::vector<Claim> pendulum_claims(const std::string& backend) {
   auto on = [&](BackendCheck check) { return when_ran("pendulum", backend, check); };
   return {
       {"Fig. 6" + tag, "CIPG-RRC balances about 2800 steps on average after 30 iterations", "about 2800",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
-         const MeanInterval steps = metric_at(pend(ctx, b, "cipg-rrc"), 30, &IterationMetrics::mean_steps);
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
+         const MeanInterval steps = metric_at(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::mean_steps);
          return judged_after(fmt_mi(steps, 4), task_iterations(ctx, "pendulum"), 30, about(steps.mean, 2800));
        })},
       {"Fig. 7" + tag, "CIPG-RRC success rate about 0.9 after 30 iterations", "about 0.9",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
-         const MeanInterval succ = metric_at(pend(ctx, b, "cipg-rrc"), 30, &IterationMetrics::success_rate);
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
+         const MeanInterval succ = metric_at(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::success_rate);
          return judged_after(fmt_mi(succ), task_iterations(ctx, "pendulum"), 30, about(succ.mean, 0.9));
        })},
       {"Fig. 7" + tag, "CIPG-RRC's success rate is higher than any other algorithm's", "highest",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
          const int its = task_iterations(ctx, "pendulum");
          double others = -1;
          std::string all;
          for (const char* a : {"c-pg", "rlstd-pg", "cipg-frrc"}) {
-           const double v = metric_at(pend(ctx, b, a), std::min(its, 30), &IterationMetrics::success_rate).mean;
-           others = std::max(others, v);
-           append(all, ", ", std::string(a) + " " + fmt(v));
+           const double succ = metric_at(pend(ctx, b, v, a), std::min(its, 30), &IterationMetrics::success_rate).mean;
+           others = std::max(others, succ);
+           append(all, ", ", std::string(a) + " " + fmt(succ));
          }
-         const double rrc = metric_at(pend(ctx, b, "cipg-rrc"), std::min(its, 30), &IterationMetrics::success_rate).mean;
+         const double rrc = metric_at(pend(ctx, b, v, "cipg-rrc"), std::min(its, 30), &IterationMetrics::success_rate).mean;
          return judged_after("cipg-rrc " + fmt(rrc) + " vs " + all, its, 30, rrc > others);
        })},
       // "better" needs a margin: at least 10% more balancing steps than RLSTD-PG
       {"Fig. 6" + tag, "CIPG-FRRC and c-PG perform better than RLSTD-PG after 15 iterations",
        "better (we require at least 10% more steps)",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
          const int its = task_iterations(ctx, "pendulum");
-         const double rl = metric_mean_over(pend(ctx, b, "rlstd-pg"), 15, its, &IterationMetrics::mean_steps);
-         const double fr = metric_mean_over(pend(ctx, b, "cipg-frrc"), 15, its, &IterationMetrics::mean_steps);
-         const double cp = metric_mean_over(pend(ctx, b, "c-pg"), 15, its, &IterationMetrics::mean_steps);
-         return judged_after("mean steps over iterations 15-" + std::to_string(its) + ": cipg-frrc " + fmt(fr, 4) +
+         const double rl = metric_mean_over(pend(ctx, b, v, "rlstd-pg"), 15, its, &IterationMetrics::mean_steps);
+         const double fr = metric_mean_over(pend(ctx, b, v, "cipg-frrc"), 15, its, &IterationMetrics::mean_steps);
+         const double cp = metric_mean_over(pend(ctx, b, v, "c-pg"), 15, its, &IterationMetrics::mean_steps);
+         const std::string range = its > 15 ? "iterations 15-" + std::to_string(its) : "iteration 15";
+         return judged_after("mean steps over " + range + ": cipg-frrc " + fmt(fr, 4) +
                                  ", c-pg " + fmt(cp, 4) + ", rlstd-pg " + fmt(rl, 4),
                              its, 15, fr > 1.1 * rl && cp > 1.1 * rl);
        })},
@@ -212,23 +217,23 @@ std::vector<Claim> mountain_car_claims(const std::string& backend) {
   return {
       {"Figs. 9-10" + tag, "LS-based algorithms need under 800 steps with 100% success after 3 iterations",
        "< 800 steps, success 1",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
          std::string ours;
          bool ok = true;
          for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-           const double st = metric_at(car(ctx, b, a), 3, &IterationMetrics::mean_steps).mean;
-           const double su = metric_at(car(ctx, b, a), 3, &IterationMetrics::success_rate).mean;
+           const double st = metric_at(car(ctx, b, v, a), 3, &IterationMetrics::mean_steps).mean;
+           const double su = metric_at(car(ctx, b, v, a), 3, &IterationMetrics::success_rate).mean;
            append(ours, "; ", std::string(a) + " " + fmt(st, 4) + " steps, " + fmt(su) + " success");
            ok = ok && st < 800 && su >= 0.99;
          }
          return judged_after(ours, task_iterations(ctx, "mountain_car"), 3, ok);
        })},
       {"Fig. 10" + tag, "CIPG-RRC and RLSTD-PG reach success 1 after 2 iterations", "1",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
          std::string ours;
          bool ok = true;
          for (const char* a : {"cipg-rrc", "rlstd-pg"}) {
-           const double su = metric_at(car(ctx, b, a), 2, &IterationMetrics::success_rate).mean;
+           const double su = metric_at(car(ctx, b, v, a), 2, &IterationMetrics::success_rate).mean;
            append(ours, ", ", std::string(a) + " " + fmt(su));
            ok = ok && su >= 0.99;
          }
@@ -236,9 +241,9 @@ std::vector<Claim> mountain_car_claims(const std::string& backend) {
        })},
       {"Figs. 9-10" + tag, "c-PG needs more than 7 iterations to reach about 1200 steps and 93.8% success",
        "about 1200 steps, 0.938",
-       on([](const ReportContext& ctx, const std::string& b) -> std::optional<ClaimOutcome> {
-         const double st7 = metric_at(car(ctx, b, "c-pg"), 7, &IterationMetrics::mean_steps).mean;
-         const double su7 = metric_at(car(ctx, b, "c-pg"), 7, &IterationMetrics::success_rate).mean;
+       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
+         const double st7 = metric_at(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::mean_steps).mean;
+         const double su7 = metric_at(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::success_rate).mean;
          return judged_after("after 7 iterations: " + fmt(st7, 4) + " steps, " + fmt(su7) + " success",
                              task_iterations(ctx, "mountain_car"), 7,
                              about(st7, 1200) && std::fabs(su7 - 0.938) <= 0.1);
@@ -252,10 +257,10 @@ Claim table1_claim(const PaperTime& pt, const std::string& backend) {
   const std::string env = pt.env;
   return {"Table I [" + backend + "]", env + ": CIPG-RRC is the most expensive and CIPG-FRRC cheaper than it",
           "CIPG-RRC / CIPG-FRRC = " + fmt(pt.t[2] / pt.t[3]),
-          [env, backend](const ReportContext& ctx) -> std::optional<ClaimOutcome> {
-            if (!find_job(ctx, "", env, backend, "c-pg")) return std::nullopt;
+          [env, backend](const ReportContext& ctx, const std::string& v) -> std::optional<ClaimOutcome> {
+            if (!find_job(ctx, v, env, backend, "c-pg")) return std::nullopt;
             double t[4];
-            for (int i = 0; i < 4; ++i) t[i] = mean_train_seconds(find_job(ctx, "", env, backend, kAlgorithms[i]));
+            for (int i = 0; i < 4; ++i) t[i] = mean_train_seconds(find_job(ctx, v, env, backend, kAlgorithms[i]));
             const bool rrc_slowest = t[2] > t[0] && t[2] > t[1] && t[2] > t[3];
             return judged("CIPG-RRC / CIPG-FRRC = " + fmt(t[2] / t[3]) + "; RRC slowest: " + (rrc_slowest ? "yes" : "no"),
                           rrc_slowest && t[3] < t[2]);
@@ -276,12 +281,12 @@ std::string verdict_text(const ClaimOutcome& outcome) {
 std::vector<Claim> paper_claims() {
   std::vector<Claim> table = {
       {"Fig. 2", "RLSTD (xi 0.2) and RC (xi 0.2) norms grow with the number of samples", "grow over 0..5000 samples",
-       fig2_norms_grow},
-      {"Fig. 2", "RRC and FRRC (xi 1e-4) norms stay flat", "almost invariant", fig2_norms_flat},
-      {"Fig. 2", "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight xi, literal)", "k = 2000",
-       fig2_crossing("frrc")},
-      {"Fig. 2", "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight 2n xi)", "k = 2000",
-       fig2_crossing("frrc-2n")},
+       fig2_norms_grow, true},
+      {"Fig. 2", "RRC and FRRC (xi 1e-4) norms stay flat", "almost invariant", fig2_norms_flat, true},
+      {"Fig. 2", "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight 2n xi, the default)", "k = 2000",
+       fig2_crossing("frrc"), true},
+      {"Fig. 2", "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight xi, read literally)", "k = 2000",
+       fig2_crossing("frrc-literal"), true},
       {"Fig. 3", "LS-based algorithms' MSE about 0.2 after 4 iterations", "about 0.2", chain_ls_mse_after_4},
       {"Fig. 3", "c-PG's MSE about 0.7 after 20 iterations", "about 0.7", chain_cpg_mse_after_20},
       {"Fig. 3", "LS-based algorithms have smaller MSE than c-PG", "smaller", chain_ls_below_cpg},
@@ -293,17 +298,33 @@ std::vector<Claim> paper_claims() {
   auto add = [&](std::vector<Claim> claims) {
     for (auto& c : claims) table.push_back(std::move(c));
   };
-  for (const char* backend : {"analytic", "bullet"}) add(pendulum_claims(backend));
-  for (const char* backend : {"analytic", "box2d"}) add(mountain_car_claims(backend));
+  for (auto& c : table) c.task = c.figure == "Fig. 2" ? "" : "chain";
+  for (auto& c : table) c.backend = c.task.empty() ? "" : "analytic";
+  auto add_on = [&](std::vector<Claim> claims, const char* task, const char* backend) {
+    for (auto& c : claims) {
+      c.task = task;
+      c.backend = backend;
+    }
+    add(std::move(claims));
+  };
+  for (const char* backend : {"analytic", "bullet"}) add_on(pendulum_claims(backend), "pendulum", backend);
+  for (const char* backend : {"analytic", "box2d"}) add_on(mountain_car_claims(backend), "mountain_car", backend);
   for (const PaperTime& pt : paper_table1())
-    for (const char* backend : kBackends) table.push_back(table1_claim(pt, backend));
+    for (const char* backend : kBackends) add_on({table1_claim(pt, backend)}, pt.env, backend);
   return table;
 }
 
 std::vector<EvaluatedClaim> evaluate_claims(const std::vector<Claim>& table, const ReportContext& ctx) {
   std::vector<EvaluatedClaim> out;
-  for (const Claim& c : table)
-    if (std::optional<ClaimOutcome> outcome = c.check(ctx)) out.push_back({&c, std::move(*outcome)});
+  for (const Claim& c : table) {
+    EvaluatedClaim e{&c, {}};
+    bool any = false;
+    for (const Reading& r : paper_readings()) {
+      e.outcomes.push_back(c.check(ctx, reading_variant(r)));
+      any = any || e.outcomes.back().has_value();
+    }
+    if (any) out.push_back(std::move(e));
+  }
   return out;
 }
 

@@ -28,7 +28,7 @@ void Fig2Params::bind(ParamList& p) {
   p.real("rlstd_xi", rlstd_xi, "", "RLSTD regularisation", {1e-300, 1e300});
   p.real("rc_xi", rc_xi, "", "RC regularisation", {1e-300, 1e300});
   p.real("rrc_xi", rrc_xi, "", "RRC regularisation", {1e-300, 1e300});
-  p.real("frrc_xi", frrc_xi, "", "FRRC regularisation (literal and 2n variants)", {1e-300, 1e300});
+  p.real("frrc_xi", frrc_xi, "", "FRRC regularisation (2n and literal weight variants)", {1e-300, 1e300});
   features.bind(p);
 }
 
@@ -52,8 +52,8 @@ std::vector<CriticSetup> setups(const Fig2Params& p) {
   return {{"rlstd", CriticKind::kRlstd, p.rlstd_xi, W::kLiteral},
           {"rc", CriticKind::kRc, p.rc_xi, W::kLiteral},
           {"rrc", CriticKind::kRrc, p.rrc_xi, W::kLiteral},
-          {"frrc", CriticKind::kFrrc, p.frrc_xi, W::kLiteral},
-          {"frrc-2n", CriticKind::kFrrc, p.frrc_xi, W::kTwoN}};
+          {"frrc", CriticKind::kFrrc, p.frrc_xi, W::kTwoN},
+          {"frrc-literal", CriticKind::kFrrc, p.frrc_xi, W::kLiteral}};
 }
 
 // norms[critic][record] for one run; NaN after a fault
@@ -100,7 +100,7 @@ std::vector<std::vector<std::pair<double, double>>> one_run(const Fig2Params& p,
 std::vector<Crossing> find_crossings(const Fig2Result& r) {
   std::vector<Crossing> out;
   const std::pair<const char*, const char*> pairs[] = {
-      {"rc", "rrc"}, {"rc", "frrc"}, {"rc", "frrc-2n"}, {"rrc", "frrc"}, {"rrc", "frrc-2n"}, {"rlstd", "rrc"}};
+      {"rc", "rrc"}, {"rc", "frrc"}, {"rc", "frrc-literal"}, {"rrc", "frrc"}, {"rrc", "frrc-literal"}, {"rlstd", "rrc"}};
   for (const auto& [a, b] : pairs) {
     const NormCurve& ca = r.curve(a);
     const NormCurve& cb = r.curve(b);

@@ -26,7 +26,7 @@ struct Fig2Params {
   double rlstd_xi = 0.2;       ///< [paper]
   double rc_xi = 0.2;          ///< [paper]
   double rrc_xi = 1e-4;        ///< [paper]
-  double frrc_xi = 1e-4;       ///< [paper]; FRRC is run with both weights (literal xi and 2n xi)
+  double frrc_xi = 1e-4;       ///< [paper]; FRRC is run with both weights (2n xi and literal xi)
   FeatureLayout features = find_task("chain").features;  ///< the chain task's layout (chain_sigma)
 
   /// Registers the fields for listing, validation and assignment.
@@ -35,7 +35,7 @@ struct Fig2Params {
 
 /// One critic's curve: ||theta|| (and ||rho||) mean and 95% interval per recorded sample count.
 struct NormCurve {
-  std::string critic;  ///< "rlstd", "rc", "rrc", "frrc", "frrc-2n"
+  std::string critic;  ///< "rlstd", "rc", "rrc", "frrc" (weight 2n xi), "frrc-literal" (weight xi)
   double xi = 0;
   std::vector<MeanInterval> theta_norm, rho_norm;
   int diverged_runs = 0;

@@ -8,11 +8,14 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/io.h"
 #include "paper/ablations.h"
+#include "core/version.h"
 #include "paper/claims.h"
+#include "paper/readings.h"
 #include "paper/report_data.h"
 
 namespace cipg {
@@ -70,6 +73,7 @@ void write_header(std::ostream& md, const ReportContext& ctx) {
     its_text += (its_text.empty() ? "" : "/") + std::to_string(ctx.profile.task_iterations(task));
     samples += (samples.empty() ? "" : "/") + std::to_string(ctx.profile.task_samples(task));
   }
+  md << "- cipg " << version() << ", commit " << git_commit() << "\n";
   md << "- command: `" << ctx.command_line << "`\n";
   md << "- profile: **" << ctx.profile.name << "** (" << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes
      << " evaluation episodes, iterations " << ids << " " << its_text << ", samples per iteration " << samples
@@ -80,20 +84,137 @@ void write_header(std::ostream& md, const ReportContext& ctx) {
      << " reused from an earlier interrupted invocation\n\n";
 }
 
-void write_verdicts(std::ostream& md, const std::vector<EvaluatedClaim>& claims) {
-  int reproduced = 0, not_reproduced = 0, not_comparable = 0;
-  for (const auto& c : claims) {
-    if (c.outcome.verdict == Verdict::reproduced) ++reproduced;
-    else if (c.outcome.verdict == Verdict::not_reproduced) ++not_reproduced;
-    else ++not_comparable;
+// "ours: verdict" for one reading's cell of the verdict table
+std::string cell(const std::optional<ClaimOutcome>& o) {
+  return o ? o->ours + ": **" + verdict_text(*o) + "**" : std::string("not run under this reading");
+}
+
+bool is_reproduced(const std::optional<ClaimOutcome>& o) { return o && o->verdict == Verdict::reproduced; }
+
+// How many claims each reading reproduces, over the claims every reading was run on (the greedy
+// readings skip the physics backends, so counting all claims would favour the others).
+struct ReadingCounts {
+  std::vector<int> reproduced, run;  ///< per reading: reproduced and evaluated, among the common claims
+  std::vector<int> reproduced_all, run_all;  ///< per reading, over every claim it was run on
+  int best = -1;                     ///< index of the reading with strictly the most reproduced, else -1
+};
+
+ReadingCounts count_readings(const std::vector<EvaluatedClaim>& claims) {
+  const size_t nr = paper_readings().size();
+  ReadingCounts c{std::vector<int>(nr), std::vector<int>(nr), std::vector<int>(nr), std::vector<int>(nr), -1};
+  for (const auto& e : claims) {
+    bool everywhere = true;
+    for (const auto& o : e.outcomes) everywhere = everywhere && o.has_value();
+    for (size_t r = 0; r < nr; ++r) {
+      if (!e.outcomes[r]) continue;
+      c.run_all[r]++;
+      c.reproduced_all[r] += is_reproduced(e.outcomes[r]) ? 1 : 0;
+      if (!everywhere) continue;
+      c.run[r]++;
+      c.reproduced[r] += is_reproduced(e.outcomes[r]) ? 1 : 0;
+    }
   }
-  md << "## Verdicts\n\n" << reproduced << " reproduced, " << not_reproduced << " not reproduced, " << not_comparable
-     << " not comparable. Rules: \"about x\" means within a factor 1.5 of x; values are means over runs with 95% "
-        "Student-t intervals in brackets; diverged runs are excluded and listed below.\n\n";
-  md << "| figure | paper's claim | paper | ours | verdict |\n|---|---|---|---|---|\n";
-  for (const auto& c : claims)
-    md << "| " << c.claim->figure << " | " << c.claim->claim << " | " << c.claim->paper << " | " << c.outcome.ours
-       << " | " << verdict_text(c.outcome) << " |\n";
+  int top = -1, ties = 0;
+  for (size_t r = 0; r < nr; ++r) {
+    if (top < 0 || c.reproduced[r] > c.reproduced[static_cast<size_t>(top)]) {
+      top = static_cast<int>(r);
+      ties = 0;
+    } else if (c.reproduced[r] == c.reproduced[static_cast<size_t>(top)]) {
+      ++ties;
+    }
+  }
+  c.best = ties == 0 ? top : -1;
+  return c;
+}
+
+void write_verdicts(std::ostream& md, const std::vector<EvaluatedClaim>& claims, const ReportContext& ctx) {
+  const auto& readings = paper_readings();
+  const ReadingCounts counts = count_readings(claims);
+  md << "## Verdicts\n\n"
+        "The paper leaves two choices unstated or garbled that decide its results (docs/reading.md): the clock of the "
+        "actor's step size beta_t (Alg. 1 lines 6 and 10 count it by sample; eq. 30 is garbled) and whether the "
+        "learned policy is evaluated greedily. The main experiments run under each reading below with the same "
+        "protocol and seeds; every claim is judged under each. Rules: \"about x\" means within a factor 1.5 of x; "
+        "values are means over runs with 95% percentile-bootstrap intervals of the mean in brackets "
+        "(docs/statistics.md); diverged runs are excluded and listed below.\n\n"
+        "| reading | settings | claims reproduced (of those run under every reading) | over every claim it ran |\n"
+        "|---|---|---|---|\n";
+  for (size_t r = 0; r < readings.size(); ++r)
+    md << "| " << readings[r].id << " | " << readings[r].settings << " | " << counts.reproduced[r] << " of "
+       << counts.run[r] << " | " << counts.reproduced_all[r] << " of " << counts.run_all[r]
+       << (readings[r].physics || ctx.backend != "physics" ? "" : " (analytic only)") << " |\n";
+  // the two headline columns are the text as written and the iteration clock; a third names the
+  // reading that reproduces the most claims when that is neither
+  std::vector<size_t> columns = {0, 1};
+  if (counts.best > 1) columns.push_back(static_cast<size_t>(counts.best));
+  md << "\n";
+  if (counts.best >= 0)
+    md << "The reading that reproduces the most claims is **" << readings[static_cast<size_t>(counts.best)].id
+       << "** (" << readings[static_cast<size_t>(counts.best)].settings << ").";
+  else
+    md << "No single reading reproduces the most claims (a tie).";
+  md << " Claims on Fig. 2 do not depend on either choice (no actor, no evaluation), so their verdict is the same "
+        "under every reading.\n\n| figure | paper's claim | paper";
+  for (size_t r : columns)
+    md << " | " << (r == static_cast<size_t>(counts.best) && r > 1 ? "most claims: " : "") << readings[r].title;
+  md << " | reproduced under |\n|---|---|---";
+  for (size_t i = 0; i < columns.size(); ++i) md << "|---";
+  md << "|---|\n";
+  for (const auto& e : claims) {
+    md << "| " << e.claim->figure << " | " << e.claim->claim << " | " << e.claim->paper;
+    for (size_t r : columns)
+      md << " | " << (e.claim->reading_independent && r > 0 ? "as written" : cell(e.outcomes[r]));
+    std::string under;
+    for (size_t r = 0; r < readings.size(); ++r)
+      if (is_reproduced(e.outcomes[r])) under += (under.empty() ? "" : ", ") + readings[r].id;
+    md << " | " << (under.empty() ? "none" : under) << " |\n";
+  }
+  md << "| **claims reproduced** | | |";
+  for (size_t r : columns) md << " **" << counts.reproduced_all[r] << " of " << counts.run_all[r] << "** |";
+  md << " |\n\n";
+}
+
+// The evaluation policy is the paper's silence too: per task, how many of its claims each reading
+// reproduces, and whether the tasks need different evaluation policies.
+void write_evaluation_policy(std::ostream& md, const std::vector<EvaluatedClaim>& claims) {
+  const auto& readings = paper_readings();
+  md << "### Greedy or stochastic evaluation\n\nThe paper never says whether its curves evaluate the Gibbs policy "
+        "or its greedy action. Claims reproduced per task on the analytic models:\n\n| task";
+  for (const auto& r : readings) md << " | " << r.id;
+  md << " |\n|---";
+  for (size_t i = 0; i < readings.size(); ++i) md << "|---";
+  md << "|\n";
+  std::map<std::string, std::pair<bool, bool>> prefers;  // task -> (a greedy reading is best, a stochastic one is)
+  for (const char* task : {"chain", "pendulum", "mountain_car"}) {
+    std::vector<int> n(readings.size()), of(readings.size());
+    for (const auto& e : claims)
+      if (e.claim->task == task && e.claim->backend == "analytic")
+        for (size_t r = 0; r < readings.size(); ++r) {
+          of[r] += e.outcomes[r] ? 1 : 0;
+          n[r] += is_reproduced(e.outcomes[r]) ? 1 : 0;
+        }
+    md << "| " << task;
+    for (size_t r = 0; r < readings.size(); ++r) md << " | " << n[r] << " of " << of[r];
+    md << " |\n";
+    int best_greedy = -1, best_stochastic = -1;
+    for (size_t r = 0; r < readings.size(); ++r) {
+      const bool greedy = readings[r].params.count("eval_greedy") && readings[r].params.at("eval_greedy") == "true";
+      int& best = greedy ? best_greedy : best_stochastic;
+      best = std::max(best, n[r]);
+    }
+    prefers[task] = {best_greedy > best_stochastic, best_stochastic > best_greedy};
+  }
+  md << "\n";
+  if (prefers["pendulum"].first && prefers["mountain_car"].second)
+    md << "The pendulum's claims reproduce only with greedy evaluation and the mountain car's only with the "
+          "stochastic policy: no single evaluation rule reproduces both tasks, so the paper's figures cannot all "
+          "come from one evaluation protocol as we read them. This report does not choose per task.\n\n";
+  else if (prefers["mountain_car"].first && prefers["pendulum"].second)
+    md << "The mountain car's claims reproduce only with greedy evaluation and the pendulum's only with the "
+          "stochastic policy: no single evaluation rule reproduces both tasks. This report does not choose per "
+          "task.\n\n";
+  else
+    md << "No task's claims need a different evaluation rule from another's.\n\n";
 }
 
 void write_table1(std::ostream& md, const Table1& table1) {
@@ -143,20 +264,25 @@ void write_fig2_numbers(std::ostream& md, const ReportContext& ctx) {
     md << "| " << c.critic << " | " << fmt(c.xi) << " | " << fmt(fig2_norm_at(f2, c.critic, k.early)) << " | "
        << fmt(fig2_norm_at(f2, c.critic, k.mid)) << " | " << fmt(fig2_norm_at(f2, c.critic, k.end)) << " |\n";
   md << "\nCrossings of the mean curves: ";
-  for (const auto& c : f2.crossings)
-    md << c.a << " x " << c.b << " at " << (c.sample < 0 ? std::string("none") : fmt(c.sample, 4)) << "; ";
-  md << "\n\n";
+  for (size_t i = 0; i < f2.crossings.size(); ++i) {
+    const auto& c = f2.crossings[i];
+    md << (i ? "; " : "") << c.a << " x " << c.b << " at " << (c.sample < 0 ? std::string("none") : fmt(c.sample, 4));
+  }
+  md << ".\n\n";
 }
 
 void write_open_choices(std::ostream& md) {
-  md << "## OPEN choices used (docs/reproduction.md)\n\n"
+  md << "## OPEN choices used (docs/reading.md)\n\n"
         "| choice | value here |\n|---|---|\n"
         "| chain reward timing | entered (r_{t+1} = r(s_{t+1})) |\n"
         "| chain feature width sigma | 4 |\n"
-        "| FRRC weight per update | literal xi (Fig. 2 also shows 2n xi) |\n"
+        "| FRRC weight per update | 2n xi, the paper's Fig. 2 argument (Fig. 2 and an ablation also show literal xi) |\n"
         "| psi policy | the actor's current u |\n"
-        "| actor step-size clock (eq. 30 garbled) | t = global sample count |\n"
-        "| evaluation policy | stochastic Gibbs policy |\n"
+        "| actor step-size clock (eq. 30 garbled) | every reading above: t = global sample count (as written) or "
+        "completed iterations |\n"
+        "| evaluation policy | every reading above: stochastic Gibbs policy or greedy |\n"
+        "| critic xi on the pendulum and the car (the paper gives xi for Figs. 2-4 only) | 1e-4 (CIPG, c-PG), 1 "
+        "(RLSTD-PG); the car's CIPG critics also with 1e-6 (ablation) |\n"
         "| mountain-car gamma | 0.99 |\n"
         "| Fig. 2 policy | uniform random |\n"
         "| TD(0) step size | alpha0 0.1, alpha_c 1000 |\n\n";
@@ -191,7 +317,8 @@ void write_report(const ReportContext& ctx) {
 
   std::ostringstream md;
   write_header(md, ctx);
-  write_verdicts(md, claims);
+  write_verdicts(md, claims, ctx);
+  write_evaluation_policy(md, claims);
   write_table1(md, table1);
   write_costs(md, ctx);
   write_figures(md, ctx);

@@ -29,10 +29,12 @@ struct AblationVariant {
   std::vector<std::string> algorithms;
   ParamMap env_params;
   ParamMap params;
+  std::string baseline_reading;  ///< the reading (paper/readings.h) its rows compare with; "" = as written
 };
 
-/// The ablations `cipg reproduce` runs (chain sigma, reward timing, FRRC weight; pendulum and car
-/// step-size clock and evaluation policy).
+/// The ablations `cipg reproduce` runs (chain sigma, reward timing, FRRC weight; the car's critic
+/// xi under both step-size clocks). The step-size clock and the evaluation policy are readings
+/// (paper/readings.h), run at full scale beside the main experiments.
 std::vector<AblationVariant> ablation_variants();
 
 /// The paper's four algorithms in its order of presentation: c-pg, rlstd-pg, cipg-rrc, cipg-frrc.

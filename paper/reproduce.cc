@@ -20,6 +20,7 @@
 #include "experiments/budget.h"
 #include "experiments/jobs.h"
 #include "experiments/plot.h"
+#include "paper/readings.h"
 #include "paper/report.h"
 #include "experiments/stats.h"
 
@@ -104,12 +105,13 @@ int reproduce(const ReproduceOptions& o) {
   // --- the experiments (built, not run: nothing is written before everything is validated) ---
   std::vector<ExperimentJob> jobs;
   std::vector<ReportJob> report_jobs;
-  auto add = [&](const std::string& variant, const std::string& env, const std::string& backend,
+  // `folder` holds the experiment's folder (out, out/readings/<id> or out/ablations/<id>)
+  auto add = [&](const std::string& variant, const fs::path& folder, const std::string& env, const std::string& backend,
                  const std::string& algorithm, const ParamMap& env_params, ParamMap overrides, bool ablation) {
     for (const auto& [k, v] : profile_overrides(profile, find_task(env), o.seed, ablation))
       if (!overrides.count(k)) overrides[k] = v;
     ExperimentSpec spec = make_experiment(env, backend, algorithm, env_params, overrides);
-    const fs::path dir = variant.empty() ? out / spec.name() : out / "ablations" / variant / spec.name();
+    const fs::path dir = folder / spec.name();
     jobs.push_back({spec, dir});
     report_jobs.push_back({variant, spec, dir, {}});
   };
@@ -120,12 +122,19 @@ int reproduce(const ReproduceOptions& o) {
       find_environment(env, task.physics_backend);  // a clear error if the physics backend is not built
       backends.push_back(task.physics_backend);
     }
-    for (const auto& backend : backends)
-      for (const auto& algorithm : paper_algorithms()) add("", env, backend, algorithm, {}, {}, false);
+    for (const Reading& reading : paper_readings()) {
+      const std::string variant = reading_variant(reading);
+      for (const auto& backend : backends) {
+        if (backend != "analytic" && !reading.physics) continue;
+        for (const auto& algorithm : paper_algorithms())
+          add(variant, variant.empty() ? out : out / variant, env, backend, algorithm, {}, reading.params, false);
+      }
+    }
   }
   if (profile.ablations) {
     for (const auto& v : ablation_variants()) {
-      for (const auto& alg : v.algorithms) add(v.id, v.env, "analytic", alg, v.env_params, v.params, true);
+      for (const auto& alg : v.algorithms)
+        add(v.id, out / "ablations" / v.id, v.env, "analytic", alg, v.env_params, v.params, true);
     }
   }
   Fig2Params fig2;

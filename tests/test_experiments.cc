@@ -19,19 +19,6 @@ using testing::make_temp_dir;
 using testing::read_text;
 using testing::run_cipg;
 
-
-TEST(Stats, StudentIntervalMatchesTheTextbook) {
-  EXPECT_NEAR(student_t_975(1), 12.7062, 1e-4);
-  EXPECT_NEAR(student_t_975(19), 2.09302, 1e-5);
-  EXPECT_NEAR(student_t_975(60), 2.00030, 1e-4);
-  EXPECT_NEAR(student_t_975(1000), 1.96234, 1e-4);
-  const MeanInterval m = mean_interval({1, 2, 3, 4, std::nan("")});
-  EXPECT_EQ(m.n, 4);
-  EXPECT_DOUBLE_EQ(m.mean, 2.5);
-  // s = sqrt(5/3), half width = t_3 s / 2
-  EXPECT_NEAR(m.high - m.mean, 3.18245 * std::sqrt(5.0 / 3.0) / 2, 1e-4);
-}
-
 // At k = 1999 samples RRC (xi 1e-4) has the total ridge xi (k + 1) = 0.2 of RC (xi 0.2): the two
 // batch systems are the same matrix, so in every run their norms meet there; the mean curves
 // therefore cross within one recording interval of k = 1999.
@@ -44,12 +31,24 @@ TEST(Fig2, RcAndRrcCrossWhereTheirRidgesAreEqual) {
   const NormCurve& rc = r.curve("rc");
   const NormCurve& rrc = r.curve("rrc");
   EXPECT_NEAR(rc.theta_norm[1998].mean, rrc.theta_norm[1998].mean, 1e-9 * rc.theta_norm[1998].mean);  // k = 1999
-  for (const auto& c : r.crossings)
+  bool frrc_crosses = false, literal_crosses = false;
+  for (const auto& c : r.crossings) {
     if (c.a == "rc" && c.b == "rrc") {
       EXPECT_GT(c.sample, 1990);
       EXPECT_LT(c.sample, 2010);
     }
-  EXPECT_EQ(r.curve("frrc-2n").diverged_runs, 0);
+    // FRRC's default weight 2n xi gives it RRC's ridge every 2n samples, so it meets RC near 2000
+    // too; with the literal weight xi its ridge is 2n = 24 times weaker and it never does.
+    if (c.a == "rc" && c.b == "frrc") {
+      frrc_crosses = c.sample >= 0;
+      EXPECT_GT(c.sample, 1900);
+      EXPECT_LT(c.sample, 2100);
+    }
+    literal_crosses = literal_crosses || (c.a == "rc" && c.b == "frrc-literal" && c.sample >= 0);
+  }
+  EXPECT_TRUE(frrc_crosses);
+  EXPECT_FALSE(literal_crosses);
+  EXPECT_EQ(r.curve("frrc-literal").diverged_runs, 0);
 }
 
 TEST(Config, ResolvedConfigurationReadsBackToTheSameExperiment) {
@@ -197,14 +196,57 @@ TEST(Reproduce, TinyProfileWritesEveryArtefact) {
                         "figures/fig6.png", "figures/fig7.svg", "figures/fig9.png", "figures/fig10.png",
                         "chain-analytic-cipg-rrc/raw.csv", "pendulum-analytic-c-pg/summary.csv",
                         "mountain_car-analytic-rlstd-pg/policies/run_001.json",
-                        "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv", "videos/chain-analytic-cipg-rrc.mp4",
+                        "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv",
+                        "ablations/car-xi1e-6-iteration/mountain_car-analytic-cipg-frrc/raw.csv",
+                        "readings/iteration-clock/pendulum-analytic-cipg-rrc/raw.csv",
+                        "readings/iteration-clock-greedy/mountain_car-analytic-c-pg/summary.csv",
+                        "videos/chain-analytic-cipg-rrc.mp4",
                         "videos/pendulum-analytic-cipg-rrc.mp4", "videos/mountain_car-analytic-cipg-rrc.mp4"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string report = read_text(out / "REPORT.md");
-  for (const char* needle : {"## Verdicts", "| figure | paper's claim | paper | ours | verdict |", "Fig. 2", "Fig. 3",
-                             "Fig. 4", "Fig. 6", "Fig. 7", "Figs. 9-10", "## Table I", "## OPEN choices used",
-                             "## Ablations", "## Diverged runs", "Videos of final policies"})
+  for (const char* needle :
+       {"## Verdicts", "| figure | paper's claim | paper | as written (beta_t by sample, stochastic evaluation) | "
+                       "iteration clock (beta_t by iteration)",
+        "reproduced under |", "### Greedy or stochastic evaluation", ", commit ", "Fig. 2", "Fig. 3", "Fig. 4",
+        "Fig. 6", "Fig. 7", "Figs. 9-10", "## Table I", "## OPEN choices used", "## Ablations", "## Diverged runs",
+        "Videos of final policies"})
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
+  // The verdict table's bottom row counts the "reproduced" cells of each reading's column.
+  std::istringstream lines(report);
+  std::string line;
+  std::vector<int> counted(2, 0);
+  std::vector<std::string> stated;
+  auto cells = [](const std::string& row) {  // a markdown row's cells, trimmed
+    std::vector<std::string> trimmed;
+    for (size_t start = 1, bar; (bar = row.find('|', start)) != std::string::npos; start = bar + 1) {
+      const size_t first = row.find_first_not_of(' ', start);
+      const size_t last = row.find_last_not_of(' ', bar - 1);
+      trimmed.push_back(first < bar && last >= first ? row.substr(first, last - first + 1) : "");
+    }
+    return trimmed;
+  };
+  bool in_table = false;  // between the verdict table's header and its bottom row
+  while (std::getline(lines, line)) {
+    if (line.find("| reproduced under |") != std::string::npos) in_table = true;
+    if (in_table && (line.rfind("| Fig", 0) == 0 || line.rfind("| Table I", 0) == 0)) {
+      const auto c = cells(line);
+      ASSERT_GE(c.size(), 5u) << line;
+      for (size_t k = 0; k < 2; ++k) {
+        const std::string& v = c[3 + k] == "as written" ? c[3] : c[3 + k];  // Fig. 2 repeats the first column
+        const std::string mark = ": **reproduced**";
+        counted[k] += v.size() >= mark.size() && v.compare(v.size() - mark.size(), mark.size(), mark) == 0 ? 1 : 0;
+      }
+    }
+    if (in_table && line.rfind("| **claims reproduced**", 0) == 0) {
+      const auto c = cells(line);
+      ASSERT_GE(c.size(), 5u) << line;
+      stated = {c[3], c[4]};
+      in_table = false;
+    }
+  }
+  ASSERT_EQ(stated.size(), 2u) << "no 'claims reproduced' row";
+  for (size_t k = 0; k < 2; ++k)
+    EXPECT_EQ(stated[k].substr(2, stated[k].find(" of ") - 2), std::to_string(counted[k])) << "column " << k;
   EXPECT_EQ(read_text(out / "STATUS"), "complete\n");
   fs::remove_all(dir);
 }

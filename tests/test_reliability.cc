@@ -94,7 +94,7 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
     for (const auto& e : fs::recursive_directory_iterator(out))
       if (e.path().filename() == "raw.csv" || e.path().filename() == "norms.csv") files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    EXPECT_EQ(files.size(), 47u);  // 12 main + 34 ablation experiments + Fig. 2
+    EXPECT_EQ(files.size(), 66u);  // 12 main experiments x 4 readings + 17 ablation experiments + Fig. 2
     uint64_t h = 1469598103934665603ULL;
     for (const auto& f : files) h = fnv1a(fs::relative(f, out).string() + "\n" + read_text(f), h);
     std::ostringstream hex;
@@ -104,7 +104,7 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
   EXPECT_EQ(hashes[0], hashes[1]) << "1 and 2 threads disagree";
   EXPECT_EQ(hashes[0], hashes[2]) << "1 and 4 threads disagree";
 #if defined(CIPG_ISA_X86_64_V3)
-  EXPECT_EQ(hashes[0], "744cc618094b00d1") << "the tiny reproduction's raw results changed; if intended, update the pin";
+  EXPECT_EQ(hashes[0], "571ebc2e0cc4421") << "the tiny reproduction's raw results changed; if intended, update the pin";
 #endif
   fs::remove_all(dir);
 }

@@ -10,6 +10,7 @@
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "core/version.h"
 #include "envs/registry.h"
 #include "algorithms/algorithm.h"
 
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
   cipg::use_checked_standard_output();  // write errors on stdout keep their reason (checked at the end)
   CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "cipg 0.1.0");
+  app.set_version_flag("--version", std::string("cipg ") + cipg::version() + " (" + cipg::git_commit() + ")");
   // listed in --help in this order: the main job first
   cipg::cli::ReproduceCliOptions reproduce;
   for (int i = 0; i < argc; ++i) reproduce.command_line += (i ? " " : "") + std::string(argv[i]);
