@@ -67,18 +67,24 @@ std::string file_safe(const std::string& s) {
 
 }  // namespace
 
-void write_sweep_cells(const SweepPlan& plan, const fs::path& out) {
+std::string sweep_cells_csv(const SweepPlan& plan) {
+  // every column once: a `seed` or `runs` axis is the cell's seed or runs column, not a second copy
+  std::vector<size_t> axis_columns;
+  for (size_t a = 0; a < plan.axes.size(); ++a)
+    if (plan.axes[a].name != "seed" && plan.axes[a].name != "runs") axis_columns.push_back(a);
   std::ostringstream cells;
   cells << "cell,folder,seed";
-  for (const auto& axis : plan.axes) cells << ',' << axis.name;
+  for (size_t a : axis_columns) cells << ',' << plan.axes[a].name;
   cells << ",runs\n";
   for (const auto& cell : plan.cells) {
     cells << cell.index << ',' << cell.folder << ',' << cell.spec.seed;
-    for (const auto& v : cell.values) cells << ',' << v;
+    for (size_t a : axis_columns) cells << ',' << cell.values[a];
     cells << ',' << cell.spec.runs << '\n';
   }
-  write_file_atomic(out / "cells.csv", cells.str());
+  return cells.str();
 }
+
+void write_sweep_cells(const SweepPlan& plan, const fs::path& out) { write_file_atomic(out / "cells.csv", sweep_cells_csv(plan)); }
 
 void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::vector<std::vector<RunResult>>& runs) {
   std::ostringstream s;

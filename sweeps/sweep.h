@@ -155,7 +155,10 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::filesystem::path& out, 
 SweepOutcome merge_sweep_parts(const std::filesystem::path& out, const std::vector<std::filesystem::path>& parts,
                                bool figures = true);
 
-/// Writes cells.csv: one row per cell (index, folder, seed, axis values, runs).
+/// The text of cells.csv (and of `cipg sweep --list-cells`): one row per cell (index, folder, seed,
+/// axis values, runs); a `seed` or `runs` axis is not repeated beside the seed and runs columns.
+std::string sweep_cells_csv(const SweepPlan& plan);
+/// Writes cells.csv (sweep_cells_csv).
 void write_sweep_cells(const SweepPlan& plan, const std::filesystem::path& out);
 /// Writes the tidy summary.csv of complete cells (`runs[c]` = the runs of cell c, in run order).
 void write_sweep_summary(const SweepPlan& plan, const std::filesystem::path& out,

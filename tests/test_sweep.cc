@@ -258,6 +258,37 @@ TEST(SweepPlan, SeedAxisValuesAreTheCellsSeeds) {
   EXPECT_EQ(plan.seed, 9u);
 }
 
+// cells.csv names every column once: a `runs` (or `seed`) axis is the cell's runs (seed) column,
+// not a second column beside it (issue 14, class 8).
+TEST(SweepPlan, CellsCsvHasOneRunsAndOneSeedColumnWhenTheyAreAxes) {
+  const SweepPlan plan = parse_sweep(
+      "env = \"chain\"\nalgorithm = \"c-pg\"\nruns = 3\n[sweep.grid]\nruns = [1, 2]\ncritic_xi = [1e-4, 1e-3]\n"
+      "seed = [5, 6]\n",
+      "r.toml");
+  ASSERT_EQ(plan.cells.size(), 8u);
+  const std::string dir = make_temp_dir("sweep_cells_csv");
+  write_sweep_cells(plan, dir);
+  const auto rows = parse_csv(slurp(fs::path(dir) / "cells.csv"));
+  ASSERT_EQ(rows.size(), 9u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"cell", "folder", "seed", "critic_xi", "runs"}));
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const SweepCell& cell = plan.cells[i - 1];
+    ASSERT_EQ(rows[i].size(), 5u) << i;
+    EXPECT_EQ(rows[i][2], std::to_string(cell.spec.seed));
+    EXPECT_EQ(rows[i][3], cell.values[1]);
+    EXPECT_EQ(rows[i][4], std::to_string(cell.spec.runs));
+    EXPECT_EQ(rows[i][4], cell.values[0]) << "the runs axis value is the runs column";
+    EXPECT_EQ(rows[i][2], cell.values[2]) << "the seed axis value is the seed column";
+  }
+  EXPECT_EQ(rows[1][4], "1");
+  EXPECT_EQ(rows[8][4], "2");
+  // without those axes the layout is unchanged: seed, each axis, runs
+  write_sweep_cells(parse_sweep(kSweep, "s.toml"), dir);
+  EXPECT_EQ(parse_csv(slurp(fs::path(dir) / "cells.csv"))[0],
+            (std::vector<std::string>{"cell", "folder", "seed", "algorithm", "env_params.thrust_gain", "beta0", "runs"}));
+  fs::remove_all(dir);
+}
+
 TEST(SweepPlan, RandomDrawsAreSeededInRangeAndLogUniform) {
   const std::string text =
       "env = \"chain\"\nalgorithm = \"c-pg\"\n[sweep.random]\nsamples = 200\nseed = 4\n"

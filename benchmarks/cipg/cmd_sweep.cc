@@ -26,15 +26,7 @@ int run_sweep(const SweepCliOptions& o) {
   if (o.list_cells) {
     const SweepPlan plan = load_sweep(o.spec);
     StandardOutput stdout_file;
-    std::ostream& text = stdout_file.stream();
-    text << "cell,folder,seed";
-    for (const auto& axis : plan.axes) text << ',' << axis.name;
-    text << ",runs\n";
-    for (const auto& cell : plan.cells) {
-      text << cell.index << ',' << cell.folder << ',' << cell.spec.seed;
-      for (const auto& v : cell.values) text << ',' << v;
-      text << ',' << cell.spec.runs << '\n';
-    }
+    stdout_file.stream() << sweep_cells_csv(plan);
     stdout_file.commit();
     return 0;
   }
