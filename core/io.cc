@@ -131,72 +131,109 @@ std::string error_reason(int errnum) {
   return s;
 }
 
-AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)), target_(path_) {
-  const std::string name = "output '" + path_.string() + "'";
-  if (path_.empty() || path_.filename().empty()) throw InputError(name + " is not a file path");
+namespace {
+
+// The rule of io.h applied to `path`: fills `target` (the file to replace: the path itself, or a
+// symbolic link's final target) and either opens the device or FIFO in place (`fd`, when
+// `open_in_place`; `in_place` true) or creates the temporary sibling `temp` of the target with the
+// kept permissions (`fd` open on it). Throws InputError for refused paths, OutputError otherwise.
+struct Destination {
+  fs::path target, temp;
   int fd = -1;
+  bool in_place = false;
+};
+
+Destination open_destination(const fs::path& path, bool open_in_place) {
+  Destination d;
+  d.target = path;
+  const std::string name = "output '" + path.string() + "'";
+  if (path.empty() || path.filename().empty()) throw InputError(name + " is not a file path");
   mode_t keep_mode = 0;
   struct stat st {};
-  if (::lstat(path_.c_str(), &st) != 0) {
+  if (::lstat(path.c_str(), &st) != 0) {
     if (errno != ENOENT) throw InputError(name + " cannot be examined: " + error_reason(errno));
   } else {
     if (S_ISLNK(st.st_mode)) {
       std::error_code ec;
-      const fs::path to = fs::read_symlink(path_, ec);
-      if (::stat(path_.c_str(), &st) != 0)
+      const fs::path to = fs::read_symlink(path, ec);
+      if (::stat(path.c_str(), &st) != 0)
         throw InputError(name + " is a symbolic link to '" + to.string() + "', which " +
                          (errno == ENOENT ? std::string("does not exist") : error_reason(errno)) +
                          "; give the path of the file itself");
       if (S_ISREG(st.st_mode)) {
-        target_ = fs::canonical(path_, ec);
+        d.target = fs::canonical(path, ec);
         if (ec) throw InputError(name + " is a symbolic link that cannot be resolved: " + ec.message());
       }
     }
     if (S_ISREG(st.st_mode)) {
       keep_mode = st.st_mode & 07777;
     } else if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
-      fd = ::open(path_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);  // a FIFO waits for its reader, as with tee
-      if (fd < 0) throw InputError(name + " (" + (S_ISFIFO(st.st_mode) ? "a FIFO" : "a character device") +
-                                   ") cannot be opened for writing: " + error_reason(errno));
+      d.in_place = true;
+      if (open_in_place) {
+        d.fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);  // a FIFO waits for its reader, as with tee
+        if (d.fd < 0) throw InputError(name + " (" + (S_ISFIFO(st.st_mode) ? "a FIFO" : "a character device") +
+                                       ") cannot be opened for writing: " + error_reason(errno));
+      }
+      return d;
     } else {
       throw InputError(name + " exists and is " + kind_name(st.st_mode) +
                        "; cipg replaces regular files and writes through character devices (/dev/null) and FIFOs only");
     }
   }
-  if (fd < 0) {  // a regular file, or none yet: a temporary sibling of the target
-    const fs::path dir = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw InputError(name + ": folder '" + dir.string() + "' does not exist");
-    for (;;) {
-      temp_ = dir / ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                     std::to_string(temp_counter++));
-      fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (fd >= 0 || errno != EEXIST) break;
-    }
-    if (fd < 0) {
-      const int e = errno;
-      temp_.clear();
-      if (e == EACCES || e == EPERM || e == EROFS)
-        throw InputError(name + ": cannot write in folder '" + dir.string() + "' (" + error_reason(e) + ")");
-      throw OutputError("cannot write '" + path_.string() + "': " + error_reason(e));
-    }
-    // a replaced file keeps its permissions (best effort: on failure the temporary's default mode)
-    if (keep_mode != 0 && ::fchmod(fd, keep_mode) != 0) keep_mode = 0;
-    std::lock_guard<std::mutex> g(live_lock);
-    live_temporaries().insert(temp_.string());
+  // a regular file, or none yet: a temporary sibling of the target
+  const fs::path dir = d.target.parent_path().empty() ? fs::path(".") : d.target.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(name + ": folder '" + dir.string() + "' does not exist");
+  for (;;) {
+    d.temp = dir / ("." + d.target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                    std::to_string(temp_counter++));
+    d.fd = ::open(d.temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (d.fd >= 0 || errno != EEXIST) break;
   }
-  buf_ = std::make_unique<io_detail::FdBuffer>(fd, true);
+  if (d.fd < 0) {
+    const int e = errno;
+    if (e == EACCES || e == EPERM || e == EROFS)
+      throw InputError(name + ": cannot write in folder '" + dir.string() + "' (" + error_reason(e) + ")");
+    throw OutputError("cannot write '" + path.string() + "': " + error_reason(e));
+  }
+  // a replaced file keeps its permissions (best effort: on failure the temporary's default mode)
+  if (keep_mode != 0) (void)::fchmod(d.fd, keep_mode);
+  std::lock_guard<std::mutex> g(live_lock);
+  live_temporaries().insert(d.temp.string());
+  return d;
+}
+
+// Forgets a temporary (removing it unless it was renamed into place).
+void release_temporary(const fs::path& temp, bool remove) {
+  if (temp.empty()) return;
+  if (remove) ::unlink(temp.c_str());
+  std::lock_guard<std::mutex> g(live_lock);
+  live_temporaries().erase(temp.string());
+}
+
+// Renames the temporary over the target; returns 0 or the errno of the failure (the temporary is
+// then removed).
+int commit_temporary(const fs::path& temp, const fs::path& target) {
+  if (temp.empty()) return 0;
+  if (::rename(temp.c_str(), target.c_str()) == 0) return 0;
+  const int e = errno;
+  ::unlink(temp.c_str());
+  return e;
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
+  Destination d = open_destination(path_, true);
+  target_ = std::move(d.target);
+  temp_ = std::move(d.temp);
+  buf_ = std::make_unique<io_detail::FdBuffer>(d.fd, true);
   out_ = std::make_unique<std::ostream>(buf_.get());
 }
 
 AtomicFile::~AtomicFile() {
   if (buf_) buf_->close();
-  if (!temp_.empty()) {
-    if (!committed_) ::unlink(temp_.c_str());
-    std::lock_guard<std::mutex> g(live_lock);
-    live_temporaries().erase(temp_.string());
-  }
+  release_temporary(temp_, !committed_);
 }
 
 void AtomicFile::commit() {
@@ -204,11 +241,27 @@ void AtomicFile::commit() {
   out_->flush();
   int err = buf_->close();
   if (err == 0 && out_->bad()) err = EIO;
-  if (err == 0 && !temp_.empty() && ::rename(temp_.c_str(), target_.c_str()) != 0) err = errno;
+  if (err == 0) err = commit_temporary(temp_, target_);
   if (err != 0) {
     if (!temp_.empty()) ::unlink(temp_.c_str());  // no partial or empty file stays behind
     throw OutputError("cannot write '" + path_.string() + "': " + error_reason(err));
   }
+  committed_ = true;
+}
+
+AtomicPath::AtomicPath(fs::path path) : path_(std::move(path)) {
+  Destination d = open_destination(path_, false);
+  if (d.fd >= 0) ::close(d.fd);  // the writer opens the temporary by name
+  target_ = std::move(d.target);
+  temp_ = std::move(d.temp);
+}
+
+AtomicPath::~AtomicPath() { release_temporary(temp_, !committed_); }
+
+void AtomicPath::commit() {
+  if (committed_) throw std::logic_error("AtomicPath::commit called twice for " + path_.string());
+  if (const int err = commit_temporary(temp_, target_); err != 0)
+    throw OutputError("cannot write '" + path_.string() + "': " + error_reason(err));
   committed_ = true;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The one writer of cipg's output files, and checked standard output.
 //
-// Every file cipg writes goes through AtomicFile (or write_file_atomic), which applies one rule to
+// Every file cipg writes goes through AtomicFile (or write_file_atomic; AtomicPath for writers that
+// need a file name, such as the video encoder), which applies one rule to
 // what already sits at the path (docs/determinism.md, "Writing a path"):
 //   absent, or a regular file    written to a temporary sibling ".NAME.tmp.PID.N" that is renamed
 //                                over the path on commit(): complete or absent, never half-written
@@ -60,6 +61,35 @@ class AtomicFile {
   std::filesystem::path path_, target_, temp_;
   std::unique_ptr<io_detail::FdBuffer> buf_;
   std::unique_ptr<std::ostream> out_;
+  bool committed_ = false;
+};
+
+/// The same rule for writers that open their output by name (FFmpeg's avio): write_path() is
+/// where to write, a fresh temporary sibling of the real target (a symbolic link's target) or, for
+/// a character device or FIFO, the path itself (written in place); commit() renames the temporary
+/// over the target. The writer must have closed the file before commit().
+class AtomicPath {
+ public:
+  /// Examines `path` as AtomicFile does and creates the (empty) temporary file; throws InputError
+  /// if the path is refused or its folder is missing or not writable, OutputError on other failures.
+  explicit AtomicPath(std::filesystem::path path);
+  AtomicPath(const AtomicPath&) = delete;
+  AtomicPath& operator=(const AtomicPath&) = delete;
+  /// Removes the temporary file unless commit() succeeded.
+  ~AtomicPath();
+
+  /// The file name the writer opens and writes.
+  const std::filesystem::path& write_path() const { return temp_.empty() ? path_ : temp_; }
+  /// True if the output is written in place (a character device or FIFO), not replaced: the
+  /// writer cannot seek or read it back.
+  bool in_place() const { return temp_.empty(); }
+  /// The path as given (for messages).
+  const std::filesystem::path& path() const { return path_; }
+  /// Renames the temporary file over the target; throws OutputError naming the path and the reason.
+  void commit();
+
+ private:
+  std::filesystem::path path_, target_, temp_;
   bool committed_ = false;
 };
 

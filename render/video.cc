@@ -10,24 +10,21 @@ extern "C" {
 #include <libavutil/opt.h>
 }
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include "core/error.h"
+#include "core/io.h"
 
 namespace cipg {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<unsigned> temp_counter{0};
 
 std::string av_error_text(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
@@ -230,7 +227,8 @@ VideoFormat video_format_for(const fs::path& path) {
 }
 
 struct VideoWriter::Impl {
-  fs::path path, temp;
+  fs::path path;
+  std::optional<AtomicPath> file;  // the write rule of core/io.h: a temporary beside the target, or in place
   VideoFormat format = VideoFormat::kMp4H264;
   int width = 0, height = 0;
   AVFormatContext* muxer = nullptr;
@@ -239,7 +237,7 @@ struct VideoWriter::Impl {
   std::array<AVFrame*, 2> frames{};  // alternated: an encoder may keep a reference to the last one
   AVPacket* packet = nullptr;
   int64_t next_pts = 0;
-  bool header_written = false, finished = false;
+  bool header_written = false, trailer_written = false, finished = false;
   std::unique_ptr<GifPalette> gif;  // GIF only
 
   Impl() = default;
@@ -252,14 +250,19 @@ struct VideoWriter::Impl {
     if (muxer) {
       // an abandoned file still gets its trailer: some muxers (GIF) free their queued packet only
       // there; the file is deleted below anyway
-      if (header_written && !finished) av_write_trailer(muxer);
+      if (header_written && !trailer_written) av_write_trailer(muxer);
       if (muxer->pb) avio_closep(&muxer->pb);
       avformat_free_context(muxer);
     }
-    if (!finished && !temp.empty()) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-    }
+    // `file` removes its temporary unless it was committed
+  }
+
+  // A failed write of the muxer: a system error (a full disk) is an OutputError naming the video
+  // and the reason ("no space left on device"), like every other output; anything else is FFmpeg's.
+  void check_write(int code, const char* what) const {
+    if (code < 0 && code > -4096)  // AVERROR(errno); FFmpeg's own codes are tags far below
+      throw OutputError("cannot write '" + path.string() + "': " + error_reason(AVUNERROR(code)));
+    check_av(code, what);
   }
 
   void encode(AVFrame* frame) {
@@ -271,7 +274,7 @@ struct VideoWriter::Impl {
       if (packet->duration == 0) packet->duration = 1;  // one frame, in the encoder's time base
       av_packet_rescale_ts(packet, encoder->time_base, stream->time_base);
       packet->stream_index = stream->index;
-      check_av(av_interleaved_write_frame(muxer, packet), "writing a packet");
+      check_write(av_interleaved_write_frame(muxer, packet), "writing a packet");
     }
   }
 };
@@ -298,15 +301,12 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
                     std::to_string(max_fps) + "]" + (gif ? " (GIF frame delays are in 1/100 s)" : ""));
   require_input(gif || (options.crf >= 0 && options.crf <= 51),
                 name + ": crf " + std::to_string(options.crf) + " is invalid; expected 0 to 51");
-  const fs::path dir = m.path.parent_path().empty() ? fs::path(".") : m.path.parent_path();
-  std::error_code ec;
-  require_input(fs::is_directory(dir, ec),
-                "output '" + m.path.string() + "': folder '" + dir.string() + "' does not exist");
-  m.temp = dir / ("." + m.path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                  std::to_string(temp_counter++));
+  // the write rule (symbolic links followed, devices and FIFOs written through, others refused)
+  m.file.emplace(m.path);
+  const fs::path& write_path = m.file->write_path();
 
   // muxer named explicitly: the temporary name's extension must not choose it
-  check_av(avformat_alloc_output_context2(&m.muxer, nullptr, gif ? "gif" : "mp4", m.temp.c_str()),
+  check_av(avformat_alloc_output_context2(&m.muxer, nullptr, gif ? "gif" : "mp4", write_path.c_str()),
            "creating the muxer");
   const AVCodec* codec = gif ? avcodec_find_encoder(AV_CODEC_ID_GIF) : avcodec_find_encoder_by_name("libx264");
   if (!codec)
@@ -357,15 +357,16 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
   if (!m.packet) throw std::bad_alloc();
   if (gif) m.gif = std::make_unique<GifPalette>();
 
-  const int io = avio_open(&m.muxer->pb, m.temp.c_str(), AVIO_FLAG_WRITE);
-  if (io < 0)
-    throw InputError("output '" + m.path.string() + "': cannot write in folder '" + dir.string() +
-                     "': " + av_error_text(io));
+  const int io = avio_open(&m.muxer->pb, write_path.c_str(), AVIO_FLAG_WRITE);
+  if (io < 0) throw InputError("output '" + m.path.string() + "' cannot be opened for writing: " + av_error_text(io));
   AVDictionary* mux_options = nullptr;
-  if (!gif) av_dict_set(&mux_options, "movflags", "+faststart", 0);  // index first: plays while loading
+  // index first, so it plays while loading; written in place (a FIFO, /dev/null) the file cannot be
+  // sought back into, so it is a fragmented MP4 instead, which needs no seek
+  if (!gif)
+    av_dict_set(&mux_options, "movflags", m.file->in_place() ? "frag_keyframe+empty_moov" : "+faststart", 0);
   const int header = avformat_write_header(m.muxer, &mux_options);
   av_dict_free(&mux_options);
-  check_av(header, "writing the file header");
+  m.check_write(header, "writing the file header");
   m.header_written = true;
 }
 
@@ -393,14 +394,11 @@ void VideoWriter::finish() {
   Impl& m = *impl_;
   if (m.finished) return;
   m.encode(nullptr);  // drain delayed frames
-  check_av(av_write_trailer(m.muxer), "writing the trailer");
+  m.check_write(av_write_trailer(m.muxer), "writing the trailer");
+  m.trailer_written = true;
   const int closed = avio_closep(&m.muxer->pb);
-  check_av(closed, "closing the file");
-  std::error_code ec;
-  fs::rename(m.temp, m.path, ec);
-  if (ec)
-    throw std::runtime_error("video: cannot rename '" + m.temp.string() + "' to '" + m.path.string() +
-                             "': " + ec.message());
+  m.check_write(closed, "closing the file");
+  m.file->commit();
   m.finished = true;
 }
 

@@ -1,8 +1,12 @@
 #pragma once
 // Video files from RGB8 frames over libavcodec/libavformat: H.264 in MP4 (libx264, yuv420p) or an
-// animated GIF (one 255-colour palette per video), chosen by the file extension. The file is
-// written under a temporary name beside the target and renamed on finish(), so a failed or
-// interrupted video leaves no truncated file. FFmpeg headers stay inside video.cc.
+// animated GIF (one 255-colour palette per video), chosen by the file extension. The output path
+// follows cipg's write rule (core/io.h, AtomicPath): the file is written under a temporary name
+// beside the target (a symbolic link's target: the link stays) and renamed on finish(), so a failed
+// or interrupted video leaves no truncated file; a character device or FIFO is written through (an
+// MP4 then is fragmented, as it cannot be sought back into); anything else is refused. A write error
+// of the system (a full disk) is an OutputError naming the path and the reason. FFmpeg headers stay
+// inside video.cc.
 
 #include <cstdint>
 #include <filesystem>
@@ -35,7 +39,7 @@ struct VideoOptions {
 class VideoWriter {
  public:
   /// Opens the encoder and a temporary file beside `path`; throws InputError for an unknown
-  /// extension, a missing or unwritable folder, a size the codec cannot take (H.264 needs even
+  /// extension, a path the write rule refuses, a missing or unwritable folder, a size the codec cannot take (H.264 needs even
   /// sides) or options out of range.
   VideoWriter(std::filesystem::path path, int width, int height, const VideoOptions& options = {});
   /// Removes the temporary file unless finish() succeeded.

@@ -151,6 +151,72 @@ TEST(WriteRule, ResultFilesFollowTheSameRule) {
   fs::remove_all(dir);
 }
 
+// Videos follow the same rule through core/io's AtomicPath (FFmpeg writes by file name): a symbolic
+// link is followed (the link stays, its target holds the video), a FIFO is written through (as a
+// fragmented MP4, which needs no seek), a link to nothing is refused with exit 2 naming the path.
+const std::vector<std::string> kRenderChain = {"render", "--env", "chain", "--state", "10", "--actions", "1*5",
+                                               "--width", "160", "--height", "120", "--out"};
+
+std::vector<std::string> render_to(const std::string& out) {
+  auto args = kRenderChain;
+  args.push_back(out);
+  return args;
+}
+
+bool starts_as_mp4(const std::string& bytes) { return bytes.size() > 1000 && bytes.substr(4, 4) == "ftyp"; }
+
+TEST(WriteRule, VideoThroughASymlinkWritesItsTarget) {
+  const std::string dir = make_temp_dir("write_rule_video_link");
+  fs::create_directories(dir + "/data");
+  std::ofstream(dir + "/data/target.mp4") << "old\n";
+  ::chmod((dir + "/data/target.mp4").c_str(), 0640);
+  fs::create_symlink("data/target.mp4", dir + "/link.mp4");
+  const auto r = run_cipg(render_to(dir + "/link.mp4"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir + "/link.mp4")) << "the link was replaced by a file";
+  EXPECT_EQ(fs::read_symlink(dir + "/link.mp4"), "data/target.mp4");
+  EXPECT_TRUE(starts_as_mp4(read_text(dir + "/data/target.mp4"))) << "the link's target does not hold the video";
+  EXPECT_EQ(fs::status(dir + "/data/target.mp4").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read)
+      << "the replaced file keeps its permissions";
+  expect_no_empty_or_temporary_file(dir);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);  // link.mp4, data/
+
+  fs::create_symlink("missing.mp4", dir + "/dangling.mp4");
+  const auto dangling = run_cipg(render_to(dir + "/dangling.mp4"));
+  EXPECT_EQ(dangling.exit_code, 2) << dangling.err;
+  EXPECT_NE(dangling.err.find("output '" + dir + "/dangling.mp4' is a symbolic link to 'missing.mp4', which does not exist"),
+            std::string::npos)
+      << dangling.err;
+  EXPECT_FALSE(fs::exists(dir + "/missing.mp4"));
+  EXPECT_TRUE(fs::is_symlink(dir + "/dangling.mp4"));
+  expect_no_empty_or_temporary_file(dir);
+  fs::remove_all(dir);
+}
+
+TEST(WriteRule, VideoToAFifoIsWrittenThrough) {
+  const std::string dir = make_temp_dir("write_rule_video_fifo");
+  for (const char* name : {"pipe.mp4", "pipe.gif"}) {
+    const std::string fifo = dir + "/" + name;
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string received;
+    std::thread reader([&] { received = read_text(fifo); });
+    const auto r = run_cipg(render_to(fifo));
+    if (const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK); fd >= 0) ::close(fd);
+    reader.join();
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    struct stat st {};
+    ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISFIFO(st.st_mode)) << name << ": the FIFO was replaced by a file";
+    if (std::string(name).ends_with(".mp4"))
+      EXPECT_TRUE(starts_as_mp4(received)) << name << ": " << received.size() << " bytes";
+    else
+      EXPECT_EQ(received.substr(0, 6), "GIF89a") << name << ": " << received.size() << " bytes";
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);  // no temporary left
+  fs::remove_all(dir);
+}
+
 // ---- 6. stream errors ---------------------------------------------------------------------------
 
 // Every subcommand that prints data checks standard output: /dev/full gives exit 1 and the reason.
