@@ -17,6 +17,7 @@
 #include "algorithms/algorithm.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/interrupt.h"
 #include "core/io.h"
 #include "core/rng.h"
 #include "core/toml_text.h"
@@ -395,6 +396,8 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
   std::set<std::string> identities;
   plan.cells.reserve(n_cells);
   for (size_t c = 0; c < n_cells; ++c) {
+    // resolving a cell takes tens of microseconds: a sweep of 1e5 cells is stoppable while planned
+    if (interrupt_requested()) throw Interrupted();
     SweepCell cell;
     cell.index = static_cast<int>(c);
     std::ostringstream folder;

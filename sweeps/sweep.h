@@ -89,7 +89,8 @@ struct SweepPlan {
 
 /// Parses a sweep file's text; `origin` names it in errors. Every cell is resolved (paper defaults,
 /// then the base values, then the cell's values), so a bad value is reported before anything runs.
-/// Throws InputError naming the file, the key and what is valid.
+/// Throws InputError naming the file, the key and what is valid, and Interrupted (core/interrupt.h)
+/// when SIGINT or SIGTERM arrives while the cells are resolved (polled before every cell).
 SweepPlan parse_sweep(const std::string& text, const std::string& origin);
 /// Reads and parses a sweep file.
 SweepPlan load_sweep(const std::filesystem::path& file);

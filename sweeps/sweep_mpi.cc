@@ -574,6 +574,7 @@ MpiSweepReport run_sweep_mpi(const fs::path& spec_file, const fs::path& out, con
 
     // rank 0 reads the file and prepares the folder; everyone learns whether that worked
     std::exception_ptr error;
+    bool interrupted_planning = false;  // SIGINT/SIGTERM while the cells were resolved
     std::string text, origin = spec_file.string();
     if (root) {
       try {
@@ -586,13 +587,18 @@ MpiSweepReport run_sweep_mpi(const fs::path& spec_file, const fs::path& out, con
           owned = [&](size_t cell, int run) { return options.shard.owns(plan, cell, run); };
         progress = prepare_jobs(jobs, options.resume, owned);
         prepared = true;
+      } catch (const Interrupted&) {
+        error = std::current_exception();
+        interrupted_planning = true;
       } catch (...) {
         error = std::current_exception();
       }
     }
-    if (broadcast_number(comm, error ? 0 : 1) == 0) {
+    // 1: prepared; 0: failed; 2: interrupted while planning (every rank then exits 130)
+    const long long prepared_code = broadcast_number(comm, error ? (interrupted_planning ? 2 : 0) : 1);
+    if (prepared_code != 1) {
       if (root) std::rethrow_exception(error);
-      report.failed = true;
+      (prepared_code == 2 ? report.interrupted : report.failed) = true;
       return report;
     }
     broadcast_text(comm, text);
@@ -600,14 +606,23 @@ MpiSweepReport run_sweep_mpi(const fs::path& spec_file, const fs::path& out, con
     if (!root) {
       try {
         plan = parse_sweep(text, origin);
+      } catch (const Interrupted&) {
+        interrupted_planning = true;
       } catch (...) {
         error = std::current_exception();
       }
     }
     const long long fingerprint = broadcast_number(comm, root ? plan_fingerprint(plan) : 0);
-    const int mismatch = !root && (error || plan_fingerprint(plan) != fingerprint) ? 1 : 0;
+    // 2: some rank was interrupted while planning (not a mismatch); 1: the cells differ
+    const int mismatch = interrupted_planning ? 2 : !root && (error || plan_fingerprint(plan) != fingerprint) ? 1 : 0;
     Channel channel(comm);
-    if (max_over_ranks(comm, mismatch) != 0) {
+    const int worst = max_over_ranks(comm, mismatch);
+    if (worst == 2) {  // no rank computes; rank 0 has prepared the folder: its STATUS says what is missing
+      report.interrupted = true;
+      if (root) report.outcome = finish_sweep(plan, out, jobs, progress, options);
+      return report;
+    }
+    if (worst != 0) {
       if (root)
         throw std::runtime_error(
             "sweep: the ranks resolved the sweep file into different cells (different cipg builds or math "

@@ -158,6 +158,30 @@ TEST(Signals, HonouredWhileRenderingALongEpisode) {
   fs::remove_all(dir);
 }
 
+// SIGINT or SIGTERM while a huge sweep is planned (1e5 random cells, each resolved from TOML before
+// anything runs): exit 130 within the bound, "interrupted while planning", nothing written.
+TEST(Signals, HonouredWhilePlanningAHugeSweep) {
+  const std::string dir = make_temp_dir("signals_planning");
+  const std::string spec = dir + "/huge.toml";
+  std::ofstream(spec) << "env = \"chain\"\nalgorithm = \"c-pg\"\nruns = 1\niterations = 1\n"
+                         "samples_per_iteration = 10\neval_episodes = 0\n"
+                         "[sweep.random]\nsamples = 100000\nseed = 1\n[sweep.random.uniform]\nbeta0 = [0.01, 1.0]\n";
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = dir + "/out" + std::to_string(sig);
+    const auto bg = testing::start_cipg({"sweep", spec, "--no-progress", "-j", "1", "-o", out});
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // planning takes seconds (below)
+    const Stopped s = signal_and_wait(bg, sig);
+    ASSERT_NE(s.exit_code, -1) << "sweep still planning " << kExitBoundSeconds << " s after signal " << sig;
+    EXPECT_EQ(s.exit_code, 130) << s.err;
+    EXPECT_NE(s.err.find("cipg: interrupted while planning the sweep; nothing was written"), std::string::npos)
+        << "signal " << sig << ": " << s.err;
+    EXPECT_FALSE(fs::exists(out)) << "an interrupted plan wrote " << out;
+    std::printf("[ latency  ] sweep planning, signal %d: %.3f s\n", sig, s.seconds);
+    std::fflush(stdout);
+  }
+  fs::remove_all(dir);
+}
+
 // SIGINT in the video phase of reproduce: 130 and STATUS "incomplete", not 0 and "complete" with
 // half the videos; --resume then finishes, and its "complete in N s" counts the videos.
 TEST(Signals, HonouredInTheVideoPhaseOfReproduce) {

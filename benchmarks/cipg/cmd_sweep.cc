@@ -10,7 +10,9 @@
 
 namespace cipg::cli {
 
-int run_sweep(const SweepCliOptions& o) {
+namespace {
+
+int run_sweep_planned(const SweepCliOptions& o) {
   require_input(!o.spec.empty(), "sweep: give a sweep file (cipg sweep SPEC.toml), or use `cipg sweep merge OUT DIR...`");
   require_input(o.mpi == "auto" || o.mpi == "on" || o.mpi == "off",
                 "sweep: --mpi '" + o.mpi + "' is invalid; expected auto, on or off");
@@ -23,6 +25,8 @@ int run_sweep(const SweepCliOptions& o) {
   options.figures = o.figures;
   if (!o.shard.empty()) options.shard = parse_shard(o.shard);
 
+  // SIGINT/SIGTERM from here on: planning polls them per cell (parse_sweep throws Interrupted)
+  install_interrupt_handlers();
   if (o.list_cells) {
     const SweepPlan plan = load_sweep(o.spec);
     StandardOutput stdout_file;
@@ -39,19 +43,19 @@ int run_sweep(const SweepCliOptions& o) {
                                  "would compute the whole sweep; "
                                : "--mpi on, but this cipg was built without MPI; ") +
                      "rebuild with libopenmpi-dev installed (CMake option CIPG_WITH_MPI), or use --shard i/N slices");
+  SweepPlan plan = load_sweep(o.spec);
   {  // the budget before any work: every cell's runs (a shard or an MPI rank computes part of them)
-    const SweepPlan plan = load_sweep(o.spec);
     std::vector<const ExperimentSpec*> specs;
     for (const auto& cell : plan.cells) specs.push_back(&cell.spec);
     check_budget(estimate_work(specs), {resolve_threads(o.threads < 0 ? 0 : o.threads)}, o.force, "sweep");
   }
   const std::string stem = std::filesystem::path(o.spec).stem().string();
   const std::string out = o.out.empty() ? default_output_folder("sweep-" + stem) : o.out;
-  install_interrupt_handlers();
 
   SweepOutcome outcome;
   std::string where;
   if (use_mpi) {
+    plan = SweepPlan();  // every rank plans again from the file (rank 0 broadcasts its text)
     const MpiSweepReport report = run_sweep_mpi(o.spec, out, options);
     if (report.rank != 0) return report.failed ? 2 : report.interrupted ? 130 : 0;
     outcome = report.outcome;
@@ -61,7 +65,6 @@ int run_sweep(const SweepCliOptions& o) {
     for (size_t n : report.runs_per_rank) where += " " + std::to_string(n);
     where += ")";
   } else {
-    const SweepPlan plan = load_sweep(o.spec);
     options.runner.threads = o.threads < 0 ? 0 : o.threads;
     outcome = run_sweep(plan, out, options);
   }
@@ -76,6 +79,17 @@ int run_sweep(const SweepCliOptions& o) {
     std::cerr << " in shard " << options.shard.text() << "; combine the shards with `cipg sweep merge OUT DIR...`";
   std::cerr << "; results in " << out << '\n';
   return 0;
+}
+
+}  // namespace
+
+int run_sweep(const SweepCliOptions& o) {
+  try {
+    return run_sweep_planned(o);
+  } catch (const Interrupted&) {  // while the cells were resolved: nothing was written
+    std::cerr << "cipg: interrupted while planning the sweep; nothing was written\n";
+    return 130;
+  }
 }
 
 int run_sweep_merge(const SweepMergeOptions& o) {
