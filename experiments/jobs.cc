@@ -215,6 +215,14 @@ void mark_jobs_failed(const std::vector<ExperimentJob>& jobs, JobsProgress& prog
   }
 }
 
+void mark_folder_failed(const fs::path& dir, const std::string& failure, const std::string& details) noexcept {
+  try {
+    write_status(dir, "incomplete: stopped by an error: " + failure + "\n" + details +
+                          "run the same command with --resume to compute only what is missing\n");
+  } catch (...) {  // best effort: the error itself is what the caller reports
+  }
+}
+
 JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
                          bool figures) {
   JobsProgress progress = prepare_jobs(jobs, resume);

@@ -83,6 +83,15 @@ JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& pr
 /// and the error, for every job whose STATUS is not final yet. Best effort; never throws.
 void mark_jobs_failed(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, const std::string& failure) noexcept;
 
+/// After an error (a full disk, say) stopped the work of a folder that holds jobs and has its own
+/// STATUS (a sweep, a reproduction): writes dir/STATUS
+///   "incomplete: stopped by an error: <failure>\n<details>run the same command with --resume ...\n"
+/// (`details`: what is missing, one line or more each ending in '\n', or empty), atomically or, on a
+/// full disk, in place. Best effort; never throws. The caller then rethrows the error, which the
+/// executable reports with exit 1 (OutputError: "cannot write '...': no space left on device").
+void mark_folder_failed(const std::filesystem::path& dir, const std::string& failure,
+                        const std::string& details = "") noexcept;
+
 /// Writes the per-experiment figures of finished runs into dir/figures; returns warnings.
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs);
 

@@ -101,8 +101,59 @@ SweepFolderLock prepare_sweep_folder(const SweepPlan& plan, const fs::path& out,
   return lock;
 }
 
-SweepOutcome finish_sweep(const SweepPlan& plan, const fs::path& out, const std::vector<ExperimentJob>& jobs,
-                          JobsProgress& progress, const SweepOptions& options) {
+namespace {
+
+// The owned runs of a sweep without a record, and the cells they are in.
+struct SweepMissing {
+  size_t owned = 0, missing = 0, held = 0, cells_complete = 0;
+  std::vector<std::string> cells;  // folders of the cells with missing owned runs
+  /// "3 of 16 runs missing in 2 cells (cell_001, cell_004)"
+  std::string text() const {
+    std::vector<std::string> shown(cells.begin(), cells.begin() + std::min<size_t>(cells.size(), 10));
+    return std::to_string(missing) + " of " + std::to_string(owned) + " runs missing in " +
+           std::to_string(cells.size()) + " cells (" + join_names(shown, ", ") +
+           (cells.size() > shown.size() ? ", ..." : "") + ")";
+  }
+};
+
+SweepMissing sweep_missing(const SweepPlan& plan, const JobsProgress& progress) {
+  SweepMissing m;
+  for (size_t c = 0; c < plan.cells.size() && c < progress.slots.size(); ++c) {
+    bool all = true, missing_here = false;
+    for (size_t r = 0; r < progress.slots[c].size(); ++r) {
+      if (progress.owned[c][r]) ++m.owned;
+      if (progress.slots[c][r]) {
+        ++m.held;
+      } else {
+        all = false;
+        if (progress.owned[c][r]) {
+          ++m.missing;
+          missing_here = true;
+        }
+      }
+    }
+    if (all) ++m.cells_complete;
+    if (missing_here) m.cells.push_back(plan.cells[c].folder);
+  }
+  return m;
+}
+
+// After an error stopped the sweep (a full disk): every cell whose STATUS is not final and the
+// sweep's own STATUS say "incomplete" with the error and what is missing. Never throws.
+void mark_sweep_failed(const SweepPlan& plan, const fs::path& out, const std::vector<ExperimentJob>& jobs,
+                       JobsProgress& progress, const std::string& failure) noexcept {
+  mark_jobs_failed(jobs, progress, failure);
+  std::string details;
+  try {
+    const SweepMissing m = sweep_missing(plan, progress);
+    details = m.missing == 0 ? std::string("every run is finished, but writing the results stopped\n") : m.text() + "\n";
+  } catch (...) {
+  }
+  mark_folder_failed(out, failure, details);
+}
+
+SweepOutcome finish_sweep_unguarded(const SweepPlan& plan, const fs::path& out, const std::vector<ExperimentJob>& jobs,
+                                    JobsProgress& progress, const SweepOptions& options) {
   JobsOutcome jobs_outcome = finish_jobs(jobs, progress, options.figures);
   SweepOutcome outcome;
   outcome.cells = plan.cells.size();
@@ -110,25 +161,9 @@ SweepOutcome finish_sweep(const SweepPlan& plan, const fs::path& out, const std:
   outcome.reused = jobs_outcome.reused;
   outcome.warnings = jobs_outcome.warnings;
   outcome.complete = jobs_outcome.complete;
-  size_t missing = 0, held = 0;
-  std::vector<std::string> unfinished;
-  for (size_t c = 0; c < plan.cells.size(); ++c) {
-    bool all = true, missing_here = false;
-    for (size_t r = 0; r < progress.slots[c].size(); ++r) {
-      if (progress.owned[c][r]) ++outcome.runs;
-      if (progress.slots[c][r]) {
-        ++held;
-      } else {
-        all = false;
-        if (progress.owned[c][r]) {
-          ++missing;
-          missing_here = true;
-        }
-      }
-    }
-    if (all) ++outcome.cells_complete;
-    if (missing_here) unfinished.push_back(plan.cells[c].folder);
-  }
+  const SweepMissing missing = sweep_missing(plan, progress);
+  outcome.runs = missing.owned;
+  outcome.cells_complete = missing.cells_complete;
   if (outcome.cells_complete == outcome.cells) {
     write_sweep_summary(plan, out, jobs_outcome.runs);
     if (options.figures)
@@ -136,20 +171,38 @@ SweepOutcome finish_sweep(const SweepPlan& plan, const fs::path& out, const std:
     write_file_atomic(out / "STATUS", "complete: " + std::to_string(plan.cells.size()) + " cells, " +
                                           std::to_string(plan.total_runs()) + " runs\n");
   } else if (outcome.complete) {
-    write_file_atomic(out / "STATUS", "shard " + options.shard.text() + " complete: holds " + std::to_string(held) +
-                                          " of " + std::to_string(plan.total_runs()) +
+    write_file_atomic(out / "STATUS", "shard " + options.shard.text() + " complete: holds " +
+                                          std::to_string(missing.held) + " of " + std::to_string(plan.total_runs()) +
                                           " runs\ncombine all shard folders with `cipg sweep merge OUT DIR...`\n");
   } else {
-    std::vector<std::string> shown(unfinished.begin(), unfinished.begin() + std::min<size_t>(unfinished.size(), 10));
-    write_file_atomic(out / "STATUS", "incomplete: " + std::to_string(missing) + " of " +
-                                          std::to_string(outcome.runs) + " runs missing in " +
-                                          std::to_string(unfinished.size()) + " cells (" + join_names(shown, ", ") +
-                                          (unfinished.size() > shown.size() ? ", ..." : "") +
-                                          ")\nrun the same command with --resume to compute only these\n");
+    write_file_atomic(out / "STATUS",
+                      "incomplete: " + missing.text() + "\nrun the same command with --resume to compute only these\n");
   }
   std::sort(outcome.warnings.begin(), outcome.warnings.end());
   outcome.warnings.erase(std::unique(outcome.warnings.begin(), outcome.warnings.end()), outcome.warnings.end());
   return outcome;
+}
+
+}  // namespace
+
+SweepOutcome finish_sweep(const SweepPlan& plan, const fs::path& out, const std::vector<ExperimentJob>& jobs,
+                          JobsProgress& progress, const SweepOptions& options) {
+  try {
+    return finish_sweep_unguarded(plan, out, jobs, progress, options);
+  } catch (const std::exception& e) {
+    mark_sweep_failed(plan, out, jobs, progress, e.what());
+    throw;
+  }
+}
+
+void fail_sweep(const SweepPlan& plan, const fs::path& out, const std::vector<ExperimentJob>& jobs,
+                JobsProgress& progress, const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    mark_sweep_failed(plan, out, jobs, progress, e.what());
+    throw;
+  }
 }
 
 SweepOutcome run_sweep(const SweepPlan& plan, const fs::path& out, const SweepOptions& options) {
@@ -161,9 +214,13 @@ SweepOutcome run_sweep(const SweepPlan& plan, const fs::path& out, const SweepOp
   JobsProgress progress = prepare_jobs(jobs, options.resume, owned);
   RunnerOptions runner = options.runner;
   if (runner.label.empty()) runner.label = "sweep";
-  run_tasks(progress.tasks, runner, [&](size_t i, RunResult&& r) {
-    store_finished_run(jobs, progress.task_job[i], std::move(r), progress);
-  });
+  try {
+    run_tasks(progress.tasks, runner, [&](size_t i, RunResult&& r) {
+      store_finished_run(jobs, progress.task_job[i], std::move(r), progress);
+    });
+  } catch (...) {  // a full disk: the cells and the sweep say "incomplete" with the reason
+    fail_sweep(plan, out, jobs, progress, std::current_exception());
+  }
   return finish_sweep(plan, out, jobs, progress, options);
 }
 

@@ -37,6 +37,7 @@
 //   STATUS             complete, shard complete, or what is missing
 //   .lock              held (flock) by the process writing the folder
 
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -143,9 +144,18 @@ using SweepFolderLock = FolderLock;
                                                    const SweepShard& shard);
 
 /// Finishes the cells (finish_jobs), then writes summary.csv and the figures when every cell is
-/// complete, and STATUS.
+/// complete, and STATUS. On an error (a full disk) the sweep's STATUS says "incomplete" with the
+/// reason, and the error propagates.
 SweepOutcome finish_sweep(const SweepPlan& plan, const std::filesystem::path& out,
                           const std::vector<ExperimentJob>& jobs, JobsProgress& progress, const SweepOptions& options);
+
+/// After `error` stopped the work of a prepared sweep (a full disk while storing a run): marks every
+/// unfinished cell and the sweep's STATUS "incomplete" with the error's message and what is missing
+/// (mark_jobs_failed, mark_folder_failed), then rethrows `error`. finish_sweep does the same for
+/// errors of its own.
+[[noreturn]] void fail_sweep(const SweepPlan& plan, const std::filesystem::path& out,
+                             const std::vector<ExperimentJob>& jobs, JobsProgress& progress,
+                             const std::exception_ptr& error);
 
 /// Runs the sweep (or its shard) on local threads into `out`.
 SweepOutcome run_sweep(const SweepPlan& plan, const std::filesystem::path& out, const SweepOptions& options);

@@ -636,9 +636,10 @@ MpiSweepReport run_sweep_mpi(const fs::path& spec_file, const fs::path& out, con
       coordinator.run();
       report.runs_per_rank = coordinator.per_rank;
       report.interrupted = coordinator.interrupted;
-      report.outcome = finish_sweep(plan, out, jobs, progress, options);
+      if (!coordinator.failure) report.outcome = finish_sweep(plan, out, jobs, progress, options);
       barrier_lazily(comm, channel);
-      if (coordinator.failure) std::rethrow_exception(coordinator.failure);
+      // a full disk while storing a run: the cells and the sweep say "incomplete" with the reason
+      if (coordinator.failure) fail_sweep(plan, out, jobs, progress, coordinator.failure);
     } else {
       report.interrupted = work(report.threads, plan, channel);
       barrier_lazily(comm, channel);

@@ -324,6 +324,47 @@ TEST_F(FullDisk, RunStopsWithStatusIncompleteAndResumes) {
   EXPECT_EQ(read_text(dir_ + "/resumed/STATUS"), "complete\n");
 }
 
+// A sweep that fills the disk part-way: exit 1 with the reason, and the sweep's own STATUS (not
+// only its cells') says "incomplete" with the error, never "running"; no cell is left "running";
+// after space is freed, --resume finishes with the same results as a sweep on a roomy disk.
+TEST_F(FullDisk, SweepStopsWithStatusIncompleteAndResumes) {
+  const std::string spec = dir_ + "/s.toml";
+  std::ofstream(spec) << "env = \"chain\"\nalgorithm = \"cipg-rrc\"\nruns = 12\niterations = 2\nseed = 4\n"
+                         "samples_per_iteration = 100\neval_episodes = 2\n[sweep.grid]\ncritic_xi = [1e-4, 1e-3, 1e-2]\n";
+  const auto args = [&](const std::string& out) {
+    return std::vector<std::string>{"sweep", spec, "-j", "1", "--no-progress", "--no-figures", "-o", out};
+  };
+  const auto reference = run_cipg(args(dir_ + "/reference"));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  const std::string out = mnt_ + "/sweep";
+  const auto r = run_cipg(args(out));
+  ASSERT_EQ(r.exit_code, 1) << "the sweep fitted in 64 KiB; make it larger\n" << r.err;
+  EXPECT_NE(r.err.find("cipg: error: cannot write '"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  const std::string status = read_text(out + "/STATUS");
+  EXPECT_EQ(status.rfind("incomplete: stopped by an error: cannot write '", 0), 0u) << status;
+  EXPECT_NE(status.find("no space left on device"), std::string::npos) << status;
+  EXPECT_NE(status.find(" of 36 runs missing in "), std::string::npos) << status;
+  EXPECT_NE(status.find("--resume"), std::string::npos) << status;
+  for (const char* cell : {"cell_000", "cell_001", "cell_002"}) {
+    const std::string cell_status = read_text(fs::path(out) / cell / "STATUS");
+    if (cell_status.empty()) continue;  // the disk was full before this cell's folder was made
+    EXPECT_EQ(cell_status.rfind("incomplete: ", 0), 0u) << cell << ": " << cell_status;
+  }
+  expect_no_empty_or_temporary_file(out);
+
+  fs::copy(out, dir_ + "/resumed", fs::copy_options::recursive);
+  auto resume = args(dir_ + "/resumed");
+  resume.push_back("--resume");
+  const auto again = run_cipg(resume);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read_text(dir_ + "/resumed/STATUS"), "complete: 3 cells, 36 runs\n");
+  for (const char* cell : {"cell_000", "cell_001", "cell_002"})
+    EXPECT_EQ(read_text(fs::path(dir_) / "resumed" / cell / "raw.csv"), read_text(fs::path(dir_) / "reference" / cell / "raw.csv"))
+        << cell;
+}
+
 // ---- 6. commit order: the record last, verified on resume ---------------------------------------
 
 std::vector<std::string> small_run(const std::string& out) {
