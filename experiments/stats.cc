@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <pcg_random.hpp>
 
@@ -10,6 +11,7 @@ namespace cipg {
 namespace {
 
 constexpr double kLowQuantile = 0.025, kHighQuantile = 0.975;
+constexpr size_t kResamples = kBootstrapResamples;
 
 // An unbiased uniform index in [0, n) (Lemire's multiply-shift with rejection).
 std::uint32_t draw_index(pcg32& rng, std::uint32_t n) {
@@ -23,12 +25,34 @@ std::uint32_t draw_index(pcg32& rng, std::uint32_t n) {
 
 // Buffers reused by every call on a thread, so a summary table allocates only when it grows.
 struct Scratch {
-  std::vector<double> values, other, stats;
-  std::vector<std::uint32_t> counts, other_counts, prefix, split_low, split_high;
+  std::vector<double> values, other, stats, counts;
+  std::vector<std::uint32_t> split_low, split_high;
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+// The resamples of n sorted runs: counts[i * kBootstrapResamples + b] is how often resample b draws
+// run i (run-major, so a statistic linear in the counts runs over all resamples at once). They
+// depend on n and the stream only (the generator starts from kBootstrapSeed), so each thread keeps
+// the tables of the few small n it meets and a call costs a pass of multiply-adds.
+const double* resample_counts(size_t n, std::uint64_t stream) {
+  constexpr size_t kCachedRuns = 64, kCachedTables = 16;
+  thread_local std::vector<std::pair<std::pair<size_t, std::uint64_t>, std::vector<double>>> cache;
+  thread_local std::vector<double> uncached[2];  // one per stream of improvement_interval
+  for (const auto& [key, table] : cache)
+    if (key.first == n && key.second == stream) return table.data();
+  std::vector<double> table(kResamples * n, 0.0);
+  pcg32 rng(kBootstrapSeed, stream);
+  for (size_t b = 0; b < kResamples; ++b)
+    for (size_t i = 0; i < n; ++i) table[draw_index(rng, static_cast<std::uint32_t>(n)) * kResamples + b] += 1;
+  if (n > kCachedRuns || cache.size() >= kCachedTables) {  // never evicted: a caller may hold a cached table
+    uncached[stream & 1] = std::move(table);
+    return uncached[stream & 1].data();
+  }
+  cache.emplace_back(std::make_pair(n, stream), std::move(table));
+  return cache.back().second.data();
 }
 
 void copy_finite(const std::vector<double>& x, std::vector<double>& out) {
@@ -37,37 +61,68 @@ void copy_finite(const std::vector<double>& x, std::vector<double>& out) {
     if (std::isfinite(v)) out.push_back(v);
 }
 
-// The order statistic at fractional position h (0-based, linear interpolation) of s, given that
-// s[begin, end) holds the largest elements of s and h >= begin; reorders that range.
-double order_statistic(std::vector<double>& s, size_t begin, double h) {
-  const size_t k = static_cast<size_t>(std::floor(h));
-  const auto at = [&](size_t i) { return s.begin() + static_cast<std::ptrdiff_t>(i); };
-  std::nth_element(at(begin), at(k), s.end());
-  const double a = s[k], frac = h - static_cast<double>(k);
-  if (frac == 0 || k + 1 >= s.size()) return a;
-  return a + frac * (*std::min_element(at(k + 1), s.end()) - a);
+// The smallest `keep` values of s in ascending order (keep <= s.size()), by a bounded max-heap: one
+// comparison per value once the heap is full, far cheaper than a selection over all resamples.
+template <class Less>
+void smallest(const std::vector<double>& s, size_t keep, Less less, std::vector<double>& heap) {
+  heap.clear();
+  for (double v : s) {
+    if (heap.size() < keep) {
+      heap.push_back(v);
+      std::push_heap(heap.begin(), heap.end(), less);
+    } else if (less(v, heap.front())) {
+      std::pop_heap(heap.begin(), heap.end(), less);
+      heap.back() = v;
+      std::push_heap(heap.begin(), heap.end(), less);
+    }
+  }
+  std::sort_heap(heap.begin(), heap.end(), less);
 }
 
-// Fills low/high of `r` with the percentile interval of the resampled statistics s, inside [lo, hi].
-void set_percentile_interval(MeanInterval& r, std::vector<double>& s, double lo, double hi) {
-  const double last = static_cast<double>(s.size() - 1);
+// Fills low/high of `r` with the percentile interval of the resampled statistics s, inside [lo, hi]:
+// the order statistics at positions (size - 1) q, interpolated linearly.
+void set_percentile_interval(MeanInterval& r, const std::vector<double>& s, double lo, double hi) {
+  thread_local std::vector<double> heap;
+  const size_t count = s.size();
+  const double last = static_cast<double>(count - 1);
   const double h_low = last * kLowQuantile, h_high = last * kHighQuantile;
-  r.low = std::clamp(order_statistic(s, 0, h_low), lo, hi);
-  // after the first selection every element past floor(h_low) is at least s[floor(h_low)]
-  r.high = std::clamp(order_statistic(s, static_cast<size_t>(std::floor(h_low)) + 1, h_high), lo, hi);
+  const size_t k_low = static_cast<size_t>(std::floor(h_low)), k_high = static_cast<size_t>(std::floor(h_high));
+  const auto interpolate = [](double a, double b, double frac) { return frac == 0 ? a : a + frac * (b - a); };
+  // ascending: ranks 0 .. k_low + 1
+  smallest(s, std::min(count, k_low + 2), std::less<double>(), heap);
+  r.low = interpolate(heap[k_low], heap[std::min(k_low + 1, heap.size() - 1)], h_low - static_cast<double>(k_low));
+  // descending: ranks count - 1 down to k_high, so rank k_high sits at count - 1 - k_high
+  smallest(s, count - k_high, std::greater<double>(), heap);
+  const size_t at = count - 1 - k_high;
+  r.high = interpolate(heap[at], heap[at == 0 ? 0 : at - 1], h_high - static_cast<double>(k_high));
+  r.low = std::clamp(r.low, lo, hi);
+  r.high = std::clamp(r.high, lo, hi);
 }
 
-// The interquartile mean of sorted values taken counts[i] times each (sum of counts = n).
-double iqm_of_counts(const std::vector<double>& sorted, const std::vector<std::uint32_t>& counts, size_t n) {
-  const double nd = static_cast<double>(n), from = 0.25 * nd, to = 0.75 * nd;
+// The interquartile mean of sorted values taken counts[i * stride] times each (sum of counts = n).
+double iqm_of_counts(const std::vector<double>& sorted, const double* counts, size_t stride) {
+  const double nd = static_cast<double>(sorted.size()), from = 0.25 * nd, to = 0.75 * nd;
   double sum = 0, pos = 0;
   for (size_t i = 0; i < sorted.size() && pos < to; ++i) {
-    const double next = pos + counts[i];
+    const double next = pos + counts[i * stride];
     const double overlap = std::min(next, to) - std::max(pos, from);
     if (overlap > 0) sum += overlap * sorted[i];
     pos = next;
   }
   return std::clamp(sum / (to - from), sorted.front(), sorted.back());
+}
+
+// Copies the finite values of x, sorted, into out; returns their count.
+size_t sorted_finite(const std::vector<double>& x, std::vector<double>& out) {
+  copy_finite(x, out);
+  std::sort(out.begin(), out.end());  // an interval depends on the values, not their order
+  return out.size();
+}
+
+MeanInterval no_values() {
+  MeanInterval r;
+  r.mean = r.low = r.high = std::nan("");
+  return r;
 }
 
 }  // namespace
@@ -100,58 +155,50 @@ double finite_mean(const std::vector<double>& x) {
 
 MeanInterval mean_interval(const std::vector<double>& x) {
   Scratch& w = scratch();
-  copy_finite(x, w.values);
+  const size_t n = sorted_finite(x, w.values);
+  if (n == 0) return no_values();
   MeanInterval r;
-  r.n = static_cast<int>(w.values.size());
-  if (r.n == 0) {
-    r.mean = r.low = r.high = std::nan("");
-    return r;
-  }
-  const auto [min_it, max_it] = std::minmax_element(w.values.begin(), w.values.end());
-  const double lo = *min_it, hi = *max_it;
+  r.n = static_cast<int>(n);
+  const double lo = w.values.front(), hi = w.values.back();
   if (lo == hi) {
     r.mean = r.low = r.high = lo;
     return r;
   }
   double sum = 0;
   for (double v : w.values) sum += v;
-  const double nd = static_cast<double>(r.n);
+  const double nd = static_cast<double>(n);
   r.mean = std::clamp(sum / nd, lo, hi);
-  pcg32 rng(kBootstrapSeed);
-  const auto n = static_cast<std::uint32_t>(r.n);
-  w.stats.resize(kBootstrapResamples);
-  for (double& s : w.stats) {
-    double resum = 0;
-    for (std::uint32_t i = 0; i < n; ++i) resum += w.values[draw_index(rng, n)];
-    s = resum / nd;
+  const double* counts = resample_counts(n, 0);
+  w.stats.assign(kResamples, 0.0);
+  double* sums = w.stats.data();
+  for (size_t i = 0; i < n; ++i) {  // each resample's sum in run order; vectorised across resamples
+    const double v = w.values[i], *c = counts + i * kResamples;
+    for (size_t b = 0; b < kResamples; ++b) sums[b] += c[b] * v;
   }
+  for (double& s : w.stats) s /= nd;
   set_percentile_interval(r, w.stats, lo, hi);
   return r;
 }
 
-double interquartile_mean(const std::vector<double>& x) { return iqm_interval(x).mean; }
+double interquartile_mean(const std::vector<double>& x) {
+  Scratch& w = scratch();
+  if (sorted_finite(x, w.values) == 0) return std::nan("");
+  w.counts.assign(w.values.size(), 1.0);
+  return iqm_of_counts(w.values, w.counts.data(), 1);
+}
 
 MeanInterval iqm_interval(const std::vector<double>& x) {
   Scratch& w = scratch();
-  copy_finite(x, w.values);
+  const size_t n = sorted_finite(x, w.values);
+  if (n == 0) return no_values();
   MeanInterval r;
-  r.n = static_cast<int>(w.values.size());
-  if (r.n == 0) {
-    r.mean = r.low = r.high = std::nan("");
-    return r;
-  }
-  std::sort(w.values.begin(), w.values.end());
-  const size_t n = w.values.size();
-  w.counts.assign(n, 1);
-  r.mean = r.low = r.high = iqm_of_counts(w.values, w.counts, n);
+  r.n = static_cast<int>(n);
+  w.counts.assign(n, 1.0);
+  r.mean = r.low = r.high = iqm_of_counts(w.values, w.counts.data(), 1);
   if (w.values.front() == w.values.back()) return r;
-  pcg32 rng(kBootstrapSeed);
-  w.stats.resize(kBootstrapResamples);
-  for (double& s : w.stats) {
-    std::fill(w.counts.begin(), w.counts.end(), 0u);
-    for (size_t i = 0; i < n; ++i) ++w.counts[draw_index(rng, static_cast<std::uint32_t>(n))];
-    s = iqm_of_counts(w.values, w.counts, n);
-  }
+  const double* counts = resample_counts(n, 0);
+  w.stats.resize(kResamples);
+  for (size_t b = 0; b < kResamples; ++b) w.stats[b] = iqm_of_counts(w.values, counts + b, kResamples);
   set_percentile_interval(r, w.stats, w.values.front(), w.values.back());
   return r;
 }
@@ -162,17 +209,10 @@ double probability_of_improvement(const std::vector<double>& x, const std::vecto
 
 MeanInterval improvement_interval(const std::vector<double>& x, const std::vector<double>& y) {
   Scratch& w = scratch();
-  copy_finite(x, w.values);
-  copy_finite(y, w.other);
+  const size_t n = sorted_finite(x, w.values), m = sorted_finite(y, w.other);
+  if (n == 0 || m == 0) return no_values();
   MeanInterval r;
-  r.n = static_cast<int>(std::min(w.values.size(), w.other.size()));
-  if (r.n == 0) {
-    r.mean = r.low = r.high = std::nan("");
-    return r;
-  }
-  std::sort(w.values.begin(), w.values.end());
-  std::sort(w.other.begin(), w.other.end());
-  const size_t n = w.values.size(), m = w.other.size();
+  r.n = static_cast<int>(std::min(n, m));
   // y values below x_i: [0, split_low[i]); equal to x_i: [split_low[i], split_high[i])
   w.split_low.resize(n);
   w.split_high.resize(n);
@@ -180,32 +220,27 @@ MeanInterval improvement_interval(const std::vector<double>& x, const std::vecto
     w.split_low[i] = static_cast<std::uint32_t>(std::lower_bound(w.other.begin(), w.other.end(), w.values[i]) - w.other.begin());
     w.split_high[i] = static_cast<std::uint32_t>(std::upper_bound(w.other.begin(), w.other.end(), w.values[i]) - w.other.begin());
   }
-  w.counts.assign(n, 1);
-  w.other_counts.assign(m, 1);
-  w.prefix.resize(m + 1);
-  const auto estimate = [&]() {
-    w.prefix[0] = 0;
-    for (size_t j = 0; j < m; ++j) w.prefix[j + 1] = w.prefix[j] + w.other_counts[j];
+  w.counts.resize(m + 1);  // prefix sums of the y counts of one resample
+  const auto estimate = [&](const double* cx, const double* cy, size_t stride) {
+    w.counts[0] = 0;
+    for (size_t j = 0; j < m; ++j) w.counts[j + 1] = w.counts[j] + cy[j * stride];
     double wins = 0;
-    for (size_t i = 0; i < n; ++i)
-      if (w.counts[i] != 0)
-        wins += w.counts[i] * (w.prefix[w.split_low[i]] + 0.5 * (w.prefix[w.split_high[i]] - w.prefix[w.split_low[i]]));
+    for (size_t i = 0; i < n; ++i) {
+      const double below = w.counts[w.split_low[i]], tied = w.counts[w.split_high[i]] - below;
+      wins += cx[i * stride] * (below + 0.5 * tied);
+    }
     return std::clamp(wins / (static_cast<double>(n) * static_cast<double>(m)), 0.0, 1.0);
   };
-  r.mean = r.low = r.high = estimate();
+  const std::vector<double> ones(std::max(n, m), 1.0);
+  r.mean = r.low = r.high = estimate(ones.data(), ones.data(), 1);
   // a constant comparison (every pair won, lost or tied alike) is the same on every resample
   if (w.values.back() < w.other.front() || w.values.front() > w.other.back() ||
       (w.values.front() == w.values.back() && w.other.front() == w.other.back()))
     return r;
-  pcg32 rng(kBootstrapSeed);
-  w.stats.resize(kBootstrapResamples);
-  for (double& s : w.stats) {
-    std::fill(w.counts.begin(), w.counts.end(), 0u);
-    std::fill(w.other_counts.begin(), w.other_counts.end(), 0u);
-    for (size_t i = 0; i < n; ++i) ++w.counts[draw_index(rng, static_cast<std::uint32_t>(n))];
-    for (size_t j = 0; j < m; ++j) ++w.other_counts[draw_index(rng, static_cast<std::uint32_t>(m))];
-    s = estimate();
-  }
+  const double* cx = resample_counts(n, 0);
+  const double* cy = resample_counts(m, 1);  // the runs of y resampled independently of those of x
+  w.stats.resize(kResamples);
+  for (size_t b = 0; b < kResamples; ++b) w.stats[b] = estimate(cx + b, cy + b, kResamples);
   set_percentile_interval(r, w.stats, 0.0, 1.0);
   return r;
 }
@@ -213,14 +248,8 @@ MeanInterval improvement_interval(const std::vector<double>& x, const std::vecto
 std::vector<MeanInterval> performance_profile(const std::vector<double>& scores, const std::vector<double>& thresholds,
                                               ProfileSide side) {
   Scratch& w = scratch();
-  copy_finite(scores, w.values);
-  std::sort(w.values.begin(), w.values.end());
-  const size_t n = w.values.size(), k = thresholds.size();
-  std::vector<MeanInterval> out(k);
-  if (n == 0) {
-    for (MeanInterval& o : out) o.mean = o.low = o.high = std::nan("");
-    return out;
-  }
+  const size_t n = sorted_finite(scores, w.values), k = thresholds.size();
+  if (n == 0) return std::vector<MeanInterval>(k, no_values());
   // the runs counted for tau are the sorted positions [split, n) (above) or [0, split) (below)
   w.split_low.resize(k);
   for (size_t t = 0; t < k; ++t) {
@@ -229,25 +258,23 @@ std::vector<MeanInterval> performance_profile(const std::vector<double>& scores,
     w.split_low[t] = static_cast<std::uint32_t>(it - w.values.begin());
   }
   const double nd = static_cast<double>(n);
+  w.counts.resize(n + 1);  // prefix sums of one resample's counts
   const auto fraction = [&](size_t t) {
-    const double below = w.prefix[w.split_low[t]];
+    const double below = w.counts[w.split_low[t]];
     return (side == ProfileSide::kAbove ? nd - below : below) / nd;
   };
-  w.counts.assign(n, 1);
-  w.prefix.resize(n + 1);
-  for (size_t i = 0; i <= n; ++i) w.prefix[i] = static_cast<std::uint32_t>(i);
+  std::vector<MeanInterval> out(k);
+  for (size_t i = 0; i <= n; ++i) w.counts[i] = static_cast<double>(i);
   for (size_t t = 0; t < k; ++t) {
     out[t].n = static_cast<int>(n);
     out[t].mean = out[t].low = out[t].high = fraction(t);
   }
-  if (n < 2 || w.values.front() == w.values.back()) return out;
-  pcg32 rng(kBootstrapSeed);
-  const size_t b_count = kBootstrapResamples;
+  if (w.values.front() == w.values.back()) return out;
+  const double* counts = resample_counts(n, 0);
+  const size_t b_count = kResamples;
   w.stats.resize(b_count * k);  // resample b of threshold t at [t * b_count + b]
   for (size_t b = 0; b < b_count; ++b) {
-    std::fill(w.counts.begin(), w.counts.end(), 0u);
-    for (size_t i = 0; i < n; ++i) ++w.counts[draw_index(rng, static_cast<std::uint32_t>(n))];
-    for (size_t i = 0; i < n; ++i) w.prefix[i + 1] = w.prefix[i] + w.counts[i];
+    for (size_t i = 0; i < n; ++i) w.counts[i + 1] = w.counts[i] + counts[i * b_count + b];
     for (size_t t = 0; t < k; ++t) w.stats[t * b_count + b] = fraction(t);
   }
   std::vector<double> column(b_count);

@@ -5,8 +5,9 @@
 // Every interval is a two-sided 95% percentile bootstrap interval from kBootstrapResamples = 2000
 // resamples of the runs (with replacement), the 2.5% and 97.5% quantiles of the resampled
 // statistic interpolated linearly (numpy's default percentile). The generator (pcg32) is seeded
-// with the fixed kBootstrapSeed at every call, so an interval depends on its data only: the same
-// values in the same order give the same bits, whatever the thread or call order. Non-finite
+// with the fixed kBootstrapSeed at every call and the values are sorted first, so an interval
+// depends on its values only: the same runs give the same bits in any order, on any thread, in any
+// call order. Non-finite
 // values (NaN: a metric that does not apply) are skipped everywhere.
 
 #include <cstdint>

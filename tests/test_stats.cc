@@ -135,6 +135,11 @@ TEST(Stats, SameInputSameBitsOnAnyThread) {
   // a call in between (other data, other sizes) does not change the next result
   mean_interval(normal_sample(rng, 7, 0, 1));
   EXPECT_TRUE(same_bits(mean_interval(x), m));
+  // nor does the order of the runs
+  std::vector<double> reversed(x.rbegin(), x.rend()), y_reversed(y.rbegin(), y.rend());
+  EXPECT_TRUE(same_bits(mean_interval(reversed), m));
+  EXPECT_TRUE(same_bits(iqm_interval(reversed), q));
+  EXPECT_TRUE(same_bits(improvement_interval(reversed, y_reversed), p));
   MeanInterval on_thread[4];
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t)
