@@ -1,7 +1,9 @@
 #include "paper/fig2.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "algorithms/critic.h"
@@ -209,6 +211,12 @@ std::vector<std::string> write_fig2(const fs::path& dir, const Fig2Params& param
   f.title = "Fig. 2: l2 norm of the critic weights, chain walk, " + std::to_string(params.runs) + " runs";
   f.xlabel = "number of samples";
   f.ylabel = "||theta||";
+  f.feasible = std::make_pair(0.0, std::numeric_limits<double>::infinity());
+  int fewest = params.runs;  // diverged runs (non-finite norms) are left out of their points
+  for (const auto& c : r.curves)
+    for (const MeanInterval& m : c.theta_norm) fewest = std::min(fewest, m.n);
+  f.caption = band_caption(params.runs) + (fewest < params.runs ? "; " + std::to_string(fewest) + " where runs diverged" : "");
+  f.paper_style = true;
   for (const auto& c : r.curves) {
     Series s;
     s.title = c.critic + " (xi " + format_double(c.xi) + ")";

@@ -2,8 +2,11 @@
 #include "paper/report.h"
 
 #include <algorithm>
+#include <limits>
 
+#include "envs/registry.h"
 #include "experiments/plot.h"
+#include "experiments/stats.h"
 #include "paper/report_data.h"
 
 namespace cipg {
@@ -14,14 +17,39 @@ using report::metric_at;
 
 namespace {
 
+// The fewest and most runs behind any point of a figure, for its caption.
+struct RunCount {
+  int fewest = std::numeric_limits<int>::max(), most = 0;
+  void add(int n) {
+    fewest = std::min(fewest, n);
+    most = std::max(most, n);
+  }
+};
+
+// what the shaded band of a figure of means is, and over how many runs
+std::string caption_of(const RunCount& runs) {
+  if (runs.most == 0) return "";
+  std::string c = band_caption(runs.most);
+  if (runs.fewest < runs.most) c += "; " + std::to_string(runs.fewest) + " where runs diverged";
+  return c;
+}
+
+// the largest episode length the evaluation can record (the feasible range of steps is [0, cap])
+double step_cap(const ReportJob* job) {
+  for (const auto& [key, value] : find_environment(job->spec.env, job->spec.backend).resolve(evaluation_env_params(job->spec)))
+    if (key == "max_episode_steps") return std::stod(value);
+  return std::numeric_limits<double>::infinity();
+}
+
 // the mean curve of a metric over iterations, with its interval band
-Series series_of(const ReportJob* job, double IterationMetrics::*field, const std::string& title) {
+Series series_of(const ReportJob* job, double IterationMetrics::*field, const std::string& title, RunCount& runs) {
   Series s;
   s.title = title;
   if (!job) return s;
   for (int it = 0; it <= job->spec.iterations; ++it) {
     const MeanInterval m = metric_at(job, it, field);
     if (m.n == 0) continue;
+    runs.add(m.n);
     s.x.push_back(it);
     s.y.push_back(m.mean);
     s.lo.push_back(m.low);
@@ -42,14 +70,20 @@ void write_fig3(const ReportContext& ctx, const fs::path& dir, std::vector<std::
   f.xlabel = "iteration (1000 samples each)";
   f.ylabel = "mean over states of (V - V*)^2";
   f.log_y = true;
+  f.feasible = std::make_pair(0.0, std::numeric_limits<double>::infinity());
+  f.paper_style = true;
+  RunCount runs;
   for (const char* a : kAlgorithms)
-    f.series.push_back(series_of(find_job(ctx, "", "chain", "analytic", a), &IterationMetrics::mse_vstar, a));
+    f.series.push_back(series_of(find_job(ctx, "", "chain", "analytic", a), &IterationMetrics::mse_vstar, a, runs));
+  f.caption = caption_of(runs);
   add_warning(warnings, write_figure(f, dir / "fig3", &error), error);
   f.title = "Chain walk, MSE of the critic against the value of its current policy";
   f.ylabel = "mean over states of (V - V^pi)^2";
   f.series.clear();
+  runs = RunCount();
   for (const char* a : kAlgorithms)
-    f.series.push_back(series_of(find_job(ctx, "", "chain", "analytic", a), &IterationMetrics::mse_vpi, a));
+    f.series.push_back(series_of(find_job(ctx, "", "chain", "analytic", a), &IterationMetrics::mse_vpi, a, runs));
+  f.caption = caption_of(runs);
   add_warning(warnings, write_figure(f, dir / "fig3-vpi", &error), error);
 }
 
@@ -64,6 +98,9 @@ void write_fig4(const ReportContext& ctx, const fs::path& dir, std::vector<std::
     f.xlabel = "state";
     f.ylabel = "P(left | s)";
     f.y_range = std::make_pair(-0.02, 1.02);
+    f.feasible = std::make_pair(0.0, 1.0);
+    f.paper_style = true;
+    RunCount runs;
     const int last = job->spec.iterations;
     std::vector<int> its;
     for (int it : {1, 2, 6, last})
@@ -80,6 +117,7 @@ void write_fig4(const ReportContext& ctx, const fs::path& dir, std::vector<std::
       }
       for (size_t st = 0; st < per_state.size(); ++st) {
         const MeanInterval m = mean_interval(per_state[st]);
+        runs.add(m.n);
         s.x.push_back(static_cast<double>(st + 1));
         s.y.push_back(m.mean);
         s.lo.push_back(m.low);
@@ -95,6 +133,7 @@ void write_fig4(const ReportContext& ctx, const fs::path& dir, std::vector<std::
       opt.y.push_back(2 * st < n ? 1.0 : 0.0);
     }
     f.series.push_back(opt);
+    f.caption = caption_of(runs);
     add_warning(warnings, write_figure(f, dir / (std::string("fig4-") + a), &error), error);
   }
 }
@@ -115,13 +154,22 @@ void write_episodic_figures(const ReportContext& ctx, const fs::path& dir, std::
                           {"mountain_car", "fig10", "Fig. 10: mountain car, success rate", &IterationMetrics::success_rate, "success rate"}};
   for (const Panel& p : panels) {
     for (const char* backend : {"analytic", "bullet", "box2d"}) {
-      if (!find_job(ctx, "", p.env, backend, "c-pg")) continue;
+      const ReportJob* any = find_job(ctx, "", p.env, backend, "c-pg");
+      if (!any) continue;
       Figure f;
-      if (p.field == &IterationMetrics::success_rate) f.y_range = std::make_pair(-0.02, 1.02);
+      if (p.field == &IterationMetrics::success_rate) {
+        f.y_range = std::make_pair(-0.02, 1.02);
+        f.feasible = std::make_pair(0.0, 1.0);
+      } else {
+        f.feasible = std::make_pair(0.0, step_cap(any));
+      }
       f.title = std::string(p.title) + " (" + backend + ")";
       f.xlabel = "iteration";
       f.ylabel = p.ylabel;
-      for (const char* a : kAlgorithms) f.series.push_back(series_of(find_job(ctx, "", p.env, backend, a), p.field, a));
+      f.paper_style = true;
+      RunCount runs;
+      for (const char* a : kAlgorithms) f.series.push_back(series_of(find_job(ctx, "", p.env, backend, a), p.field, a, runs));
+      f.caption = caption_of(runs);
       const std::string stem = std::string(p.stem) + (std::string(backend) == "analytic" ? "" : std::string("-") + backend);
       add_warning(warnings, write_figure(f, dir / stem, &error), error);
     }

@@ -23,6 +23,7 @@ cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
 cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc test_features.cc LIBS cipg_experiments)
 cipg_test(test_stats SOURCES test_stats.cc LIBS cipg_experiments)
+cipg_test(test_plot SOURCES test_plot.cc LIBS cipg_experiments)
 cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_paper)
 add_dependencies(test_experiments cipg)
 # The user's view: a toy environment, task and algorithm registered from outside the library.
