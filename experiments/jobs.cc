@@ -57,14 +57,23 @@ bool policy_matches_record(const ExperimentJob& job, const std::string& config, 
 }  // namespace
 
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job, const std::vector<RunResult>& runs) {
+  std::vector<std::vector<IterationMetrics>> per_iteration(static_cast<size_t>(std::max(job.spec.iterations, 0)) + 1);
+  for (const auto& r : runs)
+    if (!r.diverged)
+      for (size_t it = 0; it < per_iteration.size() && it < r.iterations.size(); ++it)
+        per_iteration[it].push_back(r.iterations[it]);
+  return write_experiment_figures(job, per_iteration);
+}
+
+std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
+                                                  const std::vector<std::vector<IterationMetrics>>& per_iteration) {
   std::vector<std::string> warnings;
   for (const MetricInfo& m : task_metrics(find_task(job.spec.env), false)) {
     Series s;
     s.title = job.spec.algorithm;
-    for (int it = 0; it <= job.spec.iterations; ++it) {
+    for (int it = 0; it <= job.spec.iterations && it < static_cast<int>(per_iteration.size()); ++it) {
       std::vector<double> v;
-      for (const auto& r : runs)
-        if (!r.diverged && it < static_cast<int>(r.iterations.size())) v.push_back(r.iterations[it].*m.field);
+      for (const IterationMetrics& metrics : per_iteration[static_cast<size_t>(it)]) v.push_back(metrics.*m.field);
       if (v.empty()) continue;
       const MeanInterval mi = mean_interval(v);
       s.x.push_back(it);
@@ -86,11 +95,11 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
 
 JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, const RunOwnership& owned) {
   JobsProgress progress;
-  progress.slots.resize(jobs.size());
+  progress.done.resize(jobs.size());
   progress.owned.resize(jobs.size());
   for (size_t j = 0; j < jobs.size(); ++j) {
     const ExperimentJob& job = jobs[j];
-    progress.slots[j].resize(static_cast<size_t>(job.spec.runs));
+    progress.done[j].assign(static_cast<size_t>(job.spec.runs), 0);
     progress.owned[j].assign(static_cast<size_t>(job.spec.runs), 1);
     bool owns_any = !owned;
     for (int r = 0; r < job.spec.runs && !owns_any; ++r) owns_any = owned(j, r);
@@ -124,9 +133,9 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
         continue;
       }
       if (resume) {
-        auto rec = read_run_record(job.dir, job.spec, r);
+        auto rec = read_run_record(job.dir, job.spec, r, config);
         if (rec && policy_matches_record(job, config, *rec)) {
-          progress.slots[j][static_cast<size_t>(r)] = std::move(*rec);
+          progress.done[j][static_cast<size_t>(r)] = 1;
           ++progress.reused;
           continue;
         }
@@ -149,21 +158,36 @@ void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunR
   ensure_writable_directory(target.dir / "policies", "output folder");
   write_policy_file(policy_file_path(target.dir, run), target.spec, result);
   write_run_record(target.dir, target.spec, result);
-  progress.slots[job][static_cast<size_t>(run)] = std::move(result);
+  progress.done[job][static_cast<size_t>(run)] = 1;
   ++progress.computed;
 }
 
-JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, bool figures) {
+namespace {
+
+// A finished run read back from its record (written by store_finished_run or found on resume);
+// `config` is experiment_config_toml(job.spec).
+RunResult read_finished_run(const ExperimentJob& job, int run, const std::string& config) {
+  std::optional<RunResult> r = read_run_record(job.dir, job.spec, run, config);
+  if (!r)
+    throw InputError("run record '" + run_record_path(job.dir, run).string() +
+                     "' disappeared while the results were written; run the same command with --resume");
+  return std::move(*r);
+}
+
+}  // namespace
+
+JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, bool figures, bool keep_runs,
+                        const FinishedRunVisitor& visit) {
   JobsOutcome outcome;
   outcome.runs.resize(jobs.size());
+  outcome.finished.assign(jobs.size(), 0);
   outcome.computed = progress.computed;
   outcome.reused = progress.reused;
   outcome.complete = true;
   for (size_t j = 0; j < jobs.size(); ++j) {
     std::vector<int> missing, elsewhere, held;
-    for (size_t r = 0; r < progress.slots[j].size(); ++r) {
-      if (progress.slots[j][r]) {
-        outcome.runs[j].push_back(*progress.slots[j][r]);
+    for (size_t r = 0; r < progress.done[j].size(); ++r) {
+      if (progress.done[j][r]) {
         held.push_back(static_cast<int>(r));
       } else if (progress.owned[j][r]) {
         missing.push_back(static_cast<int>(r));
@@ -171,24 +195,43 @@ JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& pr
         elsewhere.push_back(static_cast<int>(r));
       }
     }
+    outcome.finished[j] = held.size();
     if (held.empty() && missing.empty()) continue;  // no run of this job belongs here (a shard)
+    const std::string config = experiment_config_toml(jobs[j].spec);
     if (missing.empty() && elsewhere.empty()) {
       try {
-        write_result_tables(jobs[j].dir, jobs[j].spec, outcome.runs[j]);
+        // one run in memory at a time (unless kept): the tables stream, the figures use the
+        // summary's per-iteration metrics
+        ResultTables tables(jobs[j].dir, jobs[j].spec);
+        for (int r : held) {
+          RunResult run = read_finished_run(jobs[j], r, config);
+          tables.add(run);
+          if (visit) visit(j, run);
+          outcome.diverged += run.diverged ? 1 : 0;
+          if (keep_runs) outcome.runs[j].push_back(std::move(run));
+        }
+        tables.commit();
         if (figures)
-          for (auto& w : write_experiment_figures(jobs[j], outcome.runs[j])) outcome.warnings.push_back(w);
+          for (auto& w : write_experiment_figures(jobs[j], tables.iterations())) outcome.warnings.push_back(w);
         write_status(jobs[j].dir, "complete\n");
       } catch (const std::exception& e) {
         mark_jobs_failed(jobs, progress, e.what());
         throw;
       }
-    } else if (missing.empty()) {
-      write_status(jobs[j].dir, "partial: this folder holds runs " + run_list(held) + " of " +
-                                    std::to_string(jobs[j].spec.runs) +
-                                    " (one shard of a sweep; `cipg sweep merge` combines the shards)\n");
     } else {
-      outcome.complete = false;
-      write_status(jobs[j].dir, incomplete_status(jobs[j], missing, ""));
+      if (keep_runs)  // (the diverged count is of complete jobs only unless the runs are read anyway)
+        for (int r : held) {
+          outcome.runs[j].push_back(read_finished_run(jobs[j], r, config));
+          outcome.diverged += outcome.runs[j].back().diverged ? 1 : 0;
+        }
+      if (missing.empty()) {
+        write_status(jobs[j].dir, "partial: this folder holds runs " + run_list(held) + " of " +
+                                      std::to_string(jobs[j].spec.runs) +
+                                      " (one shard of a sweep; `cipg sweep merge` combines the shards)\n");
+      } else {
+        outcome.complete = false;
+        write_status(jobs[j].dir, incomplete_status(jobs[j], missing, ""));
+      }
     }
     if (j < progress.finished.size()) progress.finished[j] = 1;
   }
@@ -198,13 +241,13 @@ JobsOutcome finish_jobs(const std::vector<ExperimentJob>& jobs, JobsProgress& pr
 }
 
 void mark_jobs_failed(const std::vector<ExperimentJob>& jobs, JobsProgress& progress, const std::string& failure) noexcept {
-  for (size_t j = 0; j < jobs.size() && j < progress.slots.size(); ++j) {
+  for (size_t j = 0; j < jobs.size() && j < progress.done.size(); ++j) {
     if (j < progress.finished.size() && progress.finished[j]) continue;
     std::vector<int> missing;
     bool here = false;
-    for (size_t r = 0; r < progress.slots[j].size(); ++r) {
+    for (size_t r = 0; r < progress.done[j].size(); ++r) {
       here = here || progress.owned[j][r];
-      if (progress.owned[j][r] && !progress.slots[j][r]) missing.push_back(static_cast<int>(r));
+      if (progress.owned[j][r] && !progress.done[j][r]) missing.push_back(static_cast<int>(r));
     }
     if (!here) continue;  // no folder of this job here (a shard)
     try {
@@ -224,7 +267,7 @@ void mark_folder_failed(const fs::path& dir, const std::string& failure, const s
 }
 
 JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
-                         bool figures) {
+                         bool figures, bool keep_runs) {
   JobsProgress progress = prepare_jobs(jobs, resume);
   try {
     run_tasks(progress.tasks, options,
@@ -233,7 +276,7 @@ JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOpt
     mark_jobs_failed(jobs, progress, e.what());
     throw;
   }
-  return finish_jobs(jobs, progress, figures);
+  return finish_jobs(jobs, progress, figures, keep_runs);
 }
 
 }  // namespace cipg

@@ -74,10 +74,15 @@ void write_run_record(const fs::path& dir, const ExperimentSpec& spec, const Run
 }
 
 std::optional<RunResult> read_run_record(const fs::path& dir, const ExperimentSpec& spec, int run) {
+  return read_run_record(dir, spec, run, experiment_config_toml(spec));
+}
+
+std::optional<RunResult> read_run_record(const fs::path& dir, const ExperimentSpec& spec, int run,
+                                         const std::string& config) {
   const fs::path path = run_record_path(dir, run);
   std::error_code ec;
   if (!fs::exists(path, ec)) return std::nullopt;
-  RunResult r = parse_run_record(read_input_file(path, "run record", max_record_bytes(spec)), spec,
+  RunResult r = parse_run_record(read_input_file(path, "run record", max_record_bytes(spec)), spec, config,
                                  "run record '" + path.string() + "'");
   if (r.run != run)
     throw InputError("run record '" + path.string() + "' holds run " + std::to_string(r.run) +
@@ -86,6 +91,11 @@ std::optional<RunResult> read_run_record(const fs::path& dir, const ExperimentSp
 }
 
 RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, const std::string& origin) {
+  return parse_run_record(text, spec, experiment_config_toml(spec), origin);
+}
+
+RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, const std::string& config,
+                           const std::string& origin) {
   if (text.size() > max_record_bytes(spec))
     throw InputError(origin + " is larger than " + std::to_string(max_record_bytes(spec) >> 20) +
                      " MiB, more than a record of this configuration can hold; delete it to recompute that run");
@@ -97,7 +107,7 @@ RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, 
   } catch (const json::exception& e) {
     throw InputError(origin + " is not valid JSON (" + e.what() + "); delete it to recompute that run");
   }
-  if (!j.is_object() || j.value("format", "") != "cipg-run-1" || j.value("config", "") != experiment_config_toml(spec))
+  if (!j.is_object() || j.value("format", "") != "cipg-run-1" || j.value("config", "") != config)
     throw InputError(origin +
                      " belongs to a different configuration; resume into the folder it came from, or use a new --out");
   RunResult r;

@@ -118,11 +118,11 @@ struct SweepMissing {
 
 SweepMissing sweep_missing(const SweepPlan& plan, const JobsProgress& progress) {
   SweepMissing m;
-  for (size_t c = 0; c < plan.cells.size() && c < progress.slots.size(); ++c) {
+  for (size_t c = 0; c < plan.cells.size() && c < progress.done.size(); ++c) {
     bool all = true, missing_here = false;
-    for (size_t r = 0; r < progress.slots[c].size(); ++r) {
+    for (size_t r = 0; r < progress.done[c].size(); ++r) {
       if (progress.owned[c][r]) ++m.owned;
-      if (progress.slots[c][r]) {
+      if (progress.done[c][r]) {
         ++m.held;
       } else {
         all = false;
@@ -154,7 +154,27 @@ void mark_sweep_failed(const SweepPlan& plan, const fs::path& out, const std::ve
 
 SweepOutcome finish_sweep_unguarded(const SweepPlan& plan, const fs::path& out, const std::vector<ExperimentJob>& jobs,
                                     JobsProgress& progress, const SweepOptions& options) {
-  JobsOutcome jobs_outcome = finish_jobs(jobs, progress, options.figures);
+  // each complete cell's statistics, accumulated while its tables are written (the runs are read
+  // back one at a time and not kept)
+  std::vector<std::optional<SweepCellAccumulator>> accumulators(plan.cells.size());
+  std::vector<SweepCellStats> cells(plan.cells.size());
+  size_t current = plan.cells.size();
+  auto close_cell = [&] {
+    if (current < accumulators.size() && accumulators[current]) {
+      cells[current] = accumulators[current]->finish();
+      accumulators[current].reset();
+    }
+  };
+  JobsOutcome jobs_outcome = finish_jobs(jobs, progress, options.figures, /*keep_runs=*/false,
+                                         [&](size_t job, const RunResult& run) {
+                                           if (job != current) {
+                                             close_cell();
+                                             current = job;
+                                             accumulators[job].emplace(plan.cells[job].spec);
+                                           }
+                                           accumulators[job]->add(run);
+                                         });
+  close_cell();
   SweepOutcome outcome;
   outcome.cells = plan.cells.size();
   outcome.computed = jobs_outcome.computed;
@@ -165,9 +185,9 @@ SweepOutcome finish_sweep_unguarded(const SweepPlan& plan, const fs::path& out, 
   outcome.runs = missing.owned;
   outcome.cells_complete = missing.cells_complete;
   if (outcome.cells_complete == outcome.cells) {
-    write_sweep_summary(plan, out, jobs_outcome.runs);
+    write_sweep_summary(plan, out, cells);
     if (options.figures)
-      for (auto& w : write_sweep_figures(plan, out, jobs_outcome.runs)) outcome.warnings.push_back(w);
+      for (auto& w : write_sweep_figures(plan, out, cells)) outcome.warnings.push_back(w);
     write_file_atomic(out / "STATUS", "complete: " + std::to_string(plan.cells.size()) + " cells, " +
                                           std::to_string(plan.total_runs()) + " runs\n");
   } else if (outcome.complete) {

@@ -29,35 +29,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::vector<MetricInfo> sweep_metrics(const std::string& env) { return task_metrics(find_task(env), true); }
 
 // One cell's statistics of one metric over its non-diverged runs.
-struct CellMetric {
-  int used = 0, excluded = 0;
-  MeanInterval final_value, average;
-};
-
-CellMetric cell_metric(const ExperimentSpec& spec, const std::vector<RunResult>& runs, double IterationMetrics::*field) {
-  CellMetric m;
-  std::vector<double> finals, averages;
-  const size_t last = static_cast<size_t>(spec.iterations);
-  for (const auto& r : runs) {
-    if (r.diverged) {
-      ++m.excluded;
-      continue;
-    }
-    ++m.used;
-    finals.push_back(r.iterations.size() > last ? r.iterations[last].*field : kNaN);
-    double sum = 0;
-    int n = 0;
-    for (const auto& it : r.iterations)
-      if (std::isfinite(it.*field)) {
-        sum += it.*field;
-        ++n;
-      }
-    averages.push_back(n > 0 ? sum / n : kNaN);
-  }
-  m.final_value = mean_interval(finals);
-  m.average = mean_interval(averages);
-  return m;
-}
+using CellMetric = SweepCellStats::Metric;
 
 std::string file_safe(const std::string& s) {
   std::string out;
@@ -66,6 +38,47 @@ std::string file_safe(const std::string& s) {
 }
 
 }  // namespace
+
+const SweepCellStats::Metric* SweepCellStats::find(const std::string& name) const {
+  for (const auto& m : metrics)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+SweepCellAccumulator::SweepCellAccumulator(const ExperimentSpec& spec) : spec_(spec) {
+  for (const MetricInfo& m : sweep_metrics(spec.env)) metrics_.push_back({m.name, m.field, 0, 0, {}, {}});
+}
+
+void SweepCellAccumulator::add(const RunResult& r) {
+  train_ += r.train_cpu_seconds;
+  eval_ += r.eval_cpu_seconds;
+  const size_t last = static_cast<size_t>(spec_.iterations);
+  for (PerMetric& m : metrics_) {
+    if (r.diverged) {
+      ++m.excluded;
+      continue;
+    }
+    ++m.used;
+    m.finals.push_back(r.iterations.size() > last ? r.iterations[last].*m.field : kNaN);
+    double sum = 0;
+    int n = 0;
+    for (const auto& it : r.iterations)
+      if (std::isfinite(it.*m.field)) {
+        sum += it.*m.field;
+        ++n;
+      }
+    m.averages.push_back(n > 0 ? sum / n : kNaN);
+  }
+}
+
+SweepCellStats SweepCellAccumulator::finish() const {
+  SweepCellStats s;
+  s.train_cpu_seconds = train_;
+  s.eval_cpu_seconds = eval_;
+  for (const PerMetric& m : metrics_)
+    s.metrics.push_back({m.name, m.used, m.excluded, mean_interval(m.finals), mean_interval(m.averages)});
+  return s;
+}
 
 std::string sweep_cells_csv(const SweepPlan& plan) {
   // every column once: a `seed` or `runs` axis is the cell's seed or runs column, not a second copy
@@ -86,7 +99,7 @@ std::string sweep_cells_csv(const SweepPlan& plan) {
 
 void write_sweep_cells(const SweepPlan& plan, const fs::path& out) { write_file_atomic(out / "cells.csv", sweep_cells_csv(plan)); }
 
-void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::vector<std::vector<RunResult>>& runs) {
+void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::vector<SweepCellStats>& cells) {
   std::ostringstream s;
   s << "cell,folder";
   for (const auto& axis : plan.axes) s << ',' << axis.name;
@@ -94,16 +107,11 @@ void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::
        "average_hi,train_cpu_s,eval_cpu_s\n";
   for (size_t c = 0; c < plan.cells.size(); ++c) {
     const SweepCell& cell = plan.cells[c];
-    double train = 0, eval = 0;
-    for (const auto& r : runs[c]) {
-      train += r.train_cpu_seconds;
-      eval += r.eval_cpu_seconds;
-    }
-    for (const MetricInfo& metric : sweep_metrics(cell.spec.env)) {
-      const CellMetric m = cell_metric(cell.spec, runs[c], metric.field);
+    const double train = cells[c].train_cpu_seconds, eval = cells[c].eval_cpu_seconds;
+    for (const CellMetric& m : cells[c].metrics) {
       s << cell.index << ',' << cell.folder;
       for (const auto& v : cell.values) s << ',' << v;
-      s << ',' << cell.spec.seed << ',' << metric.name << ',' << m.used << ',' << m.excluded << ','
+      s << ',' << cell.spec.seed << ',' << m.name << ',' << m.used << ',' << m.excluded << ','
         << cell.spec.iterations << ',' << csv_number(m.final_value.mean) << ',' << csv_number(m.final_value.low) << ','
         << csv_number(m.final_value.high) << ',' << csv_number(m.average.mean) << ',' << csv_number(m.average.low) << ','
         << csv_number(m.average.high) << ',' << format_double(train) << ',' << format_double(eval) << '\n';
@@ -113,7 +121,7 @@ void write_sweep_summary(const SweepPlan& plan, const fs::path& out, const std::
 }
 
 std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const fs::path& out,
-                                             const std::vector<std::vector<RunResult>>& runs) {
+                                             const std::vector<SweepCellStats>& cells) {
   std::vector<std::string> warnings;
   std::vector<MetricInfo> metrics;  // union over the cells' tasks, in the catalogue's order
   for (const MetricInfo& m : metric_catalogue()) {
@@ -129,7 +137,7 @@ std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const fs::pa
     for (size_t c = 0; c < plan.cells.size(); ++c) {
       bool applies = false;
       for (const MetricInfo& cm : sweep_metrics(plan.cells[c].spec.env)) applies = applies || std::string(cm.name) == metric.name;
-      if (applies) stats[c] = cell_metric(plan.cells[c].spec, runs[c], metric.field);
+      if (applies && cells[c].find(metric.name)) stats[c] = *cells[c].find(metric.name);
     }
     for (size_t a = 0; a < plan.axes.size(); ++a) {
       const SweepAxis& axis = plan.axes[a];

@@ -47,6 +47,7 @@
 #include "experiments/experiment.h"
 #include "experiments/jobs.h"
 #include "experiments/runner.h"
+#include "experiments/stats.h"
 
 namespace cipg {
 
@@ -171,11 +172,44 @@ SweepOutcome merge_sweep_parts(const std::filesystem::path& out, const std::vect
 std::string sweep_cells_csv(const SweepPlan& plan);
 /// Writes cells.csv (sweep_cells_csv).
 void write_sweep_cells(const SweepPlan& plan, const std::filesystem::path& out);
-/// Writes the tidy summary.csv of complete cells (`runs[c]` = the runs of cell c, in run order).
-void write_sweep_summary(const SweepPlan& plan, const std::filesystem::path& out,
-                         const std::vector<std::vector<RunResult>>& runs);
+/// What summary.csv and the sweep figures show of one complete cell: per metric of its task, the
+/// final-iteration and iteration-averaged means with 95% intervals over its non-diverged runs.
+struct SweepCellStats {
+  struct Metric {
+    std::string name;  ///< MetricInfo::name
+    int used = 0, excluded = 0;
+    MeanInterval final_value, average;
+  };
+  std::vector<Metric> metrics;  ///< the cell's task metrics, in the task's order
+  double train_cpu_seconds = 0, eval_cpu_seconds = 0;
+  /// The metric called `name`, or null if the cell's task has none.
+  const Metric* find(const std::string& name) const;
+};
+
+/// Accumulates one cell's SweepCellStats run by run (in run order), keeping two numbers per run
+/// and metric instead of the runs.
+class SweepCellAccumulator {
+ public:
+  explicit SweepCellAccumulator(const ExperimentSpec& spec);
+  void add(const RunResult& run);
+  SweepCellStats finish() const;
+
+ private:
+  struct PerMetric {
+    std::string name;
+    double IterationMetrics::*field;
+    int used, excluded;
+    std::vector<double> finals, averages;
+  };
+  ExperimentSpec spec_;
+  std::vector<PerMetric> metrics_;
+  double train_ = 0, eval_ = 0;
+};
+
+/// Writes the tidy summary.csv of complete cells (`cells[c]` = the statistics of cell c).
+void write_sweep_summary(const SweepPlan& plan, const std::filesystem::path& out, const std::vector<SweepCellStats>& cells);
 /// Draws each metric's final-iteration value against each axis into out/figures; returns warnings.
 std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const std::filesystem::path& out,
-                                             const std::vector<std::vector<RunResult>>& runs);
+                                             const std::vector<SweepCellStats>& cells);
 
 }  // namespace cipg

@@ -6,10 +6,13 @@
 
 #include <fcntl.h>
 #include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -405,6 +408,51 @@ TEST(CommitOrder, ResumeRecomputesRunsWhosePolicyIsMissingOrDamaged) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("0 computed, 4 reused"), std::string::npos) << r.err;
   fs::remove_all(dir);
+}
+
+// ---- 4. memory per run independent of the run count ----------------------------------------------
+
+// Peak resident memory (KiB) of `cipg ARGS`, from wait4.
+long peak_rss_kib(const std::vector<std::string>& args, const std::string& log_dir) {
+  std::vector<std::string> argv = {CIPG_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int pid = testing::spawn_command(argv, log_dir + "/out", log_dir + "/err");
+  int status = 0;
+  struct rusage usage {};
+  if (::wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    ADD_FAILURE() << "cipg failed: " << read_text(log_dir + "/err");
+    return -1;
+  }
+  return usage.ru_maxrss;
+}
+
+// Finished runs are not held: the tables are written from the records read back one at a time, so
+// peak memory grows by well under 2 KiB per run (it grew 4.5 KiB per run when every result was
+// held until the tables were written, twice over: 34 MB more for 8000 runs than for 500).
+TEST(MemoryPerRun, DoesNotGrowWithTheRunCount) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizer allocators hold freed memory (quarantine): resident memory says nothing here";
+#else
+  const std::string dir = make_temp_dir("memory_per_run");
+  auto run = [&](int runs) {
+    return peak_rss_kib({"run", "--env", "chain", "--algorithm", "c-pg", "--runs", std::to_string(runs), "-s",
+                         "iterations=2", "-s", "samples_per_iteration=100", "-j", "2", "--no-progress", "-o",
+                         dir + "/r" + std::to_string(runs)},
+                        dir);
+  };
+  const long small = run(200), large = run(4200);
+  ASSERT_GT(small, 0);
+  ASSERT_GT(large, 0);
+  const double per_run_kib = static_cast<double>(large - small) / 4000.0;
+  std::printf("[ memory   ] peak RSS %ld KiB (200 runs), %ld KiB (4200 runs): %.2f KiB per run\n", small, large,
+              per_run_kib);
+  std::fflush(stdout);
+  EXPECT_LT(per_run_kib, 2.0);
+  // and the tables are whole: one raw.csv row per run and iteration
+  const std::string raw = read_text(dir + "/r4200/raw.csv");
+  EXPECT_EQ(std::count(raw.begin(), raw.end(), '\n'), 1 + 4200 * 3);
+  fs::remove_all(dir);
+#endif
 }
 
 // ---- 8. temporaries of a killed process ---------------------------------------------------------

@@ -73,14 +73,14 @@ int run_run(const RunOptions& o) {
   install_interrupt_handlers();
   // resume = true: the folder was checked above to be empty (.lock aside) or this run's, and
   // resuming an empty folder is a fresh start (prepare_jobs would count .lock as results)
-  const JobsOutcome outcome = execute_jobs({{spec, out}}, ro, /*resume=*/true);
+  // keep_runs false: the runs are not held (memory independent of --runs); the counts suffice here
+  const JobsOutcome outcome = execute_jobs({{spec, out}}, ro, /*resume=*/true, /*figures=*/true, /*keep_runs=*/false);
   for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
   if (!outcome.complete) {
     std::cerr << "cipg: interrupted; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
     return 130;
   }
-  int diverged = 0;
-  for (const auto& r : outcome.runs[0]) diverged += r.diverged ? 1 : 0;
+  const size_t diverged = outcome.diverged;
   std::cerr << "cipg: " << spec.runs << " runs (" << outcome.computed << " computed, " << outcome.reused
             << " reused), " << diverged << " diverged; results in " << out << '\n';
   return 0;
