@@ -4,11 +4,11 @@
 //
 // Every interval is a two-sided 95% percentile bootstrap interval from kBootstrapResamples = 2000
 // resamples of the runs (with replacement), the 2.5% and 97.5% quantiles of the resampled
-// statistic interpolated linearly (numpy's default percentile). The generator (pcg32) is seeded
-// with the fixed kBootstrapSeed at every call and the values are sorted first, so an interval
-// depends on its values only: the same runs give the same bits in any order, on any thread, in any
-// call order. Non-finite
-// values (NaN: a metric that does not apply) are skipped everywhere.
+// statistic interpolated linearly (numpy's default percentile). The resamples come from pcg32
+// seeded with the fixed kBootstrapSeed at every call (stream 0; the second sample of
+// improvement_interval on stream 1) and the values are sorted first, so an interval depends on its
+// values only: the same runs give the same bits in any order, on any thread, in any call order.
+// Non-finite values (NaN: a metric that does not apply) are skipped everywhere.
 
 #include <cstdint>
 #include <vector>
