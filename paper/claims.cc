@@ -101,12 +101,18 @@ std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx, const s
   std::string ls_vs;
   bool smaller = true;
   const double cpg_end = metric_at(chain(ctx, v, "c-pg"), its, &IterationMetrics::mse_vstar).mean;
+  const std::vector<double> cpg_runs = metric_runs(chain(ctx, v, "c-pg"), its, &IterationMetrics::mse_vstar);
+  std::string improvements;
   for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    const double mse = metric_at(chain(ctx, v, a), its, &IterationMetrics::mse_vstar).mean;
+    const std::vector<double> runs = metric_runs(chain(ctx, v, a), its, &IterationMetrics::mse_vstar);
+    const double mse = mean_interval(runs).mean;
     append(ls_vs, ", ", std::string(a) + " " + fmt(mse));
+    append(improvements, "; ", fmt_improvement("c-pg", cpg_runs, a, runs));
     smaller = smaller && mse < cpg_end;
   }
-  return judged("after iteration " + std::to_string(its) + ": " + ls_vs + " vs c-pg " + fmt(cpg_end), smaller);
+  return judged("MSE after iteration " + std::to_string(its) + ": " + ls_vs + " vs c-pg " + fmt(cpg_end) + "; " +
+                    improvements,
+                smaller);
 }
 
 std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& ctx, const std::string& v) {
@@ -123,22 +129,19 @@ std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& 
                       task_iterations(ctx, "chain"), 6, good * 10 >= 9 * static_cast<int>(p6.size()));
 }
 
+// "best" is a claim about runs: P(CIPG-RRC's run beats the other's) > 1/2 against each other
 std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx, const std::string& v) {
-  std::string best;
-  double rrc_mean = kNaN, other_max = -1;
-  bool first = true;  // the first algorithm listed is CIPG-RRC
-  for (const char* a : {"cipg-rrc", "rlstd-pg", "c-pg"}) {
-    const auto p2 = optimal_action_probability(chain(ctx, v, a), 2);
-    double m = 0;
-    for (double p : p2) m += p;
-    m = p2.empty() ? kNaN : m / static_cast<double>(p2.size());
-    append(best, ", ", std::string(a) + " " + fmt(m));
-    if (first) rrc_mean = m;
-    else other_max = std::max(other_max, m);
-    first = false;
+  const std::vector<double> rrc = optimal_action_runs(chain(ctx, v, "cipg-rrc"), 2);
+  std::string means = "cipg-rrc " + fmt(mean_interval(rrc).mean), improvements;
+  bool best = !rrc.empty();
+  for (const char* a : {"rlstd-pg", "c-pg"}) {
+    const std::vector<double> other = optimal_action_runs(chain(ctx, v, a), 2);
+    append(means, ", ", std::string(a) + " " + fmt(mean_interval(other).mean));
+    append(improvements, "; ", fmt_improvement("cipg-rrc", rrc, a, other));
+    best = best && probability_of_improvement(rrc, other) > 0.5;
   }
-  return judged_after("mean over states of P(optimal action): " + best, task_iterations(ctx, "chain"), 2,
-                      rrc_mean >= other_max);
+  return judged_after("mean over states of P(optimal action): " + means + "; " + improvements,
+                      task_iterations(ctx, "chain"), 2, best);
 }
 
 // --- per-backend claims ------------------------------------------------------------------------------
@@ -172,26 +175,31 @@ std::vector<Claim> pendulum_claims(const std::string& backend) {
   return {
       {"Fig. 6" + tag, "CIPG-RRC balances about 2800 steps on average after 30 iterations", "about 2800",
        on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const MeanInterval steps = metric_at(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::mean_steps);
-         return judged_after(fmt_mi(steps, 4), task_iterations(ctx, "pendulum"), 30, about(steps.mean, 2800));
+         const std::vector<double> runs = metric_runs(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::mean_steps);
+         return judged_after(fmt_mean_iqm(runs), task_iterations(ctx, "pendulum"), 30,
+                             about(mean_interval(runs).mean, 2800));
        })},
       {"Fig. 7" + tag, "CIPG-RRC success rate about 0.9 after 30 iterations", "about 0.9",
        on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
          const MeanInterval succ = metric_at(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::success_rate);
          return judged_after(fmt_mi(succ), task_iterations(ctx, "pendulum"), 30, about(succ.mean, 0.9));
        })},
-      {"Fig. 7" + tag, "CIPG-RRC's success rate is higher than any other algorithm's", "highest",
+      {"Fig. 7" + tag, "CIPG-RRC's success rate is higher than any other algorithm's",
+       "highest (we require P(CIPG-RRC's run > the other's) > 0.5 against each)",
        on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
          const int its = task_iterations(ctx, "pendulum");
-         double others = -1;
-         std::string all;
+         const int at = std::min(its, 30);
+         const std::vector<double> rrc = metric_runs(pend(ctx, b, v, "cipg-rrc"), at, &IterationMetrics::success_rate);
+         std::string all, improvements;
+         bool highest = !rrc.empty();
          for (const char* a : {"c-pg", "rlstd-pg", "cipg-frrc"}) {
-           const double succ = metric_at(pend(ctx, b, v, a), std::min(its, 30), &IterationMetrics::success_rate).mean;
-           others = std::max(others, succ);
-           append(all, ", ", std::string(a) + " " + fmt(succ));
+           const std::vector<double> other = metric_runs(pend(ctx, b, v, a), at, &IterationMetrics::success_rate);
+           append(all, ", ", std::string(a) + " " + fmt(mean_interval(other).mean));
+           append(improvements, "; ", fmt_improvement("cipg-rrc", rrc, a, other));
+           highest = highest && probability_of_improvement(rrc, other) > 0.5;
          }
-         const double rrc = metric_at(pend(ctx, b, v, "cipg-rrc"), std::min(its, 30), &IterationMetrics::success_rate).mean;
-         return judged_after("cipg-rrc " + fmt(rrc) + " vs " + all, its, 30, rrc > others);
+         return judged_after("cipg-rrc " + fmt(mean_interval(rrc).mean) + " vs " + all + "; " + improvements, its, 30,
+                             highest);
        })},
       // "better" needs a margin: at least 10% more balancing steps than RLSTD-PG
       {"Fig. 6" + tag, "CIPG-FRRC and c-PG perform better than RLSTD-PG after 15 iterations",
@@ -202,8 +210,11 @@ std::vector<Claim> pendulum_claims(const std::string& backend) {
          const double fr = metric_mean_over(pend(ctx, b, v, "cipg-frrc"), 15, its, &IterationMetrics::mean_steps);
          const double cp = metric_mean_over(pend(ctx, b, v, "c-pg"), 15, its, &IterationMetrics::mean_steps);
          const std::string range = its > 15 ? "iterations 15-" + std::to_string(its) : "iteration 15";
-         return judged_after("mean steps over " + range + ": cipg-frrc " + fmt(fr, 4) +
-                                 ", c-pg " + fmt(cp, 4) + ", rlstd-pg " + fmt(rl, 4),
+         auto runs = [&](const char* a) { return metric_runs_over(pend(ctx, b, v, a), 15, its, &IterationMetrics::mean_steps); };
+         return judged_after("mean steps over " + range + ": cipg-frrc " + fmt(fr, 4) + ", c-pg " + fmt(cp, 4) +
+                                 ", rlstd-pg " + fmt(rl, 4) + "; " +
+                                 fmt_improvement("cipg-frrc", runs("cipg-frrc"), "rlstd-pg", runs("rlstd-pg")) + "; " +
+                                 fmt_improvement("c-pg", runs("c-pg"), "rlstd-pg", runs("rlstd-pg")),
                              its, 15, fr > 1.1 * rl && cp > 1.1 * rl);
        })},
   };
@@ -221,10 +232,10 @@ std::vector<Claim> mountain_car_claims(const std::string& backend) {
          std::string ours;
          bool ok = true;
          for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-           const double st = metric_at(car(ctx, b, v, a), 3, &IterationMetrics::mean_steps).mean;
-           const double su = metric_at(car(ctx, b, v, a), 3, &IterationMetrics::success_rate).mean;
-           append(ours, "; ", std::string(a) + " " + fmt(st, 4) + " steps, " + fmt(su) + " success");
-           ok = ok && st < 800 && su >= 0.99;
+           const std::vector<double> steps = metric_runs(car(ctx, b, v, a), 3, &IterationMetrics::mean_steps);
+           const MeanInterval su = metric_at(car(ctx, b, v, a), 3, &IterationMetrics::success_rate);
+           append(ours, "; ", std::string(a) + " steps " + fmt_mean_iqm(steps) + ", success " + fmt_mi(su));
+           ok = ok && mean_interval(steps).mean < 800 && su.mean >= 0.99;
          }
          return judged_after(ours, task_iterations(ctx, "mountain_car"), 3, ok);
        })},
@@ -233,18 +244,19 @@ std::vector<Claim> mountain_car_claims(const std::string& backend) {
          std::string ours;
          bool ok = true;
          for (const char* a : {"cipg-rrc", "rlstd-pg"}) {
-           const double su = metric_at(car(ctx, b, v, a), 2, &IterationMetrics::success_rate).mean;
-           append(ours, ", ", std::string(a) + " " + fmt(su));
-           ok = ok && su >= 0.99;
+           const MeanInterval su = metric_at(car(ctx, b, v, a), 2, &IterationMetrics::success_rate);
+           append(ours, ", ", std::string(a) + " " + fmt_mi(su));
+           ok = ok && su.mean >= 0.99;
          }
          return judged_after(ours, task_iterations(ctx, "mountain_car"), 2, ok);
        })},
       {"Figs. 9-10" + tag, "c-PG needs more than 7 iterations to reach about 1200 steps and 93.8% success",
        "about 1200 steps, 0.938",
        on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const double st7 = metric_at(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::mean_steps).mean;
-         const double su7 = metric_at(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::success_rate).mean;
-         return judged_after("after 7 iterations: " + fmt(st7, 4) + " steps, " + fmt(su7) + " success",
+         const std::vector<double> steps = metric_runs(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::mean_steps);
+         const MeanInterval su = metric_at(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::success_rate);
+         const double st7 = mean_interval(steps).mean, su7 = su.mean;
+         return judged_after("after 7 iterations: steps " + fmt_mean_iqm(steps) + ", success " + fmt_mi(su),
                              task_iterations(ctx, "mountain_car"), 7,
                              about(st7, 1200) && std::fabs(su7 - 0.938) <= 0.1);
        })},
@@ -292,7 +304,8 @@ std::vector<Claim> paper_claims() {
       {"Fig. 3", "LS-based algorithms have smaller MSE than c-PG", "smaller", chain_ls_below_cpg},
       {"Fig. 4", "CIPG-RRC near-optimal after 6 iterations",
        "near optimal (we require P(optimal action) >= 0.9 in at least 90% of states)", chain_rrc_near_optimal_after_6},
-      {"Fig. 4", "CIPG-RRC's policy is the best of CIPG-RRC, RLSTD-PG and c-PG after 2 iterations", "best",
+      {"Fig. 4", "CIPG-RRC's policy is the best of CIPG-RRC, RLSTD-PG and c-PG after 2 iterations",
+       "best (we require P(CIPG-RRC's run > the other's) > 0.5 against each)",
        chain_rrc_best_after_2},
   };
   auto add = [&](std::vector<Claim> claims) {

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <fstream>
@@ -12,9 +13,10 @@
 #include <sstream>
 
 #include "core/io.h"
-#include "paper/ablations.h"
 #include "core/version.h"
+#include "paper/ablations.h"
 #include "paper/claims.h"
+#include "paper/profiles.h"
 #include "paper/readings.h"
 #include "paper/report_data.h"
 
@@ -174,47 +176,70 @@ void write_verdicts(std::ostream& md, const std::vector<EvaluatedClaim>& claims,
   md << " |\n\n";
 }
 
-// The evaluation policy is the paper's silence too: per task, how many of its claims each reading
-// reproduces, and whether the tasks need different evaluation policies.
-void write_evaluation_policy(std::ostream& md, const std::vector<EvaluatedClaim>& claims) {
+// The evaluation policy is the paper's silence too: per task, the success rate at the paper's
+// iteration under each reading, and whether the tasks need different evaluation policies.
+void write_evaluation_policy(std::ostream& md, const ReportContext& ctx) {
   const auto& readings = paper_readings();
+  struct Probe {
+    const char* task;
+    int iteration;  ///< the paper's iteration of the task's claims
+  };
+  const Probe probes[] = {{"pendulum", 30}, {"mountain_car", 3}};
   md << "### Greedy or stochastic evaluation\n\nThe paper never says whether its curves evaluate the Gibbs policy "
-        "or its greedy action. Claims reproduced per task on the analytic models:\n\n| task";
+        "or its greedy action. Success rate at the paper's iteration of each task's claims (pendulum 30, car 3), "
+        "over the runs of all four algorithms on the analytic models:\n\n| task";
   for (const auto& r : readings) md << " | " << r.id;
   md << " |\n|---";
   for (size_t i = 0; i < readings.size(); ++i) md << "|---";
   md << "|\n";
-  std::map<std::string, std::pair<bool, bool>> prefers;  // task -> (a greedy reading is best, a stochastic one is)
-  for (const char* task : {"chain", "pendulum", "mountain_car"}) {
-    std::vector<int> n(readings.size()), of(readings.size());
-    for (const auto& e : claims)
-      if (e.claim->task == task && e.claim->backend == "analytic")
-        for (size_t r = 0; r < readings.size(); ++r) {
-          of[r] += e.outcomes[r] ? 1 : 0;
-          n[r] += is_reproduced(e.outcomes[r]) ? 1 : 0;
-        }
-    md << "| " << task;
-    for (size_t r = 0; r < readings.size(); ++r) md << " | " << n[r] << " of " << of[r];
-    md << " |\n";
-    int best_greedy = -1, best_stochastic = -1;
+  // per task: does greedy evaluation raise (+1) or lower (-1) the success rate under each clock?
+  std::map<std::string, std::vector<int>> greedy_effect;
+  for (const Probe& p : probes) {
+    const int it = std::min(p.iteration, task_iterations(ctx, p.task));
+    std::vector<double> mean(readings.size(), kNaN);
+    md << "| " << p.task << " (after " << it << ")";
     for (size_t r = 0; r < readings.size(); ++r) {
-      const bool greedy = readings[r].params.count("eval_greedy") && readings[r].params.at("eval_greedy") == "true";
-      int& best = greedy ? best_greedy : best_stochastic;
-      best = std::max(best, n[r]);
+      std::vector<double> pooled;
+      for (const char* a : kAlgorithms)
+        for (double x : metric_runs(find_job(ctx, reading_variant(readings[r]), p.task, "analytic", a), it,
+                                    &IterationMetrics::success_rate))
+          pooled.push_back(x);
+      const MeanInterval m = mean_interval(pooled);
+      mean[r] = m.n ? m.mean : kNaN;
+      md << " | " << fmt_mi(m);
     }
-    prefers[task] = {best_greedy > best_stochastic, best_stochastic > best_greedy};
+    md << " |\n";
+    // pair each stochastic reading with the greedy reading of the same clock
+    for (size_t r = 0; r < readings.size(); ++r) {
+      if (readings[r].params.count("eval_greedy")) continue;
+      for (size_t g = 0; g < readings.size(); ++g) {
+        ParamMap with_greedy = readings[r].params;
+        with_greedy["eval_greedy"] = "true";
+        if (readings[g].params != with_greedy || !std::isfinite(mean[r]) || !std::isfinite(mean[g])) continue;
+        greedy_effect[p.task].push_back(mean[g] > mean[r] + 0.05 ? 1 : mean[g] < mean[r] - 0.05 ? -1 : 0);
+      }
+    }
   }
   md << "\n";
-  if (prefers["pendulum"].first && prefers["mountain_car"].second)
-    md << "The pendulum's claims reproduce only with greedy evaluation and the mountain car's only with the "
-          "stochastic policy: no single evaluation rule reproduces both tasks, so the paper's figures cannot all "
-          "come from one evaluation protocol as we read them. This report does not choose per task.\n\n";
-  else if (prefers["mountain_car"].first && prefers["pendulum"].second)
-    md << "The mountain car's claims reproduce only with greedy evaluation and the pendulum's only with the "
-          "stochastic policy: no single evaluation rule reproduces both tasks. This report does not choose per "
-          "task.\n\n";
-  else
-    md << "No task's claims need a different evaluation rule from another's.\n\n";
+  auto has = [&](const char* task, int effect) {
+    const auto& e = greedy_effect[task];
+    return std::find(e.begin(), e.end(), effect) != e.end();
+  };
+  auto effect_text = [&](const char* task, const std::string& what) {
+    const bool up = has(task, 1), down = has(task, -1);
+    if (up && down) return "raises or lowers (depending on the clock) " + what;
+    if (up) return "raises " + what;
+    if (down) return "lowers " + what;
+    return "leaves " + what + " within 0.05";
+  };
+  md << "Against the stochastic policy under the same step-size clock, greedy evaluation "
+     << effect_text("pendulum", "the pendulum's success rate") << " and "
+     << effect_text("mountain_car", "the mountain car's") << ". ";
+  if ((has("pendulum", 1) && has("mountain_car", -1)) || (has("pendulum", -1) && has("mountain_car", 1)))
+    md << "No single evaluation rule serves both tasks, so the paper's figures cannot all come from one evaluation "
+          "protocol as we read them. This report does not choose per task; the verdict table judges every claim "
+          "under both rules.";
+  md << "\n\n";
 }
 
 void write_table1(std::ostream& md, const Table1& table1) {
@@ -318,10 +343,11 @@ void write_report(const ReportContext& ctx) {
   std::ostringstream md;
   write_header(md, ctx);
   write_verdicts(md, claims, ctx);
-  write_evaluation_policy(md, claims);
+  write_evaluation_policy(md, ctx);
   write_table1(md, table1);
-  write_costs(md, ctx);
   write_figures(md, ctx);
+  write_profile_section(md, ctx);
+  write_costs(md, ctx);
   write_fig2_numbers(md, ctx);
   write_open_choices(md);
   if (ctx.profile.ablations) write_ablation_tables(md, ctx);

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <sstream>
+
+#include "envs/registry.h"
 
 namespace cipg {
 namespace report {
@@ -21,12 +24,47 @@ const ReportJob* find_job(const ReportContext& ctx, const std::string& variant, 
   return nullptr;
 }
 
-MeanInterval metric_at(const ReportJob* job, int iteration, double IterationMetrics::*field) {
-  if (!job) return mean_interval({});
+std::vector<double> metric_runs(const ReportJob* job, int iteration, double IterationMetrics::*field) {
   std::vector<double> v;
+  if (!job) return v;
   for (const auto& r : job->runs)
     if (!r.diverged && iteration < static_cast<int>(r.iterations.size())) v.push_back(r.iterations[iteration].*field);
-  return mean_interval(v);
+  return v;
+}
+
+MeanInterval metric_at(const ReportJob* job, int iteration, double IterationMetrics::*field) {
+  return mean_interval(metric_runs(job, iteration, field));
+}
+
+std::vector<double> metric_runs_over(const ReportJob* job, int from, int to, double IterationMetrics::*field) {
+  std::vector<double> v;
+  if (!job) return v;
+  for (const auto& r : job->runs) {
+    if (r.diverged) continue;
+    double sum = 0;
+    int n = 0;
+    for (int it = from; it <= to && it < static_cast<int>(r.iterations.size()); ++it) {
+      sum += r.iterations[it].*field;
+      ++n;
+    }
+    if (n > 0) v.push_back(sum / n);
+  }
+  return v;
+}
+
+std::vector<double> optimal_action_runs(const ReportJob* job, int iteration) {
+  std::vector<double> v;
+  if (!job) return v;
+  for (const auto& r : job->runs) {
+    if (r.diverged || iteration >= static_cast<int>(r.iterations.size())) continue;
+    const auto& left = r.iterations[iteration].left_probability;
+    const size_t n = left.size();
+    if (n == 0) continue;
+    double sum = 0;
+    for (size_t s = 0; s < n; ++s) sum += 2 * s < n ? left[s] : 1.0 - left[s];
+    v.push_back(sum / static_cast<double>(n));
+  }
+  return v;
 }
 
 double metric_mean_over(const ReportJob* job, int from, int to, double IterationMetrics::*field) {
@@ -55,6 +93,13 @@ std::vector<double> optimal_action_probability(const ReportJob* job, int iterati
   }
   for (const auto& v : per_state) out.push_back(mean_interval(v).mean);
   return out;
+}
+
+double episode_step_cap(const ReportJob* job) {
+  for (const auto& [key, value] :
+       find_environment(job->spec.env, job->spec.backend).resolve(evaluation_env_params(job->spec)))
+    if (key == "max_episode_steps") return std::stod(value);
+  return std::numeric_limits<double>::infinity();
 }
 
 double mean_train_seconds(const ReportJob* job) {
@@ -95,6 +140,16 @@ std::string fmt_mi(const MeanInterval& m, int digits) {
   if (m.n == 0) return "n/a";
   if (m.n < 2) return fmt(m.mean, digits);
   return fmt(m.mean, digits) + " [" + fmt(m.low, digits) + ", " + fmt(m.high, digits) + "]";
+}
+
+std::string fmt_improvement(const std::string& a, const std::vector<double>& x, const std::string& b,
+                            const std::vector<double>& y) {
+  const MeanInterval p = improvement_interval(x, y);
+  return "P(" + a + " > " + b + ") " + fmt_mi(p, 2);
+}
+
+std::string fmt_mean_iqm(const std::vector<double>& x, int digits) {
+  return "mean " + fmt_mi(mean_interval(x), digits) + ", IQM " + fmt_mi(iqm_interval(x), digits);
 }
 
 }  // namespace report

@@ -20,6 +20,7 @@
 #include "experiments/budget.h"
 #include "experiments/jobs.h"
 #include "experiments/plot.h"
+#include "paper/profiles.h"
 #include "paper/readings.h"
 #include "paper/report.h"
 #include "experiments/stats.h"
@@ -226,6 +227,7 @@ int reproduce(const ReproduceOptions& o) {
   ctx.computed = outcome.computed;
   ctx.reused = outcome.reused;
   for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
+  for (auto& w : report::write_performance_profiles(ctx)) warnings.push_back(w);
   if (interrupt_requested())
     return stop_interrupted("while drawing the figures", "  the figures and REPORT.md\n", outcome.computed);
   if (o.make_videos) {
