@@ -67,13 +67,22 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
     behaviour_.parameters() = policy_.parameters();  // u_b frozen for the iteration
   }
   const double g = params_.gamma;
+  const bool trajectory = params_.sampling == AlgorithmParams::Sampling::kTrajectory;
+  bool in_episode = false;  // trajectory sampling: every iteration starts a new episode
   for (int k = 0; k < params_.samples_per_iteration; ++k) {
     // every 1024 samples: an interrupt abandons the iteration (false without a fault; the run
     // engine drops the run). A relaxed load: no allocation, no effect on the samples.
     if ((k & 1023) == 1023 && interrupt_requested()) return false;
-    env.sample_state(rng, state_);
-    env.set_state(state_);
-    env.observe(obs_);
+    if (!trajectory) {
+      env.sample_state(rng, state_);  // the paper's i.i.d. samples
+      env.set_state(state_);
+      env.observe(obs_);
+    } else if (!in_episode) {
+      env.reset(obs_);  // a start state from the environment's own stream
+      in_episode = true;
+    } else {
+      env.observe(obs_);  // s <- s' of the previous sample
+    }
     features.compute(obs_, phi_);
     policy_.probabilities(phi_, probs_);  // pi_u(.|s)
     int action;
@@ -86,6 +95,8 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
     const StepResult r = env.step(action, obs_);
     features.compute(obs_, phi_next_);
     const double discount = g * r.discount();
+    if (trajectory && (r.done() || (params_.trajectory_length > 0 && env.elapsed_steps() >= params_.trajectory_length)))
+      in_episode = false;
     if (!critic_->update(phi_, r.reward, discount, phi_next_)) {
       fault_ = {critic_->fault(), iterations_ + 1, "critic"};
       fault_.fault.sample = k;  // the critic counts since its last reset, which RLSTD and TD(0) never do

@@ -8,7 +8,8 @@
 namespace cipg {
 
 void AlgorithmParams::bind(ParamList& p) {
-  p.integer("samples_per_iteration", samples_per_iteration, "samples", "m: i.i.d. samples per iteration", {1, 1e9});
+  p.integer("samples_per_iteration", samples_per_iteration, "samples", "m: samples (transitions) per iteration",
+            {1, 1e9});
   p.real("gamma", gamma, "", "discount factor", {0, 1});
   p.real("beta0", beta0, "", "actor step size beta_t = beta0 beta_c / (beta_c + t)", {0, 1e6});
   p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
@@ -16,6 +17,12 @@ void AlgorithmParams::bind(ParamList& p) {
                 "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
   p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
                 "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
+  p.enumeration("sampling", sampling, {"iid", "trajectory"},
+                "sample states i.i.d. from the training distribution (the paper's) or along episodes from the start "
+                "distribution");
+  p.integer("trajectory_length", trajectory_length, "steps",
+            "sampling = trajectory: a new episode after this many steps (0: at termination or the step limit only)",
+            {0, 1e9});
   critic.bind(p);
 }
 

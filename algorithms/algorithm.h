@@ -32,7 +32,8 @@ namespace cipg {
 struct AlgorithmParams {
   enum class PsiPolicy { kCurrent, kBehaviour };
   enum class BetaClock { kSample, kIteration };
-  int samples_per_iteration = 1000;  ///< m: i.i.d. samples per iteration (task protocol)
+  enum class Sampling { kIid, kTrajectory };
+  int samples_per_iteration = 1000;  ///< m: samples (transitions) per iteration (task protocol)
   double gamma = 0.9;                ///< discount (task protocol)
   double beta0 = 0.1;                ///< actor step-size scale [paper]
   double beta_c = 100;               ///< actor step-size constant (task protocol)
@@ -40,6 +41,15 @@ struct AlgorithmParams {
   /// What t counts in beta_t: samples (the default, never reset) or completed iterations (the step
   /// size is then constant within an iteration). Eq. 30 is garbled; see docs/reproduction.md.
   BetaClock beta_clock = BetaClock::kSample;
+  /// Where the samples' states come from: i.i.d. draws from the environment's training
+  /// distribution (the paper's, default: sample_state, set_state, one step), or consecutive steps
+  /// of episodes from the start distribution (reset, then s <- s' after each step; a new episode
+  /// after termination, truncation at the environment's step limit, trajectory_length steps, and
+  /// at the start of every iteration).
+  Sampling sampling = Sampling::kIid;
+  /// With sampling = trajectory: steps after which a trajectory is cut and a new episode starts
+  /// (0: only termination or the environment's own step limit end it). Ignored for i.i.d. samples.
+  int trajectory_length = 0;
   CriticParams critic;               ///< xi and the critics' options (xi from the task protocol)
 
   /// Registers the fields for listing, validation and assignment.

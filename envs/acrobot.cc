@@ -37,6 +37,8 @@ void AcrobotParams::bind(ParamList& p) {
                 "book: Sutton & Barto's equations; nips: the 1996 paper's, without the dtheta1^2 term");
   p.real("goal_height", goal_height, "link lengths", "terminal when -cos th1 - cos(th1 + th2) exceeds it", {-2, 2});
   p.real("start_range", start_range, "rad, rad/s", "every start component ~ U[-r, r]", {0, 3.14});
+  p.real("sample_angle_1_range", sample_angle_1_range, "rad", "training theta1 ~ U[-r, r]", {0, kPi});
+  p.real("sample_angle_2_range", sample_angle_2_range, "rad", "training theta2 ~ U[-r, r]", {0, kPi});
   p.real("sample_rate_1_range", sample_rate_1_range, "rad/s", "training dtheta1 ~ U[-r, r]", {0, 1e4});
   p.real("sample_rate_2_range", sample_rate_2_range, "rad/s", "training dtheta2 ~ U[-r, r]", {0, 1e4});
   p.integer("max_episode_steps", max_episode_steps, "steps", "truncation limit of an episode", {1, 100000000});
@@ -163,8 +165,8 @@ EnvSpec acrobot_spec(const AcrobotParams& p, std::string backend) {
 }
 
 void acrobot_sample_state(const AcrobotParams& p, Rng& rng, std::span<double> state) {
-  state[0] = rng.uniform(-kPi, kPi);
-  state[1] = rng.uniform(-kPi, kPi);
+  state[0] = rng.uniform(-p.sample_angle_1_range, p.sample_angle_1_range);
+  state[1] = rng.uniform(-p.sample_angle_2_range, p.sample_angle_2_range);
   state[2] = rng.uniform(-p.sample_rate_1_range, p.sample_rate_1_range);
   state[3] = rng.uniform(-p.sample_rate_2_range, p.sample_rate_2_range);
 }

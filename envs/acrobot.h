@@ -49,6 +49,8 @@ struct AcrobotParams {
   AcrobotDynamics dynamics = AcrobotDynamics::kBook;  ///< [Gymnasium book_or_nips "book"]
   double goal_height = 1.0;       ///< terminal when -cos th1 - cos(th1 + th2) exceeds it [Gymnasium]
   double start_range = 0.1;       ///< every start component ~ U[-r, r] [Gymnasium]
+  double sample_angle_1_range = 3.141592653589793;     ///< training theta1 ~ U[-r, r] rad [choice]
+  double sample_angle_2_range = 3.141592653589793;     ///< training theta2 ~ U[-r, r] rad [choice]
   double sample_rate_1_range = 3.141592653589793;      ///< training dtheta1 ~ U[-r, r] rad/s [choice]
   double sample_rate_2_range = 2 * 3.141592653589793;  ///< training dtheta2 ~ U[-r, r] rad/s [choice]
   int max_episode_steps = 500;    ///< truncation limit [Gymnasium Acrobot-v1]
@@ -89,7 +91,7 @@ void write_acrobot_observation(const AcrobotState& s, std::span<double> observat
 
 /// EnvSpec of an acrobot backend ("acrobot"): the state box and Gymnasium's 6-component observation.
 EnvSpec acrobot_spec(const AcrobotParams& p, std::string backend);
-/// Training-state distribution shared by every acrobot backend: angles ~ U[-pi, pi], rates ~ U[-r, r].
+/// Training-state distribution shared by every acrobot backend: angles and rates ~ U[-r, r] per component.
 void acrobot_sample_state(const AcrobotParams& p, Rng& rng, std::span<double> state);
 /// Start-state distribution shared by every acrobot backend: every component ~ U[-start_range, start_range].
 void acrobot_start_state(const AcrobotParams& p, Rng& rng, std::span<double> state);

@@ -26,6 +26,11 @@ AlgorithmParams Task::algorithm_params(const AlgorithmEntry& algorithm) const {
   p.samples_per_iteration = protocol.samples_per_iteration;
   p.gamma = protocol.gamma;
   p.beta_c = protocol.beta_c;
+  if (!algorithm_settings.empty()) {
+    ParamList list;
+    p.bind(list);
+    list.apply(algorithm_settings, "the protocol of task " + id);
+  }
   p.critic.xi = algorithm.default_xi;
   for (const auto& [name, xi] : protocol.xi)
     if (name == algorithm.name) p.critic.xi = xi;

@@ -17,6 +17,7 @@
 
 #include "algorithms/algorithm.h"
 #include "algorithms/features.h"
+#include "core/params.h"
 #include "envs/environment.h"
 
 namespace cipg {
@@ -51,6 +52,10 @@ struct Task {
   std::string id;                     ///< the environment id
   std::string title;                  ///< one line for listings and reports
   TaskProtocol protocol;
+  /// Further algorithm parameters of the protocol by their `-s` names (e.g. {"sampling",
+  /// "trajectory"}), applied before xi; `-s` on the command line still overrides them. Empty for
+  /// the paper's tasks. (Not in TaskProtocol, whose aggregate initialisers list every field.)
+  ParamMap algorithm_settings;
   FeatureLayout features;
   /// What it reports per iteration (names from experiments/metrics.h: mean_steps, success_rate,
   /// mse_vstar, mse_vpi).

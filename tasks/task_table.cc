@@ -106,12 +106,18 @@ Task cartpole() {
 
 // Gymnasium's Acrobot-v1: 37 features, RBFs on (cos th1, sin th1) at {-1, 1} and (dth1 / pi,
 //   dth2 / 2pi) at {-1, 0, 1}, sigma 0.75 [choice]: what an energy-pumping policy needs (the sign of
-//   dth1 and where link 1 points); the second link's angle is left out to keep n small
+//   dth1 and where link 1 points); the second link's angle is left out to keep n small.
+// Protocol [choice] (docs/tasks.md): samples along episodes from the hanging start (sampling =
+//   trajectory; the i.i.d. samples of the paper's tasks learn nothing here), gamma 0.99 (the goal
+//   is about 100 steps away), RLSTD-PG's ridge xi = 100 (at xi = 1 it does not learn), and for
+//   CIPG psi at the behaviour policy with xi = 0.1 (psi at u lets u run away from u_b).
 Task acrobot() {
   Task t;
   t.id = "acrobot";
   t.title = "Gymnasium Acrobot-v1 (not in the paper)";
-  t.protocol = {1000, 20, 0.95, 1000, kPaperXi, 100, 0};  // [choice] (docs/tasks.md)
+  t.protocol = {1000, 20, 0.99, 1000, {{"c-pg", 1e-4}, {"rlstd-pg", 100.0}, {"cipg-rrc", 0.1}, {"cipg-frrc", 0.1}},
+                100, 0};
+  t.algorithm_settings = {{"sampling", "trajectory"}, {"psi_policy", "behaviour"}};
   const std::vector<double> unit = {-1.0, 1.0}, c = {-1.0, 0.0, 1.0};
   t.features = rbf({axis(0, unit, 1.0, "", "", ""), axis(1, unit, 1.0, "", "", ""),
                     axis(4, c, std::numbers::pi, "acrobot_rate1_scale", "rad/s", "dtheta1 normalisation"),

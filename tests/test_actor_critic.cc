@@ -5,6 +5,7 @@
 
 #include "algorithms/actor_critic.h"
 #include "algorithms/evaluation.h"
+#include "algorithms/features.h"
 #include "algorithms/policy.h"
 #include "envs/chain_walk.h"
 #include "envs/registry.h"
@@ -187,6 +188,117 @@ TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
   EXPECT_EQ(blow_up.fault().source, "critic");
   EXPECT_EQ(blow_up.fault().fault.kind, NumericalFault::Kind::kNonFinite);
   EXPECT_NE(blow_up.fault().describe().find("critic fault in iteration 1: non-finite value"), std::string::npos);
+}
+
+// A walker that moves +10 per step from a start in [0, 1), terminal at x >= 45 (after 5 steps);
+// i.i.d. training states lie in [500, 600] (never terminal). It records the state before each step.
+class Walker final : public Environment {
+ public:
+  explicit Walker(int max_steps) {
+    spec_.id = "walker";
+    spec_.backend = "analytic";
+    spec_.state = {{"x"}, {""}, {0}, {1000}};
+    spec_.observation = spec_.state;
+    spec_.action_names = {"a", "b"};
+    spec_.max_episode_steps = max_steps;
+    spec_.goal = EnvSpec::Goal::kReach;
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void get_state(std::span<double> s) const override { s[0] = x_; }
+  void observe(std::span<double> o) const override { o[0] = x_; }
+  void sample_state(Rng& rng, std::span<double> s) const override { s[0] = rng.uniform(500, 600); }
+  void describe(Scene&) const override {}
+  std::vector<double> before;  // the state at each step
+
+ protected:
+  void sample_start_state(Rng& rng, std::span<double> s) const override { s[0] = rng.uniform(0, 1); }
+  void write_state(std::span<const double> s) override { x_ = s[0]; }
+  StepResult advance(int) override {
+    before.push_back(x_);
+    x_ += 10;
+    StepResult r;
+    r.terminated = x_ >= 45 && x_ < 500;
+    r.reward = r.terminated ? 0.0 : -1.0;
+    return r;
+  }
+
+ private:
+  EnvSpec spec_;
+  double x_ = 0;
+};
+
+// The recorded pre-step states of `iterations` iterations of c-pg with m samples each.
+std::vector<double> walker_samples(AlgorithmParams p, int max_steps, int m, int iterations) {
+  Walker env(max_steps);
+  RbfFeatures features({{0.0, 0.5}}, Eigen::VectorXd::Constant(1, 100.0), 1.0, true);
+  p.samples_per_iteration = m;
+  ActorCritic ac(ActorCriticVariant::kCpg, p, algorithm_shape(env.spec(), features));
+  Rng rng = training_streams(7, env);
+  for (int i = 0; i < iterations; ++i) EXPECT_TRUE(ac.train_iteration(env, features, rng));
+  EXPECT_EQ(env.before.size(), static_cast<size_t>(m * iterations));
+  return env.before;
+}
+
+bool is_start(double x) { return x >= 0 && x < 1; }
+
+// sampling = trajectory: consecutive samples chain s' -> s until the episode ends by termination
+// (5 steps here), by the environment's step limit, or by trajectory_length; every new episode
+// starts from the start distribution, and every iteration starts a new one. The default, i.i.d.,
+// draws every state from the training distribution.
+TEST(ActorCritic, TrajectorySamplingChainsStatesAndResetsFromTheStartDistribution) {
+  AlgorithmParams p;
+  std::vector<double> iid = walker_samples(p, 100, 20, 1);
+  for (double x : iid) EXPECT_TRUE(x >= 500 && x <= 600) << x;
+
+  p.sampling = AlgorithmParams::Sampling::kTrajectory;
+  // termination after 5 steps: starts at samples 0, 5, 10, ...; within an episode s_k = s_{k-1} + 10
+  std::vector<double> term = walker_samples(p, 100, 12, 1);
+  for (size_t k = 0; k < term.size(); ++k) {
+    if (k % 5 == 0) {
+      EXPECT_TRUE(is_start(term[k])) << k << " " << term[k];
+    } else {
+      EXPECT_EQ(term[k], term[k - 1] + 10) << k;
+    }
+  }
+  EXPECT_NE(term[0], term[5]);  // each reset draws a new start state
+  // truncation at the environment's limit of 3 steps (not terminal) also starts a new episode
+  std::vector<double> trunc = walker_samples(p, 3, 9, 1);
+  for (size_t k = 0; k < trunc.size(); ++k) EXPECT_EQ(is_start(trunc[k]), k % 3 == 0) << k;
+  // trajectory_length = 2 cuts earlier than both
+  p.trajectory_length = 2;
+  std::vector<double> cut = walker_samples(p, 100, 8, 1);
+  for (size_t k = 0; k < cut.size(); ++k) {
+    EXPECT_EQ(is_start(cut[k]), k % 2 == 0) << k;
+    if (k % 2 == 1) {
+      EXPECT_EQ(cut[k], cut[k - 1] + 10) << k;
+    }
+  }
+  // every iteration starts a new episode: 2 iterations of 3 samples restart at sample 3
+  p.trajectory_length = 0;
+  std::vector<double> two = walker_samples(p, 100, 3, 2);
+  for (size_t k = 0; k < two.size(); ++k) EXPECT_EQ(is_start(two[k]), k % 3 == 0) << k;
+}
+
+// The acrobot's protocol samples along trajectories with psi at the behaviour policy (its task's
+// algorithm_settings), gamma 0.99, xi = 100 for RLSTD-PG and 0.1 for the CIPG critics; -s
+// overrides it; the paper's tasks and the cart-pole keep i.i.d. samples and psi at u.
+TEST(ActorCritic, TheAcrobotProtocolSamplesAlongTrajectories) {
+  for (const std::string name : {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
+    const AlgorithmParams p = task_algorithm_params(name, "acrobot");
+    EXPECT_EQ(p.sampling, AlgorithmParams::Sampling::kTrajectory) << name;
+    EXPECT_EQ(p.trajectory_length, 0) << name;
+    EXPECT_EQ(p.gamma, 0.99);
+    EXPECT_EQ(p.beta0, 0.1);
+    EXPECT_EQ(p.psi_policy, AlgorithmParams::PsiPolicy::kBehaviour);
+    EXPECT_EQ(p.critic.xi, name == "rlstd-pg" ? 100.0 : name == "c-pg" ? 1e-4 : 0.1) << name;
+    for (const std::string other : {"chain", "pendulum", "mountain_car", "cartpole"}) {
+      const AlgorithmParams q = task_algorithm_params(name, other);
+      EXPECT_EQ(q.sampling, AlgorithmParams::Sampling::kIid) << other;
+      EXPECT_EQ(q.psi_policy, AlgorithmParams::PsiPolicy::kCurrent) << other;
+    }
+  }
+  const ExperimentSpec iid = make_experiment("acrobot", "analytic", "c-pg", {}, {{"sampling", "iid"}});
+  EXPECT_EQ(iid.algorithm_params.sampling, AlgorithmParams::Sampling::kIid);
 }
 
 TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -741,6 +742,40 @@ TEST(GymAcrobot, TorqueNoiseIsOffByDefaultAndBoundedWhenOn) {
   EXPECT_EQ(acrobot_torque(p, 2, rng), 1.0);
   p.torque_noise = 0.25;
   for (int k = 0; k < 100; ++k) EXPECT_LE(std::fabs(acrobot_torque(p, 2, rng) - 1.0), 0.25);
+}
+
+// The training box's angle ranges (sample_angle_1_range, sample_angle_2_range) default to the
+// whole circle and bound theta1 and theta2 when narrowed; the rate ranges bound the rates.
+TEST(GymAcrobot, TrainingStatesLieInTheirRanges) {
+  Rng rng(9);
+  double s[4];
+  double widest[2] = {0, 0};
+  const Acrobot full;
+  for (int k = 0; k < 4000; ++k) {
+    full.sample_state(rng, s);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LE(std::fabs(s[i]), kPi);
+      widest[i] = std::max(widest[i], std::fabs(s[i]));
+    }
+  }
+  EXPECT_GT(widest[0], 3.1);  // the whole circle: the largest of 4000 draws is within 0.04 of pi
+  EXPECT_GT(widest[1], 3.1);
+  const AcrobotParams p = make_params<AcrobotParams>(
+      {{"sample_angle_1_range", "0.5"}, {"sample_angle_2_range", "0.25"}, {"sample_rate_1_range", "1"},
+       {"sample_rate_2_range", "2"}},
+      "test");
+  const Acrobot narrow(p);
+  double seen[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 4000; ++k) {
+    narrow.sample_state(rng, s);
+    for (int i = 0; i < 4; ++i) seen[i] = std::max(seen[i], std::fabs(s[i]));
+  }
+  const double range[4] = {0.5, 0.25, 1, 2};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LE(seen[i], range[i]) << i;
+    EXPECT_GT(seen[i], 0.99 * range[i]) << i;
+  }
+  EXPECT_THROW(make_params<AcrobotParams>({{"sample_angle_1_range", "4"}}, "test"), InputError);  // beyond pi
 }
 
 TEST(GymAcrobot, ParametersBindAndDescribe) {
