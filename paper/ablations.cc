@@ -13,14 +13,34 @@ std::vector<AblationVariant> ablation_variants() {
   return {
       {"chain-sigma3", "chain feature width sigma = 3 (default 4)", "chain", all, {}, {{"chain_sigma", "3"}}, ""},
       {"chain-sigma5", "chain feature width sigma = 5 (default 4)", "chain", all, {}, {{"chain_sigma", "5"}}, ""},
-      {"chain-reward-left", "chain reward of the state left (default: entered)", "chain", all,
-       {{"reward_timing", "left"}}, {}, ""},
-      {"chain-frrc-literal", "FRRC weight xi per update, read literally (default: 2n xi)", "chain", {"cipg-frrc"}, {},
-       {{"critic_frrc_weight", "literal"}}, ""},
-      {"car-xi1e-6", "mountain car, CIPG critics with xi = 1e-6 (default 1e-4; OPEN for this task)", "mountain_car",
-       cipg, {}, {{"critic_xi", "1e-06"}}, ""},
-      {"car-xi1e-6-iteration", "mountain car, xi = 1e-6 with the iteration clock", "mountain_car", cipg, {},
-       {{"critic_xi", "1e-06"}, {"beta_clock", "iteration"}}, "iteration-clock"},
+      {"chain-reward-left",
+       "chain reward of the state left (default: entered)",
+       "chain",
+       all,
+       {{"reward_timing", "left"}},
+       {},
+       ""},
+      {"chain-frrc-literal",
+       "FRRC weight xi per update, read literally (default: 2n xi)",
+       "chain",
+       {"cipg-frrc"},
+       {},
+       {{"critic_frrc_weight", "literal"}},
+       ""},
+      {"car-xi1e-6",
+       "mountain car, CIPG critics with xi = 1e-6 (default 1e-4; OPEN for this task)",
+       "mountain_car",
+       cipg,
+       {},
+       {{"critic_xi", "1e-06"}},
+       ""},
+      {"car-xi1e-6-iteration",
+       "mountain car, xi = 1e-6 with the iteration clock",
+       "mountain_car",
+       cipg,
+       {},
+       {{"critic_xi", "1e-06"}, {"beta_clock", "iteration"}},
+       "iteration-clock"},
   };
 }
 
@@ -40,11 +60,13 @@ void write_chain_table(std::ostream& md, const ReportContext& ctx) {
       for (double v : p) g += v >= 0.9 ? 1 : 0;
       return p.empty() ? std::string("n/a") : std::to_string(g) + "/" + std::to_string(p.size());
     };
-    md << "| " << title << " | " << job->spec.algorithm << " | " << fmt(metric_at(job, 4, &IterationMetrics::mse_vstar).mean)
-       << " | " << fmt(metric_at(job, chain_its, &IterationMetrics::mse_vstar).mean) << " | " << count(6) << " | "
+    md << "| " << title << " | " << job->spec.algorithm << " | "
+       << fmt(metric_at(job, 4, &IterationMetrics::mse_vstar).mean) << " | "
+       << fmt(metric_at(job, chain_its, &IterationMetrics::mse_vstar).mean) << " | " << count(6) << " | "
        << count(chain_its) << " |\n";
   };
-  for (const char* a : kAlgorithms) row("baseline (sigma 4, entered, 2n xi)", find_job(ctx, "", "chain", "analytic", a));
+  for (const char* a : kAlgorithms)
+    row("baseline (sigma 4, entered, 2n xi)", find_job(ctx, "", "chain", "analytic", a));
   for (const auto& v : ablation_variants())
     if (v.env == "chain")
       for (const auto& a : v.algorithms) row(v.title, find_job(ctx, v.id, "chain", "analytic", a));
@@ -89,7 +111,8 @@ void write_episodic_table(std::ostream& md, const ReportContext& ctx, const std:
 void write_ablation_tables(std::ostream& md, const ReportContext& ctx) {
   md << "## Ablations of the OPEN choices\n\nEach row reruns experiments with one choice changed ("
      << ctx.profile.ablation_runs << " runs, " << ctx.profile.ablation_episodes
-     << " evaluation episodes); the rows marked \"reading\" are the main experiments of that reading (" << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes << " episodes).\n\n";
+     << " evaluation episodes); the rows marked \"reading\" are the main experiments of that reading ("
+     << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes << " episodes).\n\n";
   write_chain_table(md, ctx);
   write_episodic_table(md, ctx, "mountain_car", "Mountain car", 3);  // Figs. 9-10 read after 3 iterations
   md << "\n";

@@ -110,9 +110,9 @@ std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx, const s
     append(improvements, "; ", fmt_improvement("c-pg", cpg_runs, a, runs));
     smaller = smaller && mse < cpg_end;
   }
-  return judged("MSE after iteration " + std::to_string(its) + ": " + ls_vs + " vs c-pg " + fmt(cpg_end) + "; " +
-                    improvements,
-                smaller);
+  return judged(
+      "MSE after iteration " + std::to_string(its) + ": " + ls_vs + " vs c-pg " + fmt(cpg_end) + "; " + improvements,
+      smaller);
 }
 
 std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& ctx, const std::string& v) {
@@ -210,7 +210,9 @@ std::vector<Claim> pendulum_claims(const std::string& backend) {
          const double fr = metric_mean_over(pend(ctx, b, v, "cipg-frrc"), 15, its, &IterationMetrics::mean_steps);
          const double cp = metric_mean_over(pend(ctx, b, v, "c-pg"), 15, its, &IterationMetrics::mean_steps);
          const std::string range = its > 15 ? "iterations 15-" + std::to_string(its) : "iteration 15";
-         auto runs = [&](const char* a) { return metric_runs_over(pend(ctx, b, v, a), 15, its, &IterationMetrics::mean_steps); };
+         auto runs = [&](const char* a) {
+           return metric_runs_over(pend(ctx, b, v, a), 15, its, &IterationMetrics::mean_steps);
+         };
          return judged_after("mean steps over " + range + ": cipg-frrc " + fmt(fr, 4) + ", c-pg " + fmt(cp, 4) +
                                  ", rlstd-pg " + fmt(rl, 4) + "; " +
                                  fmt_improvement("cipg-frrc", runs("cipg-frrc"), "rlstd-pg", runs("rlstd-pg")) + "; " +
@@ -274,8 +276,9 @@ Claim table1_claim(const PaperTime& pt, const std::string& backend) {
             double t[4];
             for (int i = 0; i < 4; ++i) t[i] = mean_train_seconds(find_job(ctx, v, env, backend, kAlgorithms[i]));
             const bool rrc_slowest = t[2] > t[0] && t[2] > t[1] && t[2] > t[3];
-            return judged("CIPG-RRC / CIPG-FRRC = " + fmt(t[2] / t[3]) + "; RRC slowest: " + (rrc_slowest ? "yes" : "no"),
-                          rrc_slowest && t[3] < t[2]);
+            return judged(
+                "CIPG-RRC / CIPG-FRRC = " + fmt(t[2] / t[3]) + "; RRC slowest: " + (rrc_slowest ? "yes" : "no"),
+                rrc_slowest && t[3] < t[2]);
           }};
 }
 
@@ -283,9 +286,12 @@ Claim table1_claim(const PaperTime& pt, const std::string& backend) {
 
 std::string verdict_text(const ClaimOutcome& outcome) {
   switch (outcome.verdict) {
-    case Verdict::reproduced: return "reproduced";
-    case Verdict::not_reproduced: return "not reproduced";
-    case Verdict::not_comparable: break;
+    case Verdict::reproduced:
+      return "reproduced";
+    case Verdict::not_reproduced:
+      return "not reproduced";
+    case Verdict::not_comparable:
+      break;
   }
   return "not comparable (" + outcome.why_not_comparable + ")";
 }
@@ -305,8 +311,7 @@ std::vector<Claim> paper_claims() {
       {"Fig. 4", "CIPG-RRC near-optimal after 6 iterations",
        "near optimal (we require P(optimal action) >= 0.9 in at least 90% of states)", chain_rrc_near_optimal_after_6},
       {"Fig. 4", "CIPG-RRC's policy is the best of CIPG-RRC, RLSTD-PG and c-PG after 2 iterations",
-       "best (we require P(CIPG-RRC's run > the other's) > 0.5 against each)",
-       chain_rrc_best_after_2},
+       "best (we require P(CIPG-RRC's run > the other's) > 0.5 against each)", chain_rrc_best_after_2},
   };
   auto add = [&](std::vector<Claim> claims) {
     for (auto& c : claims) table.push_back(std::move(c));

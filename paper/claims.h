@@ -30,7 +30,8 @@ using ClaimCheck = std::function<std::optional<ClaimOutcome>(const ReportContext
 
 /// One claim of the paper.
 struct Claim {
-  Claim(std::string figure_, std::string claim_, std::string paper_, ClaimCheck check_, bool reading_independent_ = false)
+  Claim(std::string figure_, std::string claim_, std::string paper_, ClaimCheck check_,
+        bool reading_independent_ = false)
       : figure(std::move(figure_)),
         claim(std::move(claim_)),
         paper(std::move(paper_)),
@@ -41,8 +42,8 @@ struct Claim {
   std::string paper;   ///< the paper's value
   ClaimCheck check;
   bool reading_independent = false;  ///< true where no reading's setting enters (Fig. 2: no actor, no evaluation)
-  std::string task;    ///< the task id the claim is about ("" for Fig. 2)
-  std::string backend; ///< the backend its experiments ran on ("" for Fig. 2)
+  std::string task;                  ///< the task id the claim is about ("" for Fig. 2)
+  std::string backend;               ///< the backend its experiments ran on ("" for Fig. 2)
 };
 
 /// The claim table, in the order of REPORT.md: Fig. 2, Figs. 3-4 (chain), Figs. 6-7 (pendulum)

@@ -1,12 +1,11 @@
 // The paper's figures 3-4, 6-7 and 9-10, drawn from the main experiments.
-#include "paper/report.h"
-
 #include <algorithm>
 #include <limits>
 
-#include "envs/registry.h"
 #include "experiments/plot.h"
 #include "experiments/stats.h"
+#include "paper/readings.h"
+#include "paper/report.h"
 #include "paper/report_data.h"
 
 namespace cipg {
@@ -32,13 +31,6 @@ std::string caption_of(const RunCount& runs) {
   std::string c = band_caption(runs.most);
   if (runs.fewest < runs.most) c += "; " + std::to_string(runs.fewest) + " where runs diverged";
   return c;
-}
-
-// the largest episode length the evaluation can record (the feasible range of steps is [0, cap])
-double step_cap(const ReportJob* job) {
-  for (const auto& [key, value] : find_environment(job->spec.env, job->spec.backend).resolve(evaluation_env_params(job->spec)))
-    if (key == "max_episode_steps") return std::stod(value);
-  return std::numeric_limits<double>::infinity();
 }
 
 // the mean curve of a metric over iterations, with its interval band
@@ -138,7 +130,7 @@ void write_fig4(const ReportContext& ctx, const fs::path& dir, std::vector<std::
   }
 }
 
-// Figs. 6-7, 9-10, for each backend present
+// Figs. 6-7, 9-10, for each reading and backend present (stems fig6[-bullet][-<reading>])
 void write_episodic_figures(const ReportContext& ctx, const fs::path& dir, std::vector<std::string>& warnings) {
   std::string error;
   struct Panel {
@@ -148,30 +140,38 @@ void write_episodic_figures(const ReportContext& ctx, const fs::path& dir, std::
     double IterationMetrics::*field;
     const char* ylabel;
   };
-  const Panel panels[] = {{"pendulum", "fig6", "Fig. 6: inverted pendulum, mean balancing steps", &IterationMetrics::mean_steps, "steps"},
-                          {"pendulum", "fig7", "Fig. 7: inverted pendulum, success rate", &IterationMetrics::success_rate, "success rate"},
-                          {"mountain_car", "fig9", "Fig. 9: mountain car, mean steps to the goal", &IterationMetrics::mean_steps, "steps"},
-                          {"mountain_car", "fig10", "Fig. 10: mountain car, success rate", &IterationMetrics::success_rate, "success rate"}};
+  const Panel panels[] = {
+      {"pendulum", "fig6", "Fig. 6: inverted pendulum, mean balancing steps", &IterationMetrics::mean_steps, "steps"},
+      {"pendulum", "fig7", "Fig. 7: inverted pendulum, success rate", &IterationMetrics::success_rate, "success rate"},
+      {"mountain_car", "fig9", "Fig. 9: mountain car, mean steps to the goal", &IterationMetrics::mean_steps, "steps"},
+      {"mountain_car", "fig10", "Fig. 10: mountain car, success rate", &IterationMetrics::success_rate,
+       "success rate"}};
   for (const Panel& p : panels) {
-    for (const char* backend : {"analytic", "bullet", "box2d"}) {
-      const ReportJob* any = find_job(ctx, "", p.env, backend, "c-pg");
-      if (!any) continue;
-      Figure f;
-      if (p.field == &IterationMetrics::success_rate) {
-        f.y_range = std::make_pair(-0.02, 1.02);
-        f.feasible = std::make_pair(0.0, 1.0);
-      } else {
-        f.feasible = std::make_pair(0.0, step_cap(any));
+    for (const Reading& reading : paper_readings()) {
+      for (const char* backend : {"analytic", "bullet", "box2d"}) {
+        const std::string variant = reading_variant(reading);
+        const ReportJob* any = find_job(ctx, variant, p.env, backend, "c-pg");
+        if (!any) continue;
+        Figure f;
+        if (p.field == &IterationMetrics::success_rate) {
+          f.y_range = std::make_pair(-0.02, 1.02);
+          f.feasible = std::make_pair(0.0, 1.0);
+        } else {
+          f.feasible = std::make_pair(0.0, report::episode_step_cap(any));
+        }
+        f.title = std::string(p.title) + " (" + backend + (variant.empty() ? "" : ", " + reading.id) + ")";
+        f.xlabel = "iteration";
+        f.ylabel = p.ylabel;
+        f.paper_style = true;
+        RunCount runs;
+        for (const char* a : kAlgorithms)
+          f.series.push_back(series_of(find_job(ctx, variant, p.env, backend, a), p.field, a, runs));
+        f.caption = caption_of(runs);
+        const std::string stem = std::string(p.stem) +
+                                 (std::string(backend) == "analytic" ? "" : std::string("-") + backend) +
+                                 (variant.empty() ? "" : "-" + reading.id);
+        add_warning(warnings, write_figure(f, dir / stem, &error), error);
       }
-      f.title = std::string(p.title) + " (" + backend + ")";
-      f.xlabel = "iteration";
-      f.ylabel = p.ylabel;
-      f.paper_style = true;
-      RunCount runs;
-      for (const char* a : kAlgorithms) f.series.push_back(series_of(find_job(ctx, "", p.env, backend, a), p.field, a, runs));
-      f.caption = caption_of(runs);
-      const std::string stem = std::string(p.stem) + (std::string(backend) == "analytic" ? "" : std::string("-") + backend);
-      add_warning(warnings, write_figure(f, dir / stem, &error), error);
     }
   }
 }

@@ -54,13 +54,15 @@ std::vector<std::string> write_performance_profiles(const ReportContext& ctx) {
       f.title = std::string("performance profile, ") + p.title + ", after iteration " + std::to_string(it) + " (" +
                 r.id + ")";
       f.xlabel = p.side == ProfileSide::kAbove ? "tau (mean balancing steps)" : "tau (mean steps to the goal)";
-      f.ylabel = p.side == ProfileSide::kAbove ? "fraction of runs with steps > tau" : "fraction of runs with steps < tau";
+      f.ylabel =
+          p.side == ProfileSide::kAbove ? "fraction of runs with steps > tau" : "fraction of runs with steps < tau";
       f.y_range = std::make_pair(-0.02, 1.02);
       f.feasible = std::make_pair(0.0, 1.0);
       f.paper_style = true;
       int most = 0;
       for (const char* a : kAlgorithms) {
-        const std::vector<double> scores = metric_runs(find_job(ctx, v, p.task, "analytic", a), it, &IterationMetrics::mean_steps);
+        const std::vector<double> scores =
+            metric_runs(find_job(ctx, v, p.task, "analytic", a), it, &IterationMetrics::mean_steps);
         most = std::max(most, static_cast<int>(scores.size()));
         const std::vector<MeanInterval> prof = performance_profile(scores, taus, p.side);
         Series s;
@@ -98,8 +100,10 @@ void write_profile_section(std::ostream& md, const ReportContext& ctx) {
       md << "| " << p.task << ": runs with steps " << (p.side == ProfileSide::kAbove ? "> " : "< ") << fmt(p.paper, 4)
          << " after iteration " << it << " (" << p.claim << ") | " << r.id;
       for (const char* a : kAlgorithms) {
-        const std::vector<double> scores = metric_runs(find_job(ctx, v, p.task, "analytic", a), it, &IterationMetrics::mean_steps);
-        md << " | " << (scores.empty() ? std::string("n/a") : fmt_mi(performance_profile(scores, {p.paper}, p.side)[0], 2));
+        const std::vector<double> scores =
+            metric_runs(find_job(ctx, v, p.task, "analytic", a), it, &IterationMetrics::mean_steps);
+        md << " | "
+           << (scores.empty() ? std::string("n/a") : fmt_mi(performance_profile(scores, {p.paper}, p.side)[0], 2));
       }
       md << " |\n";
     }

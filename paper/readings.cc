@@ -5,13 +5,19 @@ namespace cipg {
 const std::vector<Reading>& paper_readings() {
   static const std::vector<Reading> readings = {
       {"as-written", "as written (beta_t by sample, stochastic evaluation)", "defaults", {}, true},
-      {"iteration-clock", "iteration clock (beta_t by iteration)", "beta_clock = iteration",
-       {{"beta_clock", "iteration"}}, true},
+      {"iteration-clock",
+       "iteration clock (beta_t by iteration)",
+       "beta_clock = iteration",
+       {{"beta_clock", "iteration"}},
+       true},
       // greedy pendulum policies balance for the whole 3000-step episode: 100 episodes x 31
       // evaluations x 20 runs per experiment, too long on Bullet for the default job
       {"greedy", "greedy evaluation", "eval_greedy = true", {{"eval_greedy", "true"}}, false},
-      {"iteration-clock-greedy", "iteration clock, greedy evaluation", "beta_clock = iteration, eval_greedy = true",
-       {{"beta_clock", "iteration"}, {"eval_greedy", "true"}}, false},
+      {"iteration-clock-greedy",
+       "iteration clock, greedy evaluation",
+       "beta_clock = iteration, eval_greedy = true",
+       {{"beta_clock", "iteration"}, {"eval_greedy", "true"}},
+       false},
   };
   return readings;
 }

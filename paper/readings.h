@@ -17,7 +17,7 @@ struct Reading {
   std::string title;     ///< REPORT.md's column heading
   std::string settings;  ///< the overrides as "key = value, ..." ("defaults" for none)
   ParamMap params;
-  bool physics = true;   ///< also run on the physics backends (false where its episodes are too long to afford)
+  bool physics = true;  ///< also run on the physics backends (false where its episodes are too long to afford)
 };
 
 /// The readings in REPORT.md's order; the first is the text as written (every OPEN choice at its default).

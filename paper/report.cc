@@ -42,8 +42,10 @@ struct Table1 {
 
 Table1 measured_table1(const ReportContext& ctx) {
   std::ostringstream md, csv;
-  csv << "env,backend,algorithm,train_cpu_seconds_per_run_mean,paper_seconds,ratio_to_cipg_frrc,paper_ratio_to_cipg_frrc\n";
-  md << "| problem | backend | c-PG | RLSTD-PG | CIPG-RRC | CIPG-FRRC | CIPG-RRC / CIPG-FRRC (paper) |\n|---|---|---|---|---|---|---|\n";
+  csv << "env,backend,algorithm,train_cpu_seconds_per_run_mean,paper_seconds,ratio_to_cipg_frrc,paper_ratio_to_cipg_"
+         "frrc\n";
+  md << "| problem | backend | c-PG | RLSTD-PG | CIPG-RRC | CIPG-FRRC | CIPG-RRC / CIPG-FRRC (paper) "
+        "|\n|---|---|---|---|---|---|---|\n";
   for (const PaperTime& pt : paper_table1()) {
     for (const char* backend : kBackends) {
       if (!find_job(ctx, "", pt.env, backend, "c-pg")) continue;
@@ -96,9 +98,9 @@ bool is_reproduced(const std::optional<ClaimOutcome>& o) { return o && o->verdic
 // How many claims each reading reproduces, over the claims every reading was run on (the greedy
 // readings skip the physics backends, so counting all claims would favour the others).
 struct ReadingCounts {
-  std::vector<int> reproduced, run;  ///< per reading: reproduced and evaluated, among the common claims
+  std::vector<int> reproduced, run;          ///< per reading: reproduced and evaluated, among the common claims
   std::vector<int> reproduced_all, run_all;  ///< per reading, over every claim it was run on
-  int best = -1;                     ///< index of the reading with strictly the most reproduced, else -1
+  int best = -1;                             ///< index of the reading with strictly the most reproduced, else -1
 };
 
 ReadingCounts count_readings(const std::vector<EvaluatedClaim>& claims) {
@@ -151,8 +153,8 @@ void write_verdicts(std::ostream& md, const std::vector<EvaluatedClaim>& claims,
   if (counts.best > 1) columns.push_back(static_cast<size_t>(counts.best));
   md << "\n";
   if (counts.best >= 0)
-    md << "The reading that reproduces the most claims is **" << readings[static_cast<size_t>(counts.best)].id
-       << "** (" << readings[static_cast<size_t>(counts.best)].settings << ").";
+    md << "The reading that reproduces the most claims is **" << readings[static_cast<size_t>(counts.best)].id << "** ("
+       << readings[static_cast<size_t>(counts.best)].settings << ").";
   else
     md << "No single reading reproduces the most claims (a tie).";
   md << " Claims on Fig. 2 do not depend on either choice (no actor, no evaluation), so their verdict is the same "
@@ -267,10 +269,19 @@ void write_costs(std::ostream& md, const ReportContext& ctx) {
 void write_figures(std::ostream& md, const ReportContext& ctx) {
   md << "\n## Figures\n\n";
   md << "![Fig. 2](fig2/fig2.png)\n\n![Fig. 3](figures/fig3.png)\n\n![Fig. 4](figures/fig4-cipg-rrc.png)\n\n";
-  for (const char* stem : {"fig6", "fig7", "fig9", "fig10"}) md << "![" << stem << "](figures/" << stem << ".png)\n\n";
+  for (const Reading& r : paper_readings()) {
+    const std::string suffix = reading_variant(r).empty() ? "" : "-" + r.id;
+    md << "Figs. 6-7 and 9-10 under the reading **" << r.id << "** (" << r.settings << "):\n\n";
+    for (const char* stem : {"fig6", "fig7", "fig9", "fig10"})
+      md << "![" << stem << suffix << "](figures/" << stem << suffix << ".png)\n\n";
+  }
   if (ctx.backend == "physics")
-    for (const char* stem : {"fig6-bullet", "fig7-bullet", "fig9-box2d", "fig10-box2d"})
-      md << "![" << stem << "](figures/" << stem << ".png)\n\n";
+    for (const Reading& r : paper_readings()) {
+      if (!r.physics) continue;
+      const std::string suffix = reading_variant(r).empty() ? "" : "-" + r.id;
+      for (const char* stem : {"fig6-bullet", "fig7-bullet", "fig9-box2d", "fig10-box2d"})
+        md << "![" << stem << suffix << "](figures/" << stem << suffix << ".png)\n\n";
+    }
   if (!ctx.videos.empty()) {
     md << "Videos of final policies (one evaluation episode each, run 0):\n\n";
     for (const auto& [title, path] : ctx.videos) md << "- [" << title << "](" << path << ")\n";
@@ -301,7 +312,8 @@ void write_open_choices(std::ostream& md) {
         "| choice | value here |\n|---|---|\n"
         "| chain reward timing | entered (r_{t+1} = r(s_{t+1})) |\n"
         "| chain feature width sigma | 4 |\n"
-        "| FRRC weight per update | 2n xi, the paper's Fig. 2 argument (Fig. 2 and an ablation also show literal xi) |\n"
+        "| FRRC weight per update | 2n xi, the paper's Fig. 2 argument (Fig. 2 and an ablation also show literal xi) "
+        "|\n"
         "| psi policy | the actor's current u |\n"
         "| actor step-size clock (eq. 30 garbled) | every reading above: t = global sample count (as written) or "
         "completed iterations |\n"
@@ -322,8 +334,11 @@ void write_diverged(std::ostream& md, const ReportContext& ctx) {
         if (total_diverged++ == 0) md << "| experiment | run | seed | what |\n|---|---|---|---|\n";
         md << "| " << experiment_name(j) << " | " << r.run << " | " << r.seed << " | " << r.fault_text << " |\n";
       }
-  if (total_diverged == 0) md << "None: every run of every experiment finished without a numerical fault.\n";
-  else md << "\nThese runs are excluded from every aggregate above (each summary.csv gives runs_used and runs_excluded).\n";
+  if (total_diverged == 0)
+    md << "None: every run of every experiment finished without a numerical fault.\n";
+  else
+    md << "\nThese runs are excluded from every aggregate above (each summary.csv gives runs_used and "
+          "runs_excluded).\n";
 }
 
 void write_warnings(std::ostream& md, const ReportContext& ctx) {

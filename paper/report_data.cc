@@ -154,8 +154,6 @@ std::string fmt_mean_iqm(const std::vector<double>& x, int digits) {
 
 }  // namespace report
 
-std::vector<std::string> paper_algorithms() {
-  return {std::begin(report::kAlgorithms), std::end(report::kAlgorithms)};
-}
+std::vector<std::string> paper_algorithms() { return {std::begin(report::kAlgorithms), std::end(report::kAlgorithms)}; }
 
 }  // namespace cipg

@@ -15,15 +15,15 @@
 #include "core/io.h"
 #include "core/output_folder.h"
 #include "envs/registry.h"
-#include "paper/fig2.h"
-#include "experiments/config_file.h"
 #include "experiments/budget.h"
+#include "experiments/config_file.h"
 #include "experiments/jobs.h"
 #include "experiments/plot.h"
+#include "experiments/stats.h"
+#include "paper/fig2.h"
 #include "paper/profiles.h"
 #include "paper/readings.h"
 #include "paper/report.h"
-#include "experiments/stats.h"
 
 namespace cipg {
 namespace fs = std::filesystem;
@@ -80,11 +80,12 @@ ParamMap profile_overrides(const ReproduceProfile& p, const Task& task, unsigned
 
 std::string reproduce_config_text(const ReproduceOptions& o, const ReproduceProfile& p) {
   std::ostringstream s;
-  s << "# cipg reproduce invocation\nprofile = \"" << p.name << "\"\nbackend = \"" << o.backend << "\"\nseed = " << o.seed
-    << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << '\n';
+  s << "# cipg reproduce invocation\nprofile = \"" << p.name << "\"\nbackend = \"" << o.backend
+    << "\"\nseed = " << o.seed << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << '\n';
   for (const auto& id : paper_task_ids()) {
     const Task& task = find_task(id);
-    s << id << "_iterations = " << p.task_iterations(task) << '\n' << id << "_samples = " << p.task_samples(task) << '\n';
+    s << id << "_iterations = " << p.task_iterations(task) << '\n'
+      << id << "_samples = " << p.task_samples(task) << '\n';
   }
   s << "fig2_runs = " << p.fig2_runs << "\nfig2_samples = " << p.fig2_samples
     << "\nablations = " << (p.ablations ? "true" : "false") << "\nablation_runs = " << p.ablation_runs
@@ -160,9 +161,10 @@ int reproduce(const ReproduceOptions& o) {
       require_folder_kind(job.dir, FolderKind::kRun, "reproduce");
       const fs::path config = job.dir / "config.toml";
       if (fs::exists(config, ec) && read_file(config, "config") != experiment_config_toml(job.spec))
-        throw InputError("cannot resume into '" + out.string() + "': the configuration of " +
-                         job.dir.lexically_relative(out).string() +
-                         " differs from this invocation's (its config.toml); nothing was written; choose another --out");
+        throw InputError(
+            "cannot resume into '" + out.string() + "': the configuration of " +
+            job.dir.lexically_relative(out).string() +
+            " differs from this invocation's (its config.toml); nothing was written; choose another --out");
     }
     require_folder_kind(out / "fig2", FolderKind::kFig2, "reproduce");
   };
@@ -208,8 +210,9 @@ int reproduce(const ReproduceOptions& o) {
     std::ostringstream missing;
     for (size_t j = 0; j < jobs.size(); ++j) {
       const int n = jobs[j].spec.runs - static_cast<int>(outcome.runs[j].size());
-      if (n > 0) missing << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << n << " of "
-                         << jobs[j].spec.runs << " runs missing\n";
+      if (n > 0)
+        missing << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << n << " of " << jobs[j].spec.runs
+                << " runs missing\n";
     }
     return stop_interrupted("during the runs", missing.str(), outcome.computed);
   }
