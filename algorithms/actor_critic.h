@@ -1,7 +1,8 @@
 #pragma once
 // The four actor-critic methods of the paper (docs/algorithms.md), driving any environment through
-// the one interface with the paper's i.i.d. samples: draw s from the training distribution, set
-// it, take a ~ pi(.|s), step once, read r and s'.
+// the one interface. Samples are the paper's i.i.d. ones by default (draw s from the training
+// distribution, set it, take a ~ pi(.|s), step once, read r and s'), or with sampling = trajectory
+// consecutive steps of episodes from the start distribution (s <- s').
 //
 //   CIPG-RRC / CIPG-FRRC (Alg. 1): per iteration reset the critic, freeze the behaviour policy u_b,
 //     draw m samples with a ~ pi_{u_b}; update the critic, then the actor on each; u_b <- u at the end.
