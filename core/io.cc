@@ -192,7 +192,9 @@ Destination open_destination(const fs::path& path, bool open_in_place) {
   }
   if (d.fd < 0) {
     const int e = errno;
-    if (e == EACCES || e == EPERM || e == EROFS)
+    // a folder that takes no new files (read-only, not permitted, or a pseudo file system such as
+    // /proc, where creating one gives ENOENT) is the input's fault: exit 2
+    if (e == EACCES || e == EPERM || e == EROFS || e == ENOENT)
       throw InputError(name + ": cannot write in folder '" + dir.string() + "' (" + error_reason(e) + ")");
     throw OutputError("cannot write '" + path.string() + "': " + error_reason(e));
   }
