@@ -127,21 +127,6 @@ MeanInterval no_values() {
 
 }  // namespace
 
-double student_t_975(int dof) {
-  // Exact table for small dof (standard values), Cornish-Fisher expansion beyond it
-  // (error below 1e-5 for dof > 30).
-  static const double table[] = {12.7062, 4.30265, 3.18245, 2.77645, 2.57058, 2.44691, 2.36462, 2.30600,
-                                 2.26216, 2.22814, 2.20099, 2.17881, 2.16037, 2.14479, 2.13145, 2.11991,
-                                 2.10982, 2.10092, 2.09302, 2.08596, 2.07961, 2.07387, 2.06866, 2.06390,
-                                 2.05954, 2.05553, 2.05183, 2.04841, 2.04523, 2.04227};
-  if (dof < 1) return 0;
-  if (dof <= 30) return table[dof - 1];
-  const double z = 1.959963984540054, nu = dof;
-  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
-  return z + (z3 + z) / (4 * nu) + (5 * z5 + 16 * z3 + 3 * z) / (96 * nu * nu) +
-         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * nu * nu * nu);
-}
-
 double finite_mean(const std::vector<double>& x) {
   double sum = 0;
   int n = 0;

@@ -28,9 +28,6 @@ struct MeanInterval {
   double high = 0;  ///< 97.5% bootstrap quantile; inside [min, max] of the data
 };
 
-/// The 0.975 quantile of Student's t with `dof` degrees of freedom (dof >= 1); no longer used by the intervals.
-double student_t_975(int dof);
-
 /// Mean of the finite values of `x` (NaN if none), without an interval.
 double finite_mean(const std::vector<double>& x);
 

@@ -71,9 +71,9 @@ double metric_mean_over(const ReportJob* job, int from, int to, double Iteration
   double sum = 0;
   int n = 0;
   for (int it = from; it <= to; ++it) {
-    const MeanInterval m = metric_at(job, it, field);
-    if (m.n > 0) {
-      sum += m.mean;
+    const double m = finite_mean(metric_runs(job, it, field));
+    if (std::isfinite(m)) {
+      sum += m;
       ++n;
     }
   }
@@ -91,7 +91,7 @@ std::vector<double> optimal_action_probability(const ReportJob* job, int iterati
     const size_t n = left.size();
     for (size_t s = 0; s < n; ++s) per_state[s].push_back(2 * s < n ? left[s] : 1.0 - left[s]);
   }
-  for (const auto& v : per_state) out.push_back(mean_interval(v).mean);
+  for (const auto& v : per_state) out.push_back(finite_mean(v));
   return out;
 }
 
