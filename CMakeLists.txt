@@ -20,6 +20,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CipgCompileOptions)
 include(CipgDependencies)
+include(CipgLibrary)
 
 add_subdirectory(core)
 add_subdirectory(envs)
@@ -30,6 +31,7 @@ add_subdirectory(paper)
 add_subdirectory(sweeps)
 add_subdirectory(render)
 add_subdirectory(benchmarks)
+include(CipgInstall)  # install(EXPORT), cipgConfig.cmake, cipg.pc, executables, docs
 
 if(CIPG_BUILD_TESTS)
   enable_testing()

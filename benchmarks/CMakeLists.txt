@@ -1,14 +1,14 @@
 # The `cipg` executable (the paper's experiments, figures and tables) and the Google Benchmark suite.
 add_executable(cipg cipg/main.cc cipg/cmd_envs.cc cipg/cmd_rollout.cc cipg/cmd_run.cc cipg/cmd_figure.cc cipg/cmd_reproduce.cc
                     cipg/cmd_sweep.cc cipg/cmd_render.cc)
-target_link_libraries(cipg PRIVATE cipg_paper cipg_sweep cipg_render CLI11::CLI11)
+target_link_libraries(cipg PRIVATE cipg_paper cipg_sweep cipg_render cipg_all_backends cipg_options CLI11::CLI11)
 
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   # One Google Benchmark executable; each area adds its file here.
   add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc micro/bench_algorithms.cc micro/bench_render.cc)
-  target_link_libraries(cipg_bench PRIVATE cipg_experiments cipg_render benchmark::benchmark_main)
+  target_link_libraries(cipg_bench PRIVATE cipg_experiments cipg_render cipg_all_backends cipg_options benchmark::benchmark_main)
   # long-run soak (a benchmark, not a test): cipg_soak --steps 10000000
   add_executable(cipg_soak soak.cc)
-  target_link_libraries(cipg_soak PRIVATE cipg_envs)
+  target_link_libraries(cipg_soak PRIVATE cipg_envs cipg_all_backends cipg_options)
 endif()

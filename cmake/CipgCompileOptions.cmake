@@ -1,7 +1,13 @@
-# Warnings, determinism and sanitizer flags shared by every cipg target (through cipg_options).
+# Warnings, determinism and sanitizer flags of cipg's own targets. Every cipg target links
+# cipg_options PRIVATE (libraries as $<BUILD_INTERFACE:cipg_options>), so none of these flags
+# reaches a program that uses the installed libraries (docs/library.md).
 add_library(cipg_options INTERFACE)
 target_compile_options(cipg_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-                                              # identical rounding for a given binary: no fused multiply-add contraction
+                                              # The determinism promise (docs/determinism.md): identical rounding for
+                                              # a given binary, no fused multiply-add contraction. PRIVATE like the
+                                              # rest: every floating-point routine of the libraries is compiled here,
+                                              # in their .cc files; the few inline header functions compiled in a user's
+                                              # program follow the user's flags (cipg::strict_fp gives them this one).
                                               -ffp-contract=off)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports a false -Wrestrict on `"literal" + std::string&&` at -O3 (GCC bug 105329)
@@ -17,6 +23,12 @@ if(CIPG_NATIVE)
   if(CIPG_HOST_HAS_AVX2_FMA)
     target_compile_options(cipg_options INTERFACE -march=x86-64-v3)
     target_compile_definitions(cipg_options INTERFACE CIPG_ISA_X86_64_V3=1)
+    # The one flag the installed package passes on (cipg::core's INTERFACE_COMPILE_OPTIONS, the
+    # install interface only): Eigen's ABI depends on the instruction set (with AVX its objects are
+    # 32-byte aligned), so a program that shares Eigen objects with these libraries must be compiled
+    # for the same one; without it, a consumer built for plain x86-64 frees a 32-byte-aligned
+    # allocation as a 16-byte one (docs/library.md). Consumers therefore need an x86-64-v3 CPU too.
+    set(CIPG_CONSUMER_ISA_FLAGS -march=x86-64-v3)
   endif()
 endif()
 if(CIPG_WERROR)
@@ -34,3 +46,10 @@ if(CIPG_FUZZ)
   target_link_options(cipg_options INTERFACE -fsanitize=address,undefined)
 endif()
 target_include_directories(cipg_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+# Opt-in for library users who want cipg's floating-point contract in their own code (installed
+# and exported as cipg::strict_fp; nothing links it by default).
+add_library(cipg_strict_fp INTERFACE)
+target_compile_options(cipg_strict_fp INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
+set_target_properties(cipg_strict_fp PROPERTIES EXPORT_NAME strict_fp)
+add_library(cipg::strict_fp ALIAS cipg_strict_fp)

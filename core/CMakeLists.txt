@@ -7,4 +7,12 @@ add_custom_target(cipg_git_commit
   COMMENT "Reading the git commit" VERBATIM)
 add_library(cipg_core STATIC params.cc io.cc thread_pool.cc interrupt.cc output_folder.cc "${cipg_version_cc}")
 add_dependencies(cipg_core cipg_git_commit)
-target_link_libraries(cipg_core PUBLIC cipg_options cipg_pcg Threads::Threads)
+# Not installed: toml_text.h (TOML helpers of the configuration readers, needs toml++).
+cipg_library(cipg_core core HEADERS error.h hash.h interrupt.h io.h output_folder.h params.h rng.h thread_pool.h version.h)
+# rng.h includes <pcg_random.hpp>: the installed package finds it again as cipg::pcg (cipgConfig.cmake)
+target_link_libraries(cipg_core PUBLIC $<BUILD_INTERFACE:cipg_pcg> $<INSTALL_INTERFACE:cipg::pcg> Threads::Threads)
+# The instruction set the libraries were compiled for, when CIPG_NATIVE picked one (Eigen's ABI
+# depends on it: cmake/CipgCompileOptions.cmake); cipg's own targets have it from cipg_options.
+if(CIPG_CONSUMER_ISA_FLAGS)
+  target_compile_options(cipg_core INTERFACE $<INSTALL_INTERFACE:${CIPG_CONSUMER_ISA_FLAGS}>)
+endif()

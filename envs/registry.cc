@@ -5,10 +5,6 @@
 
 #include "core/error.h"
 #include "envs/acrobot.h"
-#include "envs/box2d_mountain_car.h"
-#include "envs/bullet_acrobot.h"
-#include "envs/bullet_cartpole.h"
-#include "envs/bullet_pendulum.h"
 #include "envs/cartpole.h"
 #include "envs/chain_walk.h"
 #include "envs/mountain_car.h"
@@ -18,6 +14,8 @@ namespace cipg {
 namespace {
 
 std::deque<EnvironmentEntry> build_registry() {
+  // The analytic models only: the physics backends live in their own libraries (cipg::envs_bullet,
+  // cipg::envs_box2d) and are added by register_bullet_environments() / register_box2d_environments().
   std::deque<EnvironmentEntry> r;
   r.push_back(environment_entry<ChainParams, ChainWalk>("chain", "analytic",
                                                  "20-state chain walk (Lagoudakis & Parr), exact tabular model",
@@ -25,24 +23,12 @@ std::deque<EnvironmentEntry> build_registry() {
   r.push_back(environment_entry<PendulumParams, Pendulum>("pendulum", "analytic",
                                                    "inverted pendulum on a cart, eq. 31 integrated with RK4",
                                                    {{"noise_amplitude", "0"}}));
-  r.push_back(environment_entry<BulletPendulumParams, BulletPendulum>(
-      "pendulum", "bullet", "the same cart-pole simulated by Bullet 3.24 (double precision, btMultiBody)",
-      {{"noise_amplitude", "0"}}));
   r.push_back(environment_entry<MountainCarParams, MountainCar>("mountain_car", "analytic", "mountain car, eq. 33", {}));
-  r.push_back(environment_entry<Box2DMountainCarParams, Box2DMountainCar>(
-      "mountain_car", "box2d", "the same car sliding on a hill simulated by Box2D 2.4.1", {}));
   r.push_back(environment_entry<CartPoleParams, CartPole>("cartpole", "analytic",
                                                           "Gymnasium CartPole-v1 (Euler, tau 0.02 s, 500 steps)", {}));
-  r.push_back(environment_entry<BulletCartPoleParams, BulletCartPole>(
-      "cartpole", "bullet", "CartPole-v1's cart and pole simulated by Bullet 3.24 (btMultiBody)", {}));
   r.push_back(environment_entry<AcrobotParams, Acrobot>("acrobot", "analytic",
                                                         "Gymnasium Acrobot-v1 (book dynamics, one RK4 step of 0.2 s)",
                                                         {{"torque_noise", "0"}}));
-  r.push_back(environment_entry<BulletAcrobotParams, BulletAcrobot>(
-      "acrobot", "bullet", "Acrobot-v1's two links simulated by Bullet 3.24 (btMultiBody)", {{"torque_noise", "0"}}));
-  // scheduler cost of one step relative to an analytic one: an engine step costs about 20, the
-  // Bullet acrobot's 35 substeps (78 us a step) about 400
-  for (auto& e : r) e.sample_cost = e.backend == "analytic" ? 0 : e.id == "acrobot" ? 400 : 20;
   return r;
 }
 
@@ -63,6 +49,17 @@ void register_environment(EnvironmentEntry entry) {
       throw std::invalid_argument("register_environment: '" + entry.id + "' (" + entry.backend +
                                   ") is already registered");
   registry().push_back(std::move(entry));
+}
+
+void register_environment_beside_its_id(EnvironmentEntry entry) {
+  const std::string id = entry.id;
+  register_environment(std::move(entry));  // validates and appends
+  auto& r = registry();
+  // move the new (last) entry to just after the last earlier entry of its id, if there is one
+  auto after = r.end() - 1;
+  for (auto it = r.begin(); it != r.end() - 1; ++it)
+    if (it->id == id) after = it + 1;
+  std::rotate(after, r.end() - 1, r.end());
 }
 
 std::vector<std::string> environment_ids() {

@@ -33,6 +33,11 @@ const std::deque<EnvironmentEntry>& environment_registry();
 /// an id, backend or factory. Register before running experiments; a new id also needs a task
 /// (tasks/task.h) to be run by experiments.
 void register_environment(EnvironmentEntry entry);
+/// Like register_environment, but the entry is listed right after the other backends of its id, so
+/// the listing order does not depend on the order in which backend libraries register (the physics
+/// backends use it: envs/bullet_registry.h, envs/box2d_registry.h). Call it before holding
+/// references into environment_registry(): moving an entry within the deque invalidates them.
+void register_environment_beside_its_id(EnvironmentEntry entry);
 
 /// An entry for a parameter struct `Params` (with bind(ParamList&)) and an environment class `Env`
 /// constructible from it: make, params and resolve are filled in.

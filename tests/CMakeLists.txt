@@ -5,7 +5,8 @@ include(GoogleTest)
 function(cipg_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+  # cipg_all_backends: every physics backend registered before main, as in the cipg executable
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} cipg_all_backends cipg_options GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE CIPG_EXE="$<TARGET_FILE:cipg>"
                                              CIPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -45,3 +46,16 @@ add_dependencies(test_render cipg)
 cipg_test(test_render_alloc SOURCES test_render_alloc.cc cli_harness.cc LIBS cipg_render)
 # The allocation counter interposes malloc, so the hot-loop checks have an executable of their own.
 cipg_test(test_hot_loops SOURCES test_hot_loops.cc alloc_counter.cc LIBS cipg_tasks)
+
+# The consumer: installs this build into a scratch prefix, builds examples/ against it as a
+# separate project and runs them, compiles every installed header, and builds the analytic
+# example with the engines' and the renderer's dependencies hidden (tests/consumer/run.cmake).
+# Not under the sanitizers or libFuzzer: their runtime flags are PRIVATE and do not reach a consumer.
+if(NOT CIPG_SANITIZE AND NOT CIPG_FUZZ)
+  add_test(NAME Consumer.InstalledPackage
+           COMMAND "${CMAKE_COMMAND}" -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake")
+  set_tests_properties(Consumer.InstalledPackage PROPERTIES LABELS consumer TIMEOUT 600 RUN_SERIAL FALSE)
+endif()

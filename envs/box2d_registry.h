@@ -1,0 +1,12 @@
+#pragma once
+// The Box2D backend of the environment registry (library cipg::envs_box2d). It is not registered
+// by the analytic library (cipg::envs): a program that links cipg::envs_box2d calls
+// register_box2d_environments() once at the start of main, before it looks environments up.
+
+namespace cipg {
+
+/// Registers (mountain_car, box2d) with make_environment (envs/registry.h), listed beside the other
+/// backends of its id. Calling it again does nothing.
+void register_box2d_environments();
+
+}  // namespace cipg
