@@ -265,9 +265,13 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
       empty = t.filename().string();
   }
   if (rc != 0 || !empty.empty()) {
+    std::error_code ec;
+    const bool log_kept = fs::file_size(log, ec) > 0 && !ec;
+    if (!log_kept) fs::remove(log, ec);  // an empty log (gnuplot said nothing, or the disk is full) helps no one
     if (error)
       *error = rc < 0    ? "gnuplot is not installed (apt-get install gnuplot-nox); figure data and script kept at " + gp.string()
-               : rc != 0 ? "gnuplot failed on " + gp.string() + " (see " + log.string() + ")"
+               : rc != 0 ? "gnuplot failed on " + gp.string() +
+                               (log_kept ? " (see " + log.string() + ")" : std::string(" without a message (a full disk?)"))
                          : "gnuplot wrote an empty image for " + gp.string() + " (" + empty + "; a full disk?)";
     return false;
   }

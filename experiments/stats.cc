@@ -33,27 +33,49 @@ Scratch& scratch() {
   return s;
 }
 
-// The resamples of n sorted runs: counts[i * kBootstrapResamples + b] is how often resample b draws
-// run i (run-major, so a statistic linear in the counts runs over all resamples at once). They
-// depend on n and the stream only (the generator starts from kBootstrapSeed), so each thread keeps
-// the tables of the few small n it meets and a call costs a pass of multiply-adds.
-const double* resample_counts(size_t n, std::uint64_t stream) {
-  constexpr size_t kCachedRuns = 64, kCachedTables = 16;
-  thread_local std::vector<std::pair<std::pair<size_t, std::uint64_t>, std::vector<double>>> cache;
-  thread_local std::vector<double> uncached[2];  // one per stream of improvement_interval
-  for (const auto& [key, table] : cache)
-    if (key.first == n && key.second == stream) return table.data();
-  std::vector<double> table(kResamples * n, 0.0);
-  pcg32 rng(kBootstrapSeed, stream);
-  for (size_t b = 0; b < kResamples; ++b)
-    for (size_t i = 0; i < n; ++i) table[draw_index(rng, static_cast<std::uint32_t>(n)) * kResamples + b] += 1;
-  if (n > kCachedRuns || cache.size() >= kCachedTables) {  // never evicted: a caller may hold a cached table
-    uncached[stream & 1] = std::move(table);
-    return uncached[stream & 1].data();
+// The resamples of n sorted runs, one after another: next() returns resample b's counts (how
+// often it draws run i, at [i * stride()]) for b = 0, 1, ... in turn. They depend on n and the
+// stream only (the generator starts from kBootstrapSeed). For a few small n each thread keeps the
+// whole table, run-major (counts[i * kBootstrapResamples + b]), so a statistic linear in the counts
+// runs over all resamples at once; larger n draw each resample when it is asked for, in the same
+// order of the generator (hence the same counts), so memory stays O(n) whatever the run count.
+class Resamples {
+ public:
+  static constexpr size_t kCachedRuns = 64, kCachedTables = 16;
+
+  Resamples(size_t n, std::uint64_t stream) : n_(n), rng_(kBootstrapSeed, stream) {
+    thread_local std::vector<std::pair<std::pair<size_t, std::uint64_t>, std::vector<double>>> cache;
+    if (n > kCachedRuns) return;
+    for (const auto& [key, table] : cache)
+      if (key.first == n && key.second == stream) {
+        table_ = table.data();
+        return;
+      }
+    if (cache.size() >= kCachedTables) return;  // never evicted: a caller may hold a cached table
+    std::vector<double> table(kResamples * n, 0.0);
+    for (size_t b = 0; b < kResamples; ++b)
+      for (size_t i = 0; i < n; ++i) table[draw_index(rng_, static_cast<std::uint32_t>(n)) * kResamples + b] += 1;
+    cache.emplace_back(std::make_pair(n, stream), std::move(table));
+    table_ = cache.back().second.data();
   }
-  cache.emplace_back(std::make_pair(n, stream), std::move(table));
-  return cache.back().second.data();
-}
+  /// The whole run-major table, or nullptr when resamples are drawn one at a time.
+  const double* table() const { return table_; }
+  size_t stride() const { return table_ ? kResamples : 1; }
+  /// The counts of the next resample.
+  const double* next() {
+    if (table_) return table_ + b_++;
+    one_.assign(n_, 0.0);
+    for (size_t i = 0; i < n_; ++i) one_[draw_index(rng_, static_cast<std::uint32_t>(n_))] += 1;
+    return one_.data();
+  }
+
+ private:
+  size_t n_;
+  pcg32 rng_;
+  const double* table_ = nullptr;
+  size_t b_ = 0;
+  std::vector<double> one_;
+};
 
 void copy_finite(const std::vector<double>& x, std::vector<double>& out) {
   out.clear();
@@ -153,12 +175,19 @@ MeanInterval mean_interval(const std::vector<double>& x) {
   for (double v : w.values) sum += v;
   const double nd = static_cast<double>(n);
   r.mean = std::clamp(sum / nd, lo, hi);
-  const double* counts = resample_counts(n, 0);
+  Resamples resamples(n, 0);
   w.stats.assign(kResamples, 0.0);
   double* sums = w.stats.data();
-  for (size_t i = 0; i < n; ++i) {  // each resample's sum in run order; vectorised across resamples
-    const double v = w.values[i], *c = counts + i * kResamples;
-    for (size_t b = 0; b < kResamples; ++b) sums[b] += c[b] * v;
+  if (const double* counts = resamples.table()) {
+    for (size_t i = 0; i < n; ++i) {  // each resample's sum in run order; vectorised across resamples
+      const double v = w.values[i], *c = counts + i * kResamples;
+      for (size_t b = 0; b < kResamples; ++b) sums[b] += c[b] * v;
+    }
+  } else {
+    for (size_t b = 0; b < kResamples; ++b) {  // the same sums, one resample at a time
+      const double* c = resamples.next();
+      for (size_t i = 0; i < n; ++i) sums[b] += c[i] * w.values[i];
+    }
   }
   for (double& s : w.stats) s /= nd;
   set_percentile_interval(r, w.stats, lo, hi);
@@ -181,9 +210,9 @@ MeanInterval iqm_interval(const std::vector<double>& x) {
   w.counts.assign(n, 1.0);
   r.mean = r.low = r.high = iqm_of_counts(w.values, w.counts.data(), 1);
   if (w.values.front() == w.values.back()) return r;
-  const double* counts = resample_counts(n, 0);
+  Resamples resamples(n, 0);
   w.stats.resize(kResamples);
-  for (size_t b = 0; b < kResamples; ++b) w.stats[b] = iqm_of_counts(w.values, counts + b, kResamples);
+  for (size_t b = 0; b < kResamples; ++b) w.stats[b] = iqm_of_counts(w.values, resamples.next(), resamples.stride());
   set_percentile_interval(r, w.stats, w.values.front(), w.values.back());
   return r;
 }
@@ -206,26 +235,30 @@ MeanInterval improvement_interval(const std::vector<double>& x, const std::vecto
     w.split_high[i] = static_cast<std::uint32_t>(std::upper_bound(w.other.begin(), w.other.end(), w.values[i]) - w.other.begin());
   }
   w.counts.resize(m + 1);  // prefix sums of the y counts of one resample
-  const auto estimate = [&](const double* cx, const double* cy, size_t stride) {
+  const auto estimate = [&](const double* cx, const double* cy, size_t stride_x, size_t stride_y) {
     w.counts[0] = 0;
-    for (size_t j = 0; j < m; ++j) w.counts[j + 1] = w.counts[j] + cy[j * stride];
+    for (size_t j = 0; j < m; ++j) w.counts[j + 1] = w.counts[j] + cy[j * stride_y];
     double wins = 0;
     for (size_t i = 0; i < n; ++i) {
       const double below = w.counts[w.split_low[i]], tied = w.counts[w.split_high[i]] - below;
-      wins += cx[i * stride] * (below + 0.5 * tied);
+      wins += cx[i * stride_x] * (below + 0.5 * tied);
     }
     return std::clamp(wins / (static_cast<double>(n) * static_cast<double>(m)), 0.0, 1.0);
   };
   const std::vector<double> ones(std::max(n, m), 1.0);
-  r.mean = r.low = r.high = estimate(ones.data(), ones.data(), 1);
+  r.mean = r.low = r.high = estimate(ones.data(), ones.data(), 1, 1);
   // a constant comparison (every pair won, lost or tied alike) is the same on every resample
   if (w.values.back() < w.other.front() || w.values.front() > w.other.back() ||
       (w.values.front() == w.values.back() && w.other.front() == w.other.back()))
     return r;
-  const double* cx = resample_counts(n, 0);
-  const double* cy = resample_counts(m, 1);  // the runs of y resampled independently of those of x
+  Resamples rx(n, 0);
+  Resamples ry(m, 1);  // the runs of y resampled independently of those of x
   w.stats.resize(kResamples);
-  for (size_t b = 0; b < kResamples; ++b) w.stats[b] = estimate(cx + b, cy + b, kResamples);
+  for (size_t b = 0; b < kResamples; ++b) {
+    const double* cx = rx.next();
+    const double* cy = ry.next();
+    w.stats[b] = estimate(cx, cy, rx.stride(), ry.stride());
+  }
   set_percentile_interval(r, w.stats, 0.0, 1.0);
   return r;
 }
@@ -255,11 +288,13 @@ std::vector<MeanInterval> performance_profile(const std::vector<double>& scores,
     out[t].mean = out[t].low = out[t].high = fraction(t);
   }
   if (w.values.front() == w.values.back()) return out;
-  const double* counts = resample_counts(n, 0);
+  Resamples resamples(n, 0);
   const size_t b_count = kResamples;
   w.stats.resize(b_count * k);  // resample b of threshold t at [t * b_count + b]
   for (size_t b = 0; b < b_count; ++b) {
-    for (size_t i = 0; i < n; ++i) w.counts[i + 1] = w.counts[i] + counts[i * b_count + b];
+    const double* counts = resamples.next();
+    const size_t stride = resamples.stride();
+    for (size_t i = 0; i < n; ++i) w.counts[i + 1] = w.counts[i] + counts[i * stride];
     for (size_t t = 0; t < k; ++t) w.stats[t * b_count + b] = fraction(t);
   }
   std::vector<double> column(b_count);

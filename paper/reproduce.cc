@@ -179,81 +179,87 @@ int reproduce(const ReproduceOptions& o) {
   validate();                  // another process may have written between the check and the lock
   write_file_atomic(invocation_path, invocation);
   write_file_atomic(out / "STATUS", "running\n");
-
-  // An interrupt in any phase: STATUS "incomplete" (with what is missing) and exit code 130.
-  auto stop_interrupted = [&](const std::string& phase, const std::string& details, size_t computed) {
-    write_file_atomic(out / "STATUS", "incomplete: interrupted " + phase + "\n" + details +
-                                          "run the same command with --resume to compute only what is missing\n");
-    std::cerr << "cipg: interrupted " << phase << "; " << computed << " runs finished and kept in " << out.string()
-              << " (see STATUS); rerun with --resume\n";
-    return 130;
-  };
-
-  // --- Fig. 2 (fast; recomputed on resume, deterministic) -------------------------------------
-  std::optional<Fig2Result> fig2_computed;
+  // An error that stops the work (a full disk: OutputError) leaves STATUS "incomplete" with the
+  // error, never "running"; the executable then reports it with exit 1.
   try {
-    fig2_computed = run_fig2(fig2, {}, o.threads);
-  } catch (const Interrupted&) {
-    return stop_interrupted("during Fig. 2", "", 0);
-  }
-  const Fig2Result& fig2_result = *fig2_computed;
-  std::vector<std::string> warnings = write_fig2(out / "fig2", fig2, {}, fig2_result);
+    // An interrupt in any phase: STATUS "incomplete" (with what is missing) and exit code 130.
+    auto stop_interrupted = [&](const std::string& phase, const std::string& details, size_t computed) {
+      write_file_atomic(out / "STATUS", "incomplete: interrupted " + phase + "\n" + details +
+                                            "run the same command with --resume to compute only what is missing\n");
+      std::cerr << "cipg: interrupted " << phase << "; " << computed << " runs finished and kept in " << out.string()
+                << " (see STATUS); rerun with --resume\n";
+      return 130;
+    };
 
-  RunnerOptions ro;
-  ro.threads = o.threads;
-  ro.progress = o.progress;
-  ro.label = "reproduce";
-  JobsOutcome outcome = execute_jobs(jobs, ro, o.resume, /*figures=*/false);
-  for (auto& w : outcome.warnings) warnings.push_back(w);
-
-  if (!outcome.complete) {
-    std::ostringstream missing;
-    for (size_t j = 0; j < jobs.size(); ++j) {
-      const int n = jobs[j].spec.runs - static_cast<int>(outcome.runs[j].size());
-      if (n > 0)
-        missing << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << n << " of " << jobs[j].spec.runs
-                << " runs missing\n";
-    }
-    return stop_interrupted("during the runs", missing.str(), outcome.computed);
-  }
-  for (size_t j = 0; j < jobs.size(); ++j) report_jobs[j].runs = std::move(outcome.runs[j]);
-
-  ReportContext ctx;
-  ctx.command_line = o.command_line;
-  ctx.backend = o.backend;
-  ctx.seed = o.seed;
-  ctx.profile = profile;
-  ctx.out = out;
-  ctx.fig2 = &fig2_result;
-  ctx.fig2_params = fig2;
-  ctx.jobs = &report_jobs;
-  ctx.computed = outcome.computed;
-  ctx.reused = outcome.reused;
-  for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
-  for (auto& w : report::write_performance_profiles(ctx)) warnings.push_back(w);
-  if (interrupt_requested())
-    return stop_interrupted("while drawing the figures", "  the figures and REPORT.md\n", outcome.computed);
-  if (o.make_videos) {
+    // --- Fig. 2 (fast; recomputed on resume, deterministic) -------------------------------------
+    std::optional<Fig2Result> fig2_computed;
     try {
-      ctx.videos = o.make_videos(out);
-    } catch (const std::exception& e) {
-      warnings.push_back(std::string("videos were not rendered: ") + e.what());
+      fig2_computed = run_fig2(fig2, {}, o.threads);
+    } catch (const Interrupted&) {
+      return stop_interrupted("during Fig. 2", "", 0);
     }
-    if (interrupt_requested())  // the video being drawn was discarded; the report would lack it
-      return stop_interrupted("while rendering the videos",
-                              "  videos (" + std::to_string(ctx.videos.size()) + " made) and REPORT.md\n",
-                              outcome.computed);
+    const Fig2Result& fig2_result = *fig2_computed;
+    std::vector<std::string> warnings = write_fig2(out / "fig2", fig2, {}, fig2_result);
+
+    RunnerOptions ro;
+    ro.threads = o.threads;
+    ro.progress = o.progress;
+    ro.label = "reproduce";
+    JobsOutcome outcome = execute_jobs(jobs, ro, o.resume, /*figures=*/false);
+    for (auto& w : outcome.warnings) warnings.push_back(w);
+
+    if (!outcome.complete) {
+      std::ostringstream missing;
+      for (size_t j = 0; j < jobs.size(); ++j) {
+        const int n = jobs[j].spec.runs - static_cast<int>(outcome.runs[j].size());
+        if (n > 0)
+          missing << "  " << jobs[j].dir.lexically_relative(out).string() << ": " << n << " of " << jobs[j].spec.runs
+                  << " runs missing\n";
+      }
+      return stop_interrupted("during the runs", missing.str(), outcome.computed);
+    }
+    for (size_t j = 0; j < jobs.size(); ++j) report_jobs[j].runs = std::move(outcome.runs[j]);
+
+    ReportContext ctx;
+    ctx.command_line = o.command_line;
+    ctx.backend = o.backend;
+    ctx.seed = o.seed;
+    ctx.profile = profile;
+    ctx.out = out;
+    ctx.fig2 = &fig2_result;
+    ctx.fig2_params = fig2;
+    ctx.jobs = &report_jobs;
+    ctx.computed = outcome.computed;
+    ctx.reused = outcome.reused;
+    for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
+    for (auto& w : report::write_performance_profiles(ctx)) warnings.push_back(w);
+    if (interrupt_requested())
+      return stop_interrupted("while drawing the figures", "  the figures and REPORT.md\n", outcome.computed);
+    if (o.make_videos) {
+      try {
+        ctx.videos = o.make_videos(out);
+      } catch (const std::exception& e) {
+        warnings.push_back(std::string("videos were not rendered: ") + e.what());
+      }
+      if (interrupt_requested())  // the video being drawn was discarded; the report would lack it
+        return stop_interrupted("while rendering the videos",
+                                "  videos (" + std::to_string(ctx.videos.size()) + " made) and REPORT.md\n",
+                                outcome.computed);
+    }
+    // every phase, the videos included
+    ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    ctx.warnings = warnings;
+    write_report(ctx);
+    write_file_atomic(out / "STATUS", "complete\n");
+    for (const auto& w : warnings) std::cerr << "cipg: warning: " << w << '\n';
+    std::cerr << "cipg: reproduction complete in " << static_cast<int>(ctx.wall_seconds + 0.5) << " s ("
+              << outcome.computed << " runs computed, " << outcome.reused << " reused); see "
+              << (out / "REPORT.md").string() << '\n';
+    return 0;
+  } catch (const OutputError& e) {
+    mark_folder_failed(out, e.what());
+    throw;
   }
-  // every phase, the videos included
-  ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  ctx.warnings = warnings;
-  write_report(ctx);
-  write_file_atomic(out / "STATUS", "complete\n");
-  for (const auto& w : warnings) std::cerr << "cipg: warning: " << w << '\n';
-  std::cerr << "cipg: reproduction complete in " << static_cast<int>(ctx.wall_seconds + 0.5) << " s ("
-            << outcome.computed << " runs computed, " << outcome.reused << " reused); see "
-            << (out / "REPORT.md").string() << '\n';
-  return 0;
 }
 
 }  // namespace cipg

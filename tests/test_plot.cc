@@ -174,20 +174,24 @@ TEST(Plot, FailedGnuplotLeavesThePreviousFigureAndNoPartialOne) {
   Figure changed = success_figure();
   changed.series.pop_back();
   {
-    PathOverride path(fake_gnuplot(dir, "'" + real.string() + "' \"$@\"\nexit 1").string());
+    PathOverride path(
+        fake_gnuplot(dir, "'" + real.string() + "' \"$@\"\necho 'simulated gnuplot error' >&2\nexit 1").string());
     EXPECT_FALSE(write_figure(changed, dir / "fig7", &error));
     EXPECT_NE(error.find("gnuplot failed"), std::string::npos) << error;
+    EXPECT_NE(error.find("fig7.log"), std::string::npos) << error;
   }
   EXPECT_EQ(slurp(dir / "fig7.png"), png);
   EXPECT_EQ(slurp(dir / "fig7.pdf"), pdf);
   EXPECT_EQ(temporaries_in(dir), 0u);
-  EXPECT_TRUE(fs::exists(dir / "fig7.log"));  // gnuplot's messages are kept for the user
+  // gnuplot's messages are kept for the user
+  EXPECT_NE(slurp(dir / "fig7.log").find("simulated gnuplot error"), std::string::npos);
   // a new figure that fails is absent, not empty
   {
     PathOverride path(fake_gnuplot(dir, "'" + real.string() + "' \"$@\"\nexit 1").string());
     EXPECT_FALSE(write_figure(changed, dir / "other", &error));
   }
   for (const char* ext : {".png", ".svg", ".pdf"}) EXPECT_FALSE(fs::exists(dir / ("other" + std::string(ext)))) << ext;
+  EXPECT_FALSE(fs::exists(dir / "other.log"));  // gnuplot said nothing: no empty log is left (a full disk)
   EXPECT_TRUE(fs::exists(dir / "other.gp"));
   EXPECT_EQ(temporaries_in(dir), 0u);
   fs::remove_all(dir);

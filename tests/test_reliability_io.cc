@@ -368,6 +368,20 @@ TEST_F(FullDisk, SweepStopsWithStatusIncompleteAndResumes) {
         << cell;
 }
 
+// A reproduction that fills the disk: exit 1 with the reason, and its top-level STATUS says
+// "incomplete" with the error instead of staying "running".
+TEST_F(FullDisk, ReproduceStopsWithStatusIncomplete) {
+  const std::string out = mnt_ + "/repro";
+  const auto r = run_cipg({"reproduce", "--profile", "tiny", "--no-videos", "--no-progress", "-j", "1", "-o", out});
+  ASSERT_EQ(r.exit_code, 1) << "the reproduction fitted in 64 KiB; make it larger\n" << r.err;
+  EXPECT_NE(r.err.find("no space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  const std::string status = read_text(out + "/STATUS");
+  EXPECT_EQ(status.rfind("incomplete: stopped by an error: cannot write '", 0), 0u) << status;
+  EXPECT_NE(status.find("no space left on device"), std::string::npos) << status;
+  expect_no_empty_or_temporary_file(out);
+}
+
 // ---- 6. commit order: the record last, verified on resume ---------------------------------------
 
 std::vector<std::string> small_run(const std::string& out) {

@@ -217,7 +217,7 @@ TEST(Signals, HonouredInTheVideoPhaseOfReproduce) {
   EXPECT_GE(reported + 2.0, 0.5 * wall) << r.err;
   int videos = 0;
   for (const auto& e : fs::directory_iterator(out + "/videos")) videos += e.path().extension() == ".mp4" ? 1 : 0;
-  EXPECT_EQ(videos, 4);  // chain, pendulum, mountain car, the pendulum ablation (analytic backend)
+  EXPECT_EQ(videos, 4);  // chain, pendulum, mountain car, the pendulum under iteration-clock-greedy (analytic)
   fs::remove_all(dir);
 }
 

@@ -162,6 +162,39 @@ TEST(Stats, SameInputSameBitsOnAnyThread) {
 // Over 2000 independent samples the observed coverage has binomial sd sqrt(0.9287 * 0.0713 / 2000)
 // = 0.0058; the window is 4 sd either side, widened by 0.005 below for the O(1/n) terms and the
 // 2000-resample noise of the quantiles (both lower coverage).
+// Small run counts use a cached table of resamples, others (more than 64 runs, or once a thread
+// holds 16 tables) draw each resample when it is needed, so memory does not grow with the run
+// count. Both draw the generator in the same order: the same runs give the same bits either way.
+TEST(Stats, DrawnResamplesEqualTheCachedTable) {
+  pcg32 rng(9);
+  const auto x = normal_sample(rng, 20, 10, 3), y = normal_sample(rng, 20, 11, 3);
+  const MeanInterval m = mean_interval(x), q = iqm_interval(x), p = improvement_interval(x, y);
+  const auto profile = performance_profile(x, {8, 10, 12});
+  MeanInterval dm, dq, dp;
+  std::vector<MeanInterval> dprofile;
+  std::thread fresh([&] {
+    pcg32 local(3);
+    for (int n = 2; n < 18; ++n) mean_interval(normal_sample(local, n, 0, 1));  // 16 tables: the cache is full
+    dm = mean_interval(x);
+    dq = iqm_interval(x);
+    dp = improvement_interval(x, y);
+    dprofile = performance_profile(x, {8, 10, 12});
+  });
+  fresh.join();
+  EXPECT_TRUE(same_bits(dm, m));
+  EXPECT_TRUE(same_bits(dq, q));
+  EXPECT_TRUE(same_bits(dp, p));
+  ASSERT_EQ(dprofile.size(), profile.size());
+  for (size_t t = 0; t < profile.size(); ++t) EXPECT_TRUE(same_bits(dprofile[t], profile[t]));
+  // and a large run count is drawn resample by resample, still inside the data
+  const auto big = normal_sample(rng, 500, 0, 1);
+  const MeanInterval mb = mean_interval(big);
+  EXPECT_LT(mb.low, mb.mean);
+  EXPECT_GT(mb.high, mb.mean);
+  EXPECT_NEAR(mb.high - mb.low, 2 * 1.96 / std::sqrt(500.0), 0.03);
+  EXPECT_TRUE(same_bits(mean_interval(big), mb));
+}
+
 TEST(Stats, BootstrapCoverageAtTwentyRuns) {
   pcg32 rng(2021);
   const int trials = 2000;

@@ -26,8 +26,8 @@ std::vector<std::pair<std::string, std::string>> render_final_policies(const fs:
       {"chain-analytic-cipg-rrc", "chain walk, CIPG-RRC", 100, 10},
       {"pendulum-analytic-cipg-rrc", "inverted pendulum, CIPG-RRC", 600, 10},
       {"mountain_car-analytic-cipg-rrc", "mountain car, CIPG-RRC", 1500, 30},
-      {"ablations/pendulum-beta-iteration-greedy/pendulum-analytic-cipg-rrc",
-       "inverted pendulum, CIPG-RRC with beta_clock = iteration, greedy", 600, 10},
+      {"readings/iteration-clock-greedy/pendulum-analytic-cipg-rrc",
+       "inverted pendulum, CIPG-RRC, reading iteration-clock-greedy (beta_clock = iteration, greedy)", 600, 10},
       {"pendulum-bullet-cipg-rrc", "inverted pendulum on Bullet, CIPG-RRC", 600, 10},
       {"mountain_car-box2d-cipg-rrc", "mountain car on Box2D, CIPG-RRC", 1500, 30},
   };
