@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/version.h"
 #include "experiments/config_file.h"
 #include "experiments/result_json.h"
 
@@ -40,6 +41,8 @@ fs::path run_record_path(const fs::path& dir, int run) { return dir / "runs" / r
 std::string run_record_json(const ExperimentSpec& spec, const RunResult& r) {
   json j;
   j["format"] = "cipg-run-1";
+  j["cipg_version"] = version();  // the code that computed the run (not read back: a run's identity is its config)
+  j["git_commit"] = git_commit();
   j["config"] = experiment_config_toml(spec);
   j["run"] = r.run;
   j["seed"] = r.seed;

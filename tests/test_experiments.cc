@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/version.h"
 #include "paper/fig2.h"
 #include "experiments/results_io.h"
 #include "experiments/stats.h"
@@ -170,6 +171,10 @@ TEST(Run, ConfigFileAndPolicyFileRoundTrip) {
   for (const char* f : {"raw.csv", "runs.csv", "summary.csv", "figures/mse_vstar.png", "figures/mse_vstar.svg",
                         "policies/run_000.json", "runs/run_001.json"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / "a" / f)) << f;
+  // every run record names the code that computed it
+  const std::string record = read_text(dir + "/a/runs/run_001.json");
+  EXPECT_NE(record.find(std::string("\"cipg_version\": \"") + version() + "\""), std::string::npos) << record.substr(0, 300);
+  EXPECT_NE(record.find(std::string("\"git_commit\": \"") + git_commit() + "\""), std::string::npos);
   // the policy drives a rollout
   r = run_cipg({"rollout", "--env", "chain", "--policy", dir + "/a/policies/run_000.json", "--state", "3", "--max-steps", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
