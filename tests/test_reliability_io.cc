@@ -427,7 +427,7 @@ TEST(CommitOrder, ResumeRecomputesRunsWhosePolicyIsMissingOrDamaged) {
 // ---- 4. memory per run independent of the run count ----------------------------------------------
 
 // Peak resident memory (KiB) of `cipg ARGS`, from wait4.
-long peak_rss_kib(const std::vector<std::string>& args, const std::string& log_dir) {
+[[maybe_unused]] long peak_rss_kib(const std::vector<std::string>& args, const std::string& log_dir) {
   std::vector<std::string> argv = {CIPG_EXE};
   argv.insert(argv.end(), args.begin(), args.end());
   const int pid = testing::spawn_command(argv, log_dir + "/out", log_dir + "/err");
