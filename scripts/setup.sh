@@ -12,7 +12,10 @@ packages=(
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libpcg-cpp-dev
   libopenmpi-dev openmpi-bin
   # tests, benchmarks, figures
-  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-numpy
+  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  # Python bindings (pybind11), their tests, SIMD math, frame text, the gallery check
+  python3-dev python3-numpy python3-pytest pybind11-dev libhwy-dev
+  libfreetype-dev fonts-dejavu-core chromium
 )
 
 missing=()
