@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 
 namespace cipg {
 
@@ -21,6 +22,9 @@ void install_interrupt_handlers();
 inline bool interrupt_requested() { return detail::g_interrupt_requested.load(std::memory_order_relaxed); }
 /// Requests a clean stop (as a signal would).
 void request_interrupt();
+/// What requested the stop, for messages: e.g. "SIGTERM from process 4242 (ctest)", "SIGINT",
+/// "a stop requested by the program"; "" when no stop was requested.
+std::string interrupt_cause();
 
 /// Polls interrupt_requested() every `Period` calls (a power of two) of poll(): for loops whose
 /// body is too cheap to load the flag every time.

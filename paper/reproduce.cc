@@ -186,7 +186,7 @@ int reproduce(const ReproduceOptions& o) {
     auto stop_interrupted = [&](const std::string& phase, const std::string& details, size_t computed) {
       write_file_atomic(out / "STATUS", "incomplete: interrupted " + phase + "\n" + details +
                                             "run the same command with --resume to compute only what is missing\n");
-      std::cerr << "cipg: interrupted " << phase << "; " << computed << " runs finished and kept in " << out.string()
+      std::cerr << "cipg: interrupted (" << interrupt_cause() << ") " << phase << "; " << computed << " runs finished and kept in " << out.string()
                 << " (see STATUS); rerun with --resume\n";
       return 130;
     };

@@ -98,7 +98,9 @@ void expect_stops_inside_the_loop(const std::string& name, const std::vector<std
     const Stopped s = signal_and_wait(bg, sig);
     ASSERT_NE(s.exit_code, -1) << name << ": still running " << kExitBoundSeconds << " s after signal " << sig;
     EXPECT_EQ(s.exit_code, 130) << name << ": " << s.err;
-    EXPECT_NE(s.err.find("interrupted"), std::string::npos) << s.err;
+    // the message names the signal and who sent it (this test process)
+    const std::string cause = std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " from process " + std::to_string(getpid());
+    EXPECT_NE(s.err.find("cipg: interrupted by " + cause), std::string::npos) << s.err;
     EXPECT_EQ(read_text(out + "/STATUS").rfind("incomplete: 1 of 1 runs missing", 0), 0u) << read_text(out + "/STATUS");
     EXPECT_FALSE(fs::exists(out + "/runs/run_000.json"));
     std::printf("[ latency  ] %s, signal %d: %.3f s\n", name.c_str(), sig, s.seconds);
@@ -194,6 +196,7 @@ TEST(Signals, HonouredInTheVideoPhaseOfReproduce) {
   const Stopped s = signal_and_wait(bg, SIGINT);
   ASSERT_NE(s.exit_code, -1) << "reproduce still running " << kExitBoundSeconds << " s after SIGINT";
   EXPECT_EQ(s.exit_code, 130) << s.err;
+  EXPECT_NE(s.err.find("cipg: interrupted (SIGINT from process " + std::to_string(getpid())), std::string::npos) << s.err;
   const std::string status = read_text(out + "/STATUS");
   EXPECT_EQ(status.rfind("incomplete: interrupted while rendering the videos", 0), 0u) << status;
   EXPECT_FALSE(fs::exists(out + "/REPORT.md"));

@@ -77,7 +77,7 @@ int run_run(const RunOptions& o) {
   const JobsOutcome outcome = execute_jobs({{spec, out}}, ro, /*resume=*/true, /*figures=*/true, /*keep_runs=*/false);
   for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
   if (!outcome.complete) {
-    std::cerr << "cipg: interrupted; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
+    std::cerr << "cipg: interrupted by " << interrupt_cause() << "; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
     return 130;
   }
   const size_t diverged = outcome.diverged;

@@ -2,6 +2,7 @@
 
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/io.h"
 #include "experiments/budget.h"
 #include "experiments/runner.h"
@@ -70,7 +71,7 @@ int run_sweep_planned(const SweepCliOptions& o) {
   }
   for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
   if (!outcome.complete) {
-    std::cerr << "cipg: interrupted; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
+    std::cerr << "cipg: interrupted by " << interrupt_cause() << "; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
     return 130;
   }
   std::cerr << "cipg: sweep of " << outcome.cells << " cells" << where << ": " << outcome.runs << " runs ("
