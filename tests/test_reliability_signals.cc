@@ -73,6 +73,20 @@ bool wait_for(const fs::path& path) {
   return true;
 }
 
+// Waits until process `pid` catches both SIGINT and SIGTERM (its SigCgt mask in /proc), at most
+// 60 s: a signal sent earlier would meet the default action, not cipg's handler.
+bool wait_for_stop_handlers(pid_t pid) {
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  const unsigned long long wanted = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1));
+  while (Clock::now() < deadline) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) & wanted) == wanted) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
 bool backend_built(const std::string& env, const std::string& backend) {
   return run_cipg({"run", "--env", env, "--backend", backend, "--algorithm", "cipg-rrc", "--list-params"}).exit_code == 0;
 }
@@ -171,7 +185,10 @@ TEST(Signals, HonouredWhilePlanningAHugeSweep) {
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string out = dir + "/out" + std::to_string(sig);
     const auto bg = testing::start_cipg({"sweep", spec, "--no-progress", "-j", "1", "-o", out});
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // planning takes seconds (below)
+    // Planning takes seconds (below); under load the process may need most of a second to get
+    // there, so wait for its handlers rather than for a fixed time.
+    ASSERT_TRUE(wait_for_stop_handlers(bg.pid)) << read_text(bg.err_path);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const Stopped s = signal_and_wait(bg, sig);
     ASSERT_NE(s.exit_code, -1) << "sweep still planning " << kExitBoundSeconds << " s after signal " << sig;
     EXPECT_EQ(s.exit_code, 130) << s.err;
