@@ -93,8 +93,8 @@ bool RlstdCritic::update(const Eigen::Ref<const Eigen::VectorXd>& phi, double re
   theta_ += error * q_;                    // theta += k (r - d^T theta)
   dp_.noalias() = d_.transpose() * p_;     // d^T P
   rank1_update(p_, q_, dp_);               // P -= k d^T P
-  ++samples_;
   if (!std::isfinite(theta_.sum())) return fail(NumericalFault::Kind::kNonFinite, "theta", theta_.sum());
+  ++samples_;  // counted once it succeeded: a fault names the 0-based index of the failing sample
   return true;
 }
 
@@ -205,8 +205,8 @@ bool GradientCorrectionCritic::update(const Eigen::Ref<const Eigen::VectorXd>& p
   // rho_k = P_k b_k, as the paper computes it: an O(n) recursive update of rho is cheaper but
   // drifts from P b by eps |P| |b| per step, which at xi = 1e-7 (|P| ~ 1e7) costs 400x accuracy
   rho_.noalias() = p_ * b_;
-  ++samples_;
   if (!std::isfinite(rho_.sum())) return fail(NumericalFault::Kind::kNonFinite, "rho", rho_.sum());
+  ++samples_;  // counted once it succeeded: a fault names the 0-based index of the failing sample
   return true;
 }
 
@@ -229,8 +229,8 @@ bool Td0Critic::update(const Eigen::Ref<const Eigen::VectorXd>& phi, double rewa
   if (fault_) return false;
   const double delta = reward + discount * v_.dot(phi_next) - v_.dot(phi);
   v_ += (next_step_size() * delta) * phi;
-  ++samples_;
   if (!std::isfinite(v_.sum())) return fail(NumericalFault::Kind::kNonFinite, "v", v_.sum());
+  ++samples_;  // counted once it succeeded: a fault names the 0-based index of the failing sample
   return true;
 }
 

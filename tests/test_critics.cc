@@ -259,6 +259,22 @@ TEST(Critics, NonFiniteInputIsReported) {
   }
 }
 
+// The fault names the 0-based index of the sample that failed: two good samples, then a NaN
+// reward, is sample 2, and the failed sample is not counted.
+TEST(Critics, NonFiniteFaultNamesTheFailingSamplesIndex) {
+  const int n = 3;
+  const auto ok = random_stream(n, 2, 0.9, 11);
+  for (CriticKind kind : {CriticKind::kRlstd, CriticKind::kRc, CriticKind::kRrc, CriticKind::kFrrc, CriticKind::kTd0}) {
+    auto c = make_critic(kind, n, {});
+    for (const auto& s : ok) ASSERT_TRUE(c->update(s.phi, s.reward, s.discount, s.phi_next)) << c->name();
+    EXPECT_FALSE(c->update(ok[0].phi, std::nan(""), ok[0].discount, ok[0].phi_next)) << c->name();
+    EXPECT_EQ(c->fault().kind, NumericalFault::Kind::kNonFinite) << c->name();
+    EXPECT_EQ(c->fault().sample, 2) << c->name();
+    EXPECT_EQ(c->samples(), 2) << c->name();
+    EXPECT_NE(c->fault().describe().find("at sample 2"), std::string::npos) << c->fault().describe();
+  }
+}
+
 TEST(Td0Critic, StepSizeFollowsTheSchedule) {
   CriticParams p;
   Td0Critic c(2, p);
