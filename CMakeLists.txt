@@ -15,12 +15,17 @@ option(CIPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(CIPG_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(CIPG_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(CIPG_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+# The static libraries are compiled position-independent so that the Python extension module
+# (a shared object) can link them; on x86-64 this costs nothing measurable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CipgCompileOptions)
 include(CipgDependencies)
 include(CipgLibrary)
+include(CipgPython)  # finds Python 3, NumPy and pybind11 for the option below
+option(CIPG_BUILD_PYTHON "Build the Python package cipg (python/, docs/python.md)" ${CIPG_PYTHON_FOUND})
 
 add_subdirectory(core)
 add_subdirectory(envs)
@@ -31,6 +36,9 @@ add_subdirectory(paper)
 add_subdirectory(sweeps)
 add_subdirectory(render)
 add_subdirectory(benchmarks)
+if(CIPG_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 include(CipgInstall)  # install(EXPORT), cipgConfig.cmake, cipg.pc, executables, docs
 
 if(CIPG_BUILD_TESTS)
