@@ -76,11 +76,9 @@ class Env(_Base):
         options may hold "state": a full start state to place the system in after the reset.
         Returns (observation, info).
         """
+        obs = self._raw.reset(secrets.randbits(64) if seed is None and not self._seeded else seed)
         if gymnasium is not None:
-            super().reset(seed=seed)
-        if seed is None and not self._seeded:
-            seed = secrets.randbits(64)
-        obs = self._raw.reset(seed)
+            super().reset(seed=seed)  # Gymnasium's own np_random, after cipg has checked the seed
         self._seeded = True
         options = {} if options is None else dict(options)
         state = options.pop("state", None)

@@ -7,7 +7,6 @@
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +36,7 @@ class PyEnvironment {
   ~PyEnvironment();
 
   /// Reseeds the RNG with `seed` if given (else continues its stream), draws a start state; the observation.
-  py::array_t<double> reset(const std::optional<uint64_t>& seed);
+  py::array_t<double> reset(const py::object& seed);
   /// One step under an integer action: (observation, reward, terminated, truncated, applied_input).
   py::tuple step(const py::handle& action);
   /// Sets the full state (spec().state.dim() float values).

@@ -1,7 +1,6 @@
 // The environment registry and one environment, as seen from Python: the raw layer under the
 // Gymnasium-style class of cipg/envs.py (which adds spaces, seeding rules and info dicts).
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,9 +94,9 @@ PyEnvironment::PyEnvironment(const std::string& id, const std::string& backend, 
 
 PyEnvironment::~PyEnvironment() = default;
 
-py::array_t<double> PyEnvironment::reset(const std::optional<uint64_t>& seed) {
-  if (seed)
-    env_->reset(*seed, obs_);
+py::array_t<double> PyEnvironment::reset(const py::object& seed) {
+  if (!seed.is_none())
+    env_->reset(seed_value(seed, spec().id + ": seed"), obs_);
   else
     env_->reset(obs_);
   return to_array(obs_);
@@ -165,7 +164,7 @@ void bind_environments(py::module_& m) {
            py::arg("backend") = "analytic", py::arg("params") = py::dict(), py::arg("noise") = true)
       .def_property_readonly("spec", [](const PyEnvironment& e) { return spec_dict(e.spec()); },
                              "The environment's static description as a dict.")
-      .def("reset", &PyEnvironment::reset, py::arg("seed") = std::nullopt,
+      .def("reset", &PyEnvironment::reset, py::arg("seed") = py::none(),
            "Reseeds (if `seed` is given) or continues the RNG stream, draws a start state, returns the observation.")
       .def("step", &PyEnvironment::step, py::arg("action"),
            "Applies an action; returns (observation, reward, terminated, truncated, applied_input).")

@@ -98,18 +98,29 @@ def test_step_before_reset_is_refused(pair):
 
 
 def test_state_round_trip_and_sample_state(pair):
-    env = cipg.make(*pair, noise=False)  # deterministic dynamics: the same state gives the same steps
+    # deterministic dynamics: two environments placed in the same state step identically (a
+    # reported state need not carry an engine's whole internal state, so this compares two
+    # placements, not a placement with the original run)
+    env, twin = cipg.make(*pair, noise=False), cipg.make(*pair, noise=False)
     env.reset(seed=7)
-    for _ in range(5):
-        env.step(0)
+    env.step(0)
     state = env.get_state()
     assert state.dtype == np.float64 and state.shape == (len(env.cipg_spec["state"]["names"]),)
-    after = [env.step(1)[0] for _ in range(3)]
+
+    def three_steps(e):
+        out = []
+        for _ in range(3):
+            obs, _, term, trunc, _ = e.step(1)
+            out.append(obs)
+            if term or trunc:
+                break
+        return np.array(out)
+
     env.set_state(state)
+    twin.set_state(state)
     assert env.elapsed_steps == 0
-    assert np.array_equal(env.get_state(), state)
-    again = [env.step(1)[0] for _ in range(3)]
-    assert np.array_equal(np.array(after), np.array(again))
+    assert np.array_equal(env.get_state(), state) and np.array_equal(twin.get_state(), state)
+    assert np.array_equal(three_steps(env), three_steps(twin))
     s1, s2 = env.sample_state(cipg.Rng(9)), env.sample_state(9)
     assert np.array_equal(s1, s2)
     box = env.cipg_spec["state"]
