@@ -1,6 +1,6 @@
 # cmake --install <build> --prefix P: the libraries as the components of find_package(cipg), their
 # public headers (include/cipg/<folder>/), cipgConfig.cmake + cipgConfigVersion.cmake, a pkg-config
-# file for the analytic core (cipg.pc), the cipg and cipg_bench executables and the docs.
+# file for the analytic core (cipg.pc), the cipg and cipg_bench executables, the Python package and the docs.
 # docs/library.md describes the layout and the components.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -41,6 +41,14 @@ install(FILES ${PROJECT_BINARY_DIR}/cipg.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/
 install(TARGETS cipg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
 if(TARGET cipg_bench)
   install(TARGETS cipg_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+endif()
+# The Python package (docs/python.md): PYTHONPATH=<prefix>/<CIPG_PYTHON_INSTALL_DIR> python3 -c "import cipg"
+if(TARGET cipg_python)
+  set(CIPG_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+      CACHE STRING "Where cmake --install puts the Python package cipg, relative to the prefix")
+  install(TARGETS cipg_python LIBRARY DESTINATION ${CIPG_PYTHON_INSTALL_DIR}/cipg COMPONENT Python)
+  install(DIRECTORY python/cipg/ DESTINATION ${CIPG_PYTHON_INSTALL_DIR}/cipg COMPONENT Python
+          FILES_MATCHING PATTERN "*.py")
 endif()
 install(FILES README.md BENCHMARKS.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT Documentation)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT Documentation)
