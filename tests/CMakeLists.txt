@@ -47,6 +47,20 @@ cipg_test(test_render_alloc SOURCES test_render_alloc.cc cli_harness.cc LIBS cip
 # The allocation counter interposes malloc, so the hot-loop checks have an executable of their own.
 cipg_test(test_hot_loops SOURCES test_hot_loops.cc alloc_counter.cc LIBS cipg_tasks)
 
+# The Python package's pytest suite (docs/python.md), one CTest entry per file so that ctest -j
+# spreads them; PYTHONPATH is the build tree's package, CIPG_EXE the executable the trajectory
+# test compares with.
+if(TARGET cipg_python)
+  file(GLOB CIPG_PYTEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${CIPG_PYTEST_FILES})
+    get_filename_component(name ${test_file} NAME_WE)
+    add_test(NAME Python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT
+                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CIPG_EXE=$<TARGET_FILE:cipg>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # The consumer: installs this build into a scratch prefix, builds examples/ against it as a
 # separate project and runs them, compiles every installed header, and builds the analytic
 # example with the engines' and the renderer's dependencies hidden (tests/consumer/run.cmake).
