@@ -17,8 +17,8 @@ py::array_t<double, py::array::c_style> real_array(const py::handle& obj, const 
   // np.asarray first, so lists and scalars are judged by the dtype NumPy gives them
   py::array a = py::module_::import("numpy").attr("asarray")(obj);
   const char kind = a.dtype().kind();
-  if (kind != 'f')
-    throw py::type_error(what + " must hold real numbers (a float dtype); got " + dtype_text(a));
+  if (kind != 'f' && kind != 'i' && kind != 'u')  // integers convert exactly (safe casting); bool, complex, text do not
+    throw py::type_error(what + " must hold real numbers (a float or integer dtype); got " + dtype_text(a));
   return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 

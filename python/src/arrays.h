@@ -16,7 +16,8 @@ namespace cipg::python {
 namespace py = pybind11;
 
 /// A float64 copy-free view of `obj` if it already is a C-contiguous float64 array, else a
-/// converted copy; a non-real dtype (integer, bool, object, complex) is a TypeError naming `what`.
+/// converted copy (integers convert exactly); a bool, complex, text or object dtype is a TypeError
+/// naming `what`.
 py::array_t<double, py::array::c_style> real_array(const py::handle& obj, const std::string& what);
 
 /// `obj` as a 1-D float64 array of `size` values (ValueError naming `what` otherwise).

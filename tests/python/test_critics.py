@@ -148,8 +148,14 @@ def test_critic_bad_input():
     critic = critics.FRRC(N, GAMMA)
     with pytest.raises(ValueError, match=r"phi must have shape \(6,\)"):
         critic.update(np.zeros(5), 0.0, np.zeros(N))
-    with pytest.raises(TypeError, match="float dtype"):
-        critic.update(np.zeros(N, dtype=np.int64), 0.0, np.zeros(N))
+    with pytest.raises(TypeError, match="real numbers"):
+        critic.update(np.zeros(N, dtype=bool), 0.0, np.zeros(N))
+    # integer features convert exactly: the same update as with floats
+    twin = critics.FRRC(N, GAMMA)
+    assert critic.update(np.arange(N), 1.0, np.ones(N, dtype=np.int32))
+    assert twin.update(np.arange(N, dtype=float), 1.0, np.ones(N))
+    assert np.array_equal(critic.weights, twin.weights)
+    critic.reset()
     with pytest.raises(TypeError):
         critic.update("abc", 0.0, np.zeros(N))
     with pytest.raises(ValueError, match="discount"):

@@ -54,8 +54,10 @@ def test_bad_states(pair):
         env.set_state(np.full(d, np.nan))
     with pytest.raises(ValueError, match=rf"shape \({d},\)"):
         env.set_state(np.zeros(d + 1))
-    with pytest.raises(TypeError, match="float dtype"):
-        env.set_state(np.zeros(d, dtype=np.int64))
+    with pytest.raises(TypeError, match="real numbers"):
+        env.set_state(np.zeros(d, dtype=bool))
+    with pytest.raises(TypeError, match="real numbers"):
+        env.set_state(np.zeros(d, dtype=complex))
     with pytest.raises(ValueError, match="outside"):
         env.set_state(state + 1e9)
     with pytest.raises(ValueError, match="unknown options"):
