@@ -27,7 +27,9 @@ enum class AutoresetMode {
 };
 
 /// A fixed set of helper threads that run one body over contiguous index blocks; the calling
-/// thread runs the first block. Nothing is allocated per run.
+/// thread runs the first block. Nothing is allocated per run. (core/thread_pool.h's run_workers
+/// starts and joins its threads on every call; a step of a few analytic environments is shorter
+/// than that.)
 class BlockWorkers {
  public:
   /// Starts threads - 1 helper threads (threads >= 1).
