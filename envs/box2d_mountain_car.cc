@@ -16,7 +16,11 @@ void Box2DMountainCarParams::bind(ParamList& p) {
   p.real("hill_amplitude", hill_amplitude, "unit", "hill height amplitude A of A sin(f x)", {1e-6, 10});
   p.real("gravity", gravity, "m/s^2", "gravitational acceleration of the world", {1e-6, 1000});
   p.real("car_radius", car_radius, "m", "radius of the car's circle", {0.01, 100});
-  p.integer("terrain_segments", terrain_segments, "", "edges of the hill's chain shape", {8, 100000});
+  p.choice("hill_shape", hill_shape, {"tangent", "chain"},
+           "the hill in the world: one edge tangent to it under the car, re-laid before every Box2D step, "
+           "or a chain of terrain_segments edges");
+  p.integer("terrain_segments", terrain_segments, "", "edges of the hill's chain shape (hill_shape = chain)",
+            {8, 100000});
   p.integer("substeps", substeps, "", "Box2D steps per control step", {1, 100000});
   p.integer("velocity_iterations", velocity_iterations, "", "Box2D velocity iterations per Box2D step", {1, 1000});
   p.integer("position_iterations", position_iterations, "", "Box2D position iterations per Box2D step", {0, 1000});
@@ -74,6 +78,8 @@ class Box2DMountainCar::World {
   Contact contact() const;
   /// Scales the velocity down so that the horizontal speed stays within speed_cap.
   void govern();
+  /// hill_shape = tangent: lays the hill's edge tangent to the surface under the car for the next Box2D step.
+  void lay_tangent();
 
   const Box2DMountainCarParams& p_;
   bool impulse_;  // thrust_mode == "impulse"
@@ -81,7 +87,9 @@ class Box2DMountainCar::World {
   b2Body* terrain_ = nullptr;
   b2Body* wall_ = nullptr;
   b2Body* car_ = nullptr;
-  double contact_distance_;  // m: centre-to-terrain distance of the resting car
+  b2Fixture* tangent_ = nullptr;  // hill_shape = tangent: the one edge of the hill
+  double contact_distance_;       // m: centre-to-terrain distance of the resting car
+  double tangent_reach_;          // m: half-length of the tangent edge
 };
 
 Box2DMountainCar::World::World(const Box2DMountainCarParams& p)
@@ -94,36 +102,50 @@ Box2DMountainCar::World::World(const Box2DMountainCarParams& p)
       world_(b2Vec2(0.0f, static_cast<float>(-p.gravity))),
       // Box2D pushes a contact out only below -b2_linearSlop of separation (edges carry a skin of
       // b2_polygonRadius), so a resting car sits between r + skin - slop and r + skin; use the middle
-      contact_distance_(p.car_radius + b2_polygonRadius - 0.5 * b2_linearSlop) {
+      contact_distance_(p.car_radius + b2_polygonRadius - 0.5 * b2_linearSlop),
+      // Box2D computes a step's contact manifolds once, in the collision pass at the step's start,
+      // from the shapes within contact distance (radius + skin) of the circle then; the solver then
+      // works on each manifold's plane. So the hill within radius + skin of the centre, plus the X
+      // offset of the surface point under it (contact distance x slope) and one slop, is all a step uses.
+      tangent_reach_(p.car_radius + b2_polygonRadius + b2_linearSlop +
+                     contact_distance_ * p.hill_amplitude * p.hill_frequency) {
   world_.SetAllowSleeping(false);
   world_.SetContinuousPhysics(false);  // at most max_speed * s / substeps per Box2D step: no tunnelling
 
   // Terrain: the inner parallel curve, at contact_distance_, of the centre's path Y = s A sin(f X / s),
-  // so that a circle resting on it has its centre on the path. One-sided chain: solid below, vertices
-  // right to left. It reaches 0.1 units beyond the goal and beyond the wall.
-  const double x_lo = hill.s * (p.min_position - 0.1), x_hi = hill.s * (p.goal_position + 0.1);
-  const int n = p.terrain_segments;
-  auto terrain_point = [&](double X) {
-    const double slope = hill.slope(X), norm = std::sqrt(1 + slope * slope);
-    return b2Vec2(static_cast<float>(X + contact_distance_ * slope / norm),
-                  static_cast<float>(hill.centre_y(X) - contact_distance_ / norm));
-  };
-  std::vector<b2Vec2> vertices;
-  vertices.reserve(static_cast<size_t>(n) + 1);
-  const double dx = (x_hi - x_lo) / n;
-  for (int i = 0; i <= n; ++i) vertices.push_back(terrain_point(x_hi - i * dx));
-  b2ChainShape chain;
-  chain.CreateChain(vertices.data(), n + 1, terrain_point(x_hi + dx), terrain_point(x_lo - dx));
+  // so that a circle resting on it has its centre on the path; solid below (one-sided edges, vertices
+  // right to left). Either one edge tangent to that curve under the car, re-laid by lay_tangent()
+  // before every Box2D step, or a chain of n edges reaching 0.1 units beyond the goal and the wall.
   b2BodyDef ground;
   terrain_ = world_.CreateBody(&ground);
   b2FixtureDef terrain_fixture;
-  terrain_fixture.shape = &chain;
   terrain_fixture.friction = 0.0f;
   terrain_fixture.restitution = 0.0f;
-  terrain_->CreateFixture(&terrain_fixture);
+  if (p.hill_shape == "tangent") {
+    b2EdgeShape edge;  // any edge: lay_tangent() places it before the first step
+    edge.SetOneSided(b2Vec2(1, 0), b2Vec2(0, 0), b2Vec2(-1, 0), b2Vec2(-2, 0));
+    terrain_fixture.shape = &edge;
+    tangent_ = terrain_->CreateFixture(&terrain_fixture);
+  } else {
+    const double x_lo = hill.s * (p.min_position - 0.1), x_hi = hill.s * (p.goal_position + 0.1);
+    const int n = p.terrain_segments;
+    auto terrain_point = [&](double X) {
+      const double slope = hill.slope(X), norm = std::sqrt(1 + slope * slope);
+      return b2Vec2(static_cast<float>(X + contact_distance_ * slope / norm),
+                    static_cast<float>(hill.centre_y(X) - contact_distance_ / norm));
+    };
+    std::vector<b2Vec2> vertices;
+    vertices.reserve(static_cast<size_t>(n) + 1);
+    const double dx = (x_hi - x_lo) / n;
+    for (int i = 0; i <= n; ++i) vertices.push_back(terrain_point(x_hi - i * dx));
+    b2ChainShape chain;
+    chain.CreateChain(vertices.data(), n + 1, terrain_point(x_hi + dx), terrain_point(x_lo - dx));
+    terrain_fixture.shape = &chain;
+    terrain_->CreateFixture(&terrain_fixture);
+  }
 
   // Wall: a static box 2 m thick whose right face stops the resting car's centre at X = s min_position.
-  // A thin edge would let a fast car (up to max_speed s / substeps = 0.35 m per Box2D step) pass
+  // A thin edge would let a fast car (up to max_speed s / substeps = 0.7 m per Box2D step) pass
   // through it without continuous collision; the box's depth always pushes the car back out to the right.
   const double wall_face = hill.s * p.min_position - contact_distance_;
   const double wall_y = hill.centre_y(hill.s * p.min_position);
@@ -161,6 +183,20 @@ void Box2DMountainCar::World::place(double x, double u) {
   car_->CreateFixture(&fixture);
 }
 
+void Box2DMountainCar::World::lay_tangent() {
+  // The tangent at the surface point under the path point (X, s A sin(f X / s)): that point is
+  // contact_distance_ below it along the normal (-slope, 1) / norm; the edge runs tangent_reach_ to
+  // either side, with collinear ghost vertices (no corner for the circle to catch on).
+  const double X = centre_x();
+  const double slope = hill.slope(X), norm = std::sqrt(1 + slope * slope);
+  const double qx = X + contact_distance_ * slope / norm, qy = hill.centre_y(X) - contact_distance_ / norm;
+  const double tx = tangent_reach_ / norm, ty = tangent_reach_ * slope / norm;
+  auto along = [&](double k) { return b2Vec2(static_cast<float>(qx + k * tx), static_cast<float>(qy + k * ty)); };
+  static_cast<b2EdgeShape*>(tangent_->GetShape())->SetOneSided(along(2), along(1), along(-1), along(-2));
+  // a static body's broadphase proxies follow a changed shape only when the body is placed again
+  terrain_->SetTransform(terrain_->GetPosition(), 0.0f);
+}
+
 void Box2DMountainCar::World::govern() {
   const b2Vec2 v = car_->GetLinearVelocity();
   const double vx = std::fabs(static_cast<double>(v.x));
@@ -189,6 +225,7 @@ Box2DMountainCar::World::Outcome Box2DMountainCar::World::step(double a) {
   const b2Vec2 force(mass * static_cast<float>(kick / tau), 0.0f);
   Outcome out;
   for (int i = 0; i < p_.substeps; ++i) {
+    if (tangent_) lay_tangent();
     if (!impulse_) car_->ApplyForceToCenter(force, true);  // the world clears forces after every Step
     world_.Step(hf, p_.velocity_iterations, p_.position_iterations);
     govern();

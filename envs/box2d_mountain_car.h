@@ -39,8 +39,15 @@ struct Box2DMountainCarParams : MountainCarParams {
   double hill_amplitude = 0.005;  ///< A: hill amplitude in model units (0.1 m); slopes stay below A f = 0.015 [choice]
   double gravity = 9.8;           ///< m/s^2; the step duration tau (0.583 s) follows from it [choice]
   double car_radius = 0.1;        ///< m: radius of the car's circle [choice]
-  int terrain_segments = 800;     ///< edges of the hill's chain shape (4.75 cm each) [choice]
-  int substeps = 4;               ///< Box2D steps per control step [coarsest that keeps the parity of docs/physics.md]
+  /// How the hill enters the world [choice, docs/physics.md]: "tangent", one edge tangent to the hill's
+  /// surface under the car, re-laid before every Box2D step (exact slope at each step, one contact);
+  /// "chain", a chain of terrain_segments edges (piecewise-constant slope; the model before 2026-12-17,
+  /// with substeps = 4).
+  std::string hill_shape = "tangent";
+  int terrain_segments = 800;     ///< edges of the chain shape when hill_shape = chain (4.75 cm each) [choice]
+  /// Box2D steps per control step [the coarsest Box2D's translation bound allows at this scale; its
+  /// residual against the exact bead is the same from 2 to 16, docs/physics.md]
+  int substeps = 2;
   /// Box2D velocity iterations per Box2D step [choice]: the car has one touching contact on the smooth
   /// chain (two at the wall), which converges in one or two; 1 to 8 give the same parity residuals to
   /// three digits, and Box2D's recommended 8 costs about 35% more per step.
