@@ -396,22 +396,22 @@ class Bead {
   double x_ = 0, u_ = 0;
 };
 
-// Where the residual of the next test comes from, each term measured on its own over the 43
-// sequences off the wall (max over all steps before the goal step; x in units, v in units/step):
-//   eq. 33 vs the exact small-slope ODE (time discretisation only):        1.5e-3, 1.1e-4
-//   eq. 33 vs the exact bead, slope factor and curvature term added:        2.4e-3, 1.7e-4
-//   Box2D vs the exact bead on its hill (contact, chain, substeps, float):  2.1e-3, 1.3e-4
-// Tolerances 2e-2 and 2e-3 on each. The defaults (800 chain edges, 4 substeps) are the coarsest
-// for which Box2D's own error stays below the model-form gap between eq. 33 and the bead; the test
-// checks that rule (with 400 edges or 2 substeps Box2D's error is 4.1e-3 or 4.7e-3, above it).
-TEST(Box2DMountainCarParity, ErrorBudget) {
-  Deviation discretisation, model_form, engine;
+/// The three terms of the Box2D car's error budget over the 43 sequences off the wall (max over all
+/// steps before the goal step; x in units, v in units/step).
+struct CarBudget {
+  Deviation discretisation;  ///< eq. 33 vs the exact small-slope ODE (time discretisation only)
+  Deviation model_form;      ///< eq. 33 vs the exact bead (slope factor and curvature term added)
+  Deviation engine;          ///< Box2D vs the exact bead on its hill (contact, hill shape, substeps, float)
+};
+
+CarBudget car_budget(const Box2DMountainCarParams& params) {
+  CarBudget budget;
   for (const auto& start : kCarStarts) {
     for (const auto& actions : car_sequences()) {
       if (touches_wall(start, actions)) continue;
       MountainCar eq33;
-      Box2DMountainCar box;
-      Bead exact(box.params().hill_amplitude, true), small(box.params().hill_amplitude, false);
+      Box2DMountainCar box(params);
+      Bead exact(params.hill_amplitude, true), small(params.hill_amplitude, false);
       eq33.set_state(start);
       box.set_state(start);
       exact.set(start[0], start[1]);
@@ -424,9 +424,9 @@ TEST(Box2DMountainCarParity, ErrorBudget) {
         small.step(a - 1.0, s);
         if (eq33_done || box_done) break;
         for (int i = 0; i < 2; ++i) {
-          double& d_disc = i == 0 ? discretisation.first : discretisation.second;
-          double& d_form = i == 0 ? model_form.first : model_form.second;
-          double& d_eng = i == 0 ? engine.first : engine.second;
+          double& d_disc = i == 0 ? budget.discretisation.first : budget.discretisation.second;
+          double& d_form = i == 0 ? budget.model_form.first : budget.model_form.second;
+          double& d_eng = i == 0 ? budget.engine.first : budget.engine.second;
           d_disc = std::max(d_disc, std::fabs(e[i] - s[i]));
           d_form = std::max(d_form, std::fabs(e[i] - x[i]));
           d_eng = std::max(d_eng, std::fabs(b[i] - x[i]));
@@ -434,37 +434,80 @@ TEST(Box2DMountainCarParity, ErrorBudget) {
       }
     }
   }
-  std::printf("[ parity ] box2d budget: eq33-smallslope %.2e %.2e | eq33-bead %.2e %.2e | box2d-bead %.2e %.2e\n",
-              discretisation.first, discretisation.second, model_form.first, model_form.second, engine.first,
-              engine.second);
-  for (const Deviation* d : {&discretisation, &model_form, &engine}) {
+  return budget;
+}
+
+void print_budget(const char* label, const CarBudget& b) {
+  std::printf("[ parity ] box2d budget (%s): eq33-smallslope %.2e %.2e | eq33-bead %.2e %.2e | box2d-bead %.2e %.2e\n",
+              label, b.discretisation.first, b.discretisation.second, b.model_form.first, b.model_form.second,
+              b.engine.first, b.engine.second);
+}
+
+// Where the residual of the next test comes from, each term measured on its own:
+//   eq. 33 vs the exact small-slope ODE (time discretisation only):        1.5e-3, 1.1e-4
+//   eq. 33 vs the exact bead, slope factor and curvature term added:        2.4e-3, 1.7e-4
+//   Box2D vs the exact bead (tangent hill, 2 substeps, contact, float):     5.3e-4, 3.6e-5
+// Tolerances 2e-2 and 2e-3 on each, and the rule that set the defaults: Box2D's own error stays
+// below the model-form gap between eq. 33 and the bead.
+TEST(Box2DMountainCarParity, ErrorBudget) {
+  const CarBudget b = car_budget({});
+  print_budget("default", b);
+  for (const Deviation* d : {&b.discretisation, &b.model_form, &b.engine}) {
     EXPECT_LT(d->first, 2e-2);
     EXPECT_LT(d->second, 2e-3);
   }
-  EXPECT_LT(engine.first, model_form.first);
-  EXPECT_LT(engine.second, model_form.second);
+  EXPECT_LT(b.engine.first, b.model_form.first);
+  EXPECT_LT(b.engine.second, b.model_form.second);
+}
+
+// Why 2 substeps: with the tangent hill Box2D's error against the exact bead does not depend on the
+// substep (measured at 2 / 3 / 4 / 8 / 16 substeps: 5.3e-4, 4.9e-4, 5.0e-4, 5.3e-4, 5.2e-4 units;
+// 3.6e-5, 2.8e-5, 2.8e-5, 2.9e-5, 2.9e-5 units/step): what remains is Box2D's contact slop and
+// float rounding, not the integrator. The test asks that 8 substeps be no more than 1.5x better
+// than the default in either component (measured ratios 1.00 and 1.26).
+// The chain the tangent replaced (800 edges, piecewise-constant slope, 4 substeps: 2.1e-3,
+// 1.3e-4) stays available as hill_shape = chain and must still meet the same rule.
+TEST(Box2DMountainCarParity, TangentHillNeedsNoMoreSubsteps) {
+  const CarBudget fine = car_budget([] {
+    Box2DMountainCarParams p;
+    p.substeps = 8;
+    return p;
+  }());
+  const CarBudget coarse = car_budget({});
+  const CarBudget chain = car_budget([] {
+    Box2DMountainCarParams p;
+    p.hill_shape = "chain";
+    p.substeps = 4;
+    return p;
+  }());
+  print_budget("tangent, 8 substeps", fine);
+  print_budget("chain, 4 substeps", chain);
+  EXPECT_LT(coarse.engine.first, 1.5 * fine.engine.first);
+  EXPECT_LT(coarse.engine.second, 1.5 * fine.engine.second);
+  EXPECT_LT(chain.engine.first, chain.model_form.first);
+  EXPECT_LT(chain.engine.second, chain.model_form.second);
 }
 
 // Box2D against eq. 33 on the 43 start/sequence pairs that stay off the wall (up to 150 steps).
 // Derived budget (docs/physics.md), each term measured on its own:
 //   eq. 33 vs the exact small-slope ODE (eq. 33 is its leapfrog map, second order): 1.5e-3, 1.1e-4
 //   + slope factor 1 + h'^2 and curvature term h' h'' x_d^2 at A = 0.005:          total 2.4e-3, 1.7e-4
-//   Box2D vs the exact bead on its hill (800-edge chain, contact, float, 4 substeps): 2.1e-3, 1.3e-4
-// Measured residual Box2D vs eq. 33: 2.8e-3 (x, units) and 1.8e-4 (v, units/step); tolerances 3e-2
-// and 2e-3. The goal is reached on the same step (or one step apart) in every sequence.
+//   Box2D vs the exact bead on its hill (tangent hill, contact, float, 2 substeps):  5.3e-4, 3.6e-5
+// Measured residual Box2D vs eq. 33: 1.9e-3 (x, units) and 1.3e-4 (v, units/step); tolerances 2e-2
+// and 1e-3 (with the 800-edge chain it was 2.8e-3 and 1.8e-4, tolerances 3e-2 and 2e-3). The goal is reached on the same step (or one step apart) in every sequence.
 TEST(Box2DMountainCarParity, TracksEquation33OffTheWall) {
   int sequences = 0;
   const Deviation d = car_parity({}, false, &sequences);
   std::printf("[ parity ] box2d %d sequences off the wall (%d steps): x %.3e, v %.3e; goal exact %d, band %d\n",
               sequences, d.compared, d.first, d.second, d.exact_terminations, d.band_terminations);
   EXPECT_EQ(sequences, 43);
-  EXPECT_LT(d.first, 3e-2);
-  EXPECT_LT(d.second, 2e-3);
+  EXPECT_LT(d.first, 2e-2);
+  EXPECT_LT(d.second, 1e-3);
   EXPECT_EQ(d.other_terminations, 0);
 }
 
 // The first 10 steps of every sequence that stays off the wall in them, before the slow phase drift
-// builds up: measured 2.9e-4 and 5.7e-5, tolerances 3e-3 and 6e-4.
+// builds up: measured 2.3e-4 and 4.7e-5, tolerances 2e-3 and 5e-4 (chain: 2.9e-4 and 5.7e-5).
 TEST(Box2DMountainCarParity, TracksEquation33StepByStepAtTheStart) {
   Deviation d;
   for (const auto& start : kCarStarts) {
@@ -477,16 +520,17 @@ TEST(Box2DMountainCarParity, TracksEquation33StepByStepAtTheStart) {
     }
   }
   std::printf("[ parity ] box2d first 10 steps: x %.3e, v %.3e\n", d.first, d.second);
-  EXPECT_LT(d.first, 3e-3);
-  EXPECT_LT(d.second, 6e-4);
+  EXPECT_LT(d.first, 2e-3);
+  EXPECT_LT(d.second, 5e-4);
   EXPECT_EQ(d.other_terminations, 0);
 }
 
 // Eq. 33 is the small-slope limit: the slope terms shrink as A^2, so halving the hill's amplitude
 // (and raising gravity to keep g A f) cuts the deviation about fourfold until the A-independent
-// floor (time discretization and Box2D's numerics, about 2.8e-3) remains. Measured x residuals at
-// A = 0.04, 0.02, 0.01, 0.005: 5.5e-2, 1.5e-2, 4.8e-3, 2.8e-3 (ratios 3.7, 3.1, 1.7). The test asks
-// for a decrease by at least 2.5x for each of the first two halvings.
+// floor (eq. 33's time discretisation and Box2D's numerics, about 1.9e-3) remains. Measured x
+// residuals at A = 0.04, 0.02, 0.01, 0.005: 5.0e-2, 1.3e-2, 4.2e-3, 1.9e-3 (ratios 3.8, 3.2, 2.2;
+// chain: 5.5e-2, 1.5e-2, 4.8e-3, 2.8e-3). The test asks for a decrease by at least 2.5x for each of
+// the first two halvings.
 TEST(Box2DMountainCarParity, DeviationShrinksInTheSmallSlopeLimit) {
   double previous = 0;
   for (const char* amplitude : {"0.04", "0.02", "0.01"}) {
@@ -535,11 +579,11 @@ Deviation car_parity_between_wall_contacts(std::span<const double> start, const 
 // At the wall eq. 33 stops the car at the bound (x = -1.2, v = 0) at a step boundary; Box2D's wall
 // stops it within the step, and it starts back from rest (eq. 33 restarts with a full step of
 // gravity, Box2D with half), so without re-synchronising the two run up to about |v| x 1 step
-// apart afterwards (measured x 6.9e-2, v 3.1e-2). The test takes the event and the dynamics apart:
+// apart afterwards (measured x 8.1e-2, v 3.1e-2). The test takes the event and the dynamics apart:
 // over the 13 sequences that hit the wall the goal is reached on the same step (or one apart); the
 // stop happens on the same step or one apart; and between wall contacts (both restarted from
-// Box2D's state at each contact) the two agree within the off-wall tolerances (3e-2, 2e-3):
-// measured x 5.4e-3, v 2.4e-4 over 1926 compared steps.
+// Box2D's state at each contact) the two agree within the off-wall tolerances (2e-2, 1e-3):
+// measured x 1.5e-3, v 7.6e-5 over 1926 compared steps (chain: 5.4e-3, 2.4e-4).
 TEST(Box2DMountainCarParity, StopsAtTheWallWithinAStep) {
   int sequences = 0;
   const Deviation d = car_parity({}, true, &sequences);
@@ -559,8 +603,8 @@ TEST(Box2DMountainCarParity, StopsAtTheWallWithinAStep) {
   EXPECT_EQ(sequences, 13);
   EXPECT_EQ(d.other_terminations, 0);
   EXPECT_GT(between.compared, 500);
-  EXPECT_LT(between.first, 3e-2);
-  EXPECT_LT(between.second, 2e-3);
+  EXPECT_LT(between.first, 2e-2);
+  EXPECT_LT(between.second, 1e-3);
   // the stop itself: from the wall's neighbourhood in reverse the car is at -1.2 with v = 0 on the
   // step eq. 33 stops it, or the next one
   auto ref = make_environment("mountain_car", "analytic");
@@ -582,9 +626,10 @@ TEST(Box2DMountainCarParity, StopsAtTheWallWithinAStep) {
 }
 
 // The frictionless car at rest at the valley bottom (cos 3x = 0, x = -pi/6) stays there: contact
-// adds no spurious force. The chain's lowest vertex lies 2.2e-4 units from -pi/6 (800 edges of
-// 2.4e-3 units), so the car may swing about it by up to twice that (4.5e-4). Measured over 1000
-// steps: |x + pi/6| <= 3.9e-4, |v| <= 5.7e-5; tolerances 4e-3 and 6e-4.
+// adds no spurious force. The tangent edge under it is level, so it does not move at all: measured
+// over 1000 steps |x + pi/6| = 9.3e-9 (the float rounding of its start, 10.47 m, whose spacing is
+// 9.5e-7 m = 4.8e-8 units) and |v| = 0; tolerances 1e-7 for both, about two float spacings. (The
+// chain's lowest vertex lay 2.2e-4 units from -pi/6 and the car swung about it: 3.9e-4, 5.7e-5.)
 TEST(Box2DMountainCar, RestsAtTheValleyBottom) {
   auto env = make_environment("mountain_car", "box2d");
   const double bottom[2] = {-kPi / 6, 0};
@@ -596,13 +641,13 @@ TEST(Box2DMountainCar, RestsAtTheValleyBottom) {
     worst_v = std::max(worst_v, std::fabs(obs[1]));
   }
   std::printf("[ parity ] box2d valley rest over 1000 steps: |x + pi/6| %.3e, |v| %.3e\n", worst_x, worst_v);
-  EXPECT_LT(worst_x, 4e-3);
-  EXPECT_LT(worst_v, 6e-4);
+  EXPECT_LT(worst_x, 1e-7);
+  EXPECT_LT(worst_v, 1e-7);
 }
 
 // Frictionless and without rolling, coasting oscillations keep their amplitude: over 2000 steps (27
-// swings) from (-0.9, 0) the mean of the last three left turning points is within 1.2e-3 units of the
-// first three (eq. 33: 2.4e-4); tolerance 1e-2. A friction coefficient of 0.01 would decelerate the
+// swings) from (-0.9, 0) the mean of the last three left turning points is within 9.4e-4 units of the
+// first three (chain: 1.2e-3; eq. 33: 2.4e-4); tolerance 1e-2. A friction coefficient of 0.01 would decelerate the
 // car by 0.01 g tau^2 / s = 1.7e-3 units/step^2, two thirds of the hill's gravity term.
 TEST(Box2DMountainCar, CoastingKeepsItsAmplitude) {
   auto env = make_environment("mountain_car", "box2d", {{"max_episode_steps", "100000"}});
@@ -625,7 +670,8 @@ TEST(Box2DMountainCar, CoastingKeepsItsAmplitude) {
 
 // The car stays on the hill: the Box2D steps after which it touches neither hill nor wall are
 // counted over 5000 control steps of random actions (with resets) and 5000 i.i.d. training samples
-// (sample, set, step; speeds up to the bound). Measured: 0 of 40000 Box2D steps; tolerance 0.
+// (sample, set, step; speeds up to the bound). Measured: 0 of 20000 Box2D steps (chain at 4
+// substeps: 0 of 40000); tolerance 0.
 TEST(Box2DMountainCar, StaysOnTheHill) {
   Box2DMountainCar env;
   double obs[2], state[2];
@@ -649,7 +695,7 @@ TEST(Box2DMountainCar, ListsTheAnalyticParametersPlusTheWorlds) {
   for (const auto& s : specs) names.push_back(s.name);
   for (const auto& s : find_environment("mountain_car", "analytic").params())
     EXPECT_NE(std::find(names.begin(), names.end(), s.name), names.end()) << s.name;
-  for (const char* n : {"metres_per_unit", "hill_amplitude", "gravity", "substeps"})
+  for (const char* n : {"metres_per_unit", "hill_amplitude", "gravity", "hill_shape", "substeps"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   EXPECT_THROW(make_environment("mountain_car", "box2d", {{"terrain_segments", "100000"}}), InputError);
   EXPECT_THROW(make_environment("mountain_car", "box2d", {{"substeps", "1"}, {"metres_per_unit", "100"}}),

@@ -14,8 +14,8 @@ namespace {
 
 // One control step with uniformly random actions; episodes that end are restarted outside the
 // measured work only in the sense that reset is cheap compared with many steps.
-void BM_Env_Step(benchmark::State& state, std::string id, std::string backend) {
-  auto env = make_environment(id, backend);
+void BM_Env_Step(benchmark::State& state, std::string id, std::string backend, ParamMap params) {
+  auto env = make_environment(id, backend, params);
   const EnvSpec& spec = env->spec();
   std::vector<double> obs(spec.observation.dim());
   env->reset(1, obs);
@@ -29,8 +29,8 @@ void BM_Env_Step(benchmark::State& state, std::string id, std::string backend) {
 }
 
 // i.i.d. training transition: sample a state, set it, step once (what every training sample costs).
-void BM_Env_SampleSetStep(benchmark::State& state, std::string id, std::string backend) {
-  auto env = make_environment(id, backend);
+void BM_Env_SampleSetStep(benchmark::State& state, std::string id, std::string backend, ParamMap params) {
+  auto env = make_environment(id, backend, params);
   const EnvSpec& spec = env->spec();
   std::vector<double> obs(spec.observation.dim()), s(spec.state.dim());
   Rng rng(3);
@@ -66,7 +66,7 @@ double rss_bytes() {
 // Memory per environment instance: build 1000 instances, reset each and take 10 steps (so lazily
 // built engine state such as contacts and solver caches exists), and divide the growth of the heap
 // and of the resident set by 1000. Runs once; the figures are counters, not times.
-void BM_Env_Memory(benchmark::State& state, std::string id, std::string backend) {
+void BM_Env_Memory(benchmark::State& state, std::string id, std::string backend, ParamMap params) {
   constexpr int kInstances = 1000;
   for (auto _ : state) {
     std::vector<std::unique_ptr<Environment>> envs;
@@ -74,7 +74,7 @@ void BM_Env_Memory(benchmark::State& state, std::string id, std::string backend)
     std::vector<double> obs(16);
     const double heap0 = heap_bytes(), rss0 = rss_bytes();
     for (int i = 0; i < kInstances; ++i) {
-      envs.push_back(make_environment(id, backend));
+      envs.push_back(make_environment(id, backend, params));
       const int d = envs.back()->spec().observation.dim();
       std::span<double> o(obs.data(), static_cast<size_t>(d));
       envs.back()->reset(static_cast<uint64_t>(i), o);
@@ -86,14 +86,23 @@ void BM_Env_Memory(benchmark::State& state, std::string id, std::string backend)
   }
 }
 
+// Registers the three benchmarks of one configuration under "<id>/<label>".
+void register_configuration(const std::string& id, const std::string& backend, const std::string& label,
+                            const ParamMap& params) {
+  const std::string key = id + "/" + label;
+  benchmark::RegisterBenchmark(("BM_Env_Step/" + key).c_str(), BM_Env_Step, id, backend, params);
+  benchmark::RegisterBenchmark(("BM_Env_SampleSetStep/" + key).c_str(), BM_Env_SampleSetStep, id, backend, params);
+  benchmark::RegisterBenchmark(("BM_Env_Memory/" + key).c_str(), BM_Env_Memory, id, backend, params)
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
+}
+
 const bool registered = [] {
   for (const auto& e : environment_registry()) {
-    benchmark::RegisterBenchmark(("BM_Env_Step/" + e.id + "/" + e.backend).c_str(), BM_Env_Step, e.id, e.backend);
-    benchmark::RegisterBenchmark(("BM_Env_SampleSetStep/" + e.id + "/" + e.backend).c_str(), BM_Env_SampleSetStep,
-                                 e.id, e.backend);
-    benchmark::RegisterBenchmark(("BM_Env_Memory/" + e.id + "/" + e.backend).c_str(), BM_Env_Memory, e.id, e.backend)
-        ->Iterations(1)
-        ->Unit(benchmark::kMillisecond);
+    register_configuration(e.id, e.backend, e.backend, {});
+    // A/B in one run: the Box2D car's model before the tangent hill (800-edge chain, 4 substeps)
+    if (e.id == "mountain_car" && e.backend == "box2d")
+      register_configuration(e.id, e.backend, "box2d_chain", {{"hill_shape", "chain"}, {"substeps", "4"}});
   }
   return true;
 }();
