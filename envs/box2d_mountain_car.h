@@ -18,8 +18,11 @@
 //     0 when the step ends against the wall (eq. 33's wall rule); set_state(x, v) places the car on
 //     the hill at x moving along it with horizontal velocity v plus the half step of gravity that
 //     displacement semantics implies (docs/physics.md).
-// The car is a fixed-rotation circle (no rolling inertia) with friction 0 and restitution 0 on a
-// one-sided chain shaped so that the circle's centre runs exactly on Y = s A sin(f x). The speed
+// The car is a fixed-rotation circle (no rolling inertia) with friction 0 and restitution 0 on the
+// hill's surface, the curve that keeps the circle's centre exactly on Y = s A sin(f x). That surface
+// enters Box2D as one one-sided edge tangent to it under the car, re-laid before every Box2D step
+// (a step's contacts are computed once, at its start, from the shapes then within reach), or as a
+// chain of edges (hill_shape = chain: piecewise-constant slope, 25 broadphase contacts). The speed
 // limit |v| <= max_speed of eq. 33 is a governor that scales the car's velocity down when its
 // horizontal speed exceeds max_speed per step; reported v is clipped to it as in eq. 33.
 // Goal (x >= goal_position: terminal, reward 1), bounds, observation, start and training
