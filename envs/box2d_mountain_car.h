@@ -18,8 +18,11 @@
 //     0 when the step ends against the wall (eq. 33's wall rule); set_state(x, v) places the car on
 //     the hill at x moving along it with horizontal velocity v plus the half step of gravity that
 //     displacement semantics implies (docs/physics.md).
-// The car is a fixed-rotation circle (no rolling inertia) with friction 0 and restitution 0 on a
-// one-sided chain shaped so that the circle's centre runs exactly on Y = s A sin(f x). The speed
+// The car is a fixed-rotation circle (no rolling inertia) with friction 0 and restitution 0 on the
+// hill's surface, the curve that keeps the circle's centre exactly on Y = s A sin(f x). That surface
+// enters Box2D as one one-sided edge tangent to it under the car, re-laid before every Box2D step
+// (a step's contacts are computed once, at its start, from the shapes then within reach), or as a
+// chain of edges (hill_shape = chain: piecewise-constant slope, 25 broadphase contacts). The speed
 // limit |v| <= max_speed of eq. 33 is a governor that scales the car's velocity down when its
 // horizontal speed exceeds max_speed per step; reported v is clipped to it as in eq. 33.
 // Goal (x >= goal_position: terminal, reward 1), bounds, observation, start and training
@@ -39,8 +42,15 @@ struct Box2DMountainCarParams : MountainCarParams {
   double hill_amplitude = 0.005;  ///< A: hill amplitude in model units (0.1 m); slopes stay below A f = 0.015 [choice]
   double gravity = 9.8;           ///< m/s^2; the step duration tau (0.583 s) follows from it [choice]
   double car_radius = 0.1;        ///< m: radius of the car's circle [choice]
-  int terrain_segments = 800;     ///< edges of the hill's chain shape (4.75 cm each) [choice]
-  int substeps = 4;               ///< Box2D steps per control step [coarsest that keeps the parity of docs/physics.md]
+  /// How the hill enters the world [choice, docs/physics.md]: "tangent", one edge tangent to the hill's
+  /// surface under the car, re-laid before every Box2D step (exact slope at each step, one contact);
+  /// "chain", a chain of terrain_segments edges (piecewise-constant slope; the model before 2026-12-17,
+  /// with substeps = 4).
+  std::string hill_shape = "tangent";
+  int terrain_segments = 800;     ///< edges of the chain shape when hill_shape = chain (4.75 cm each) [choice]
+  /// Box2D steps per control step [the coarsest Box2D's translation bound allows at this scale; its
+  /// residual against the exact bead is the same from 2 to 16, docs/physics.md]
+  int substeps = 2;
   /// Box2D velocity iterations per Box2D step [choice]: the car has one touching contact on the smooth
   /// chain (two at the wall), which converges in one or two; 1 to 8 give the same parity residuals to
   /// three digits, and Box2D's recommended 8 costs about 35% more per step.
