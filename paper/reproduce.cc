@@ -21,6 +21,7 @@
 #include "experiments/plot.h"
 #include "experiments/stats.h"
 #include "paper/fig2.h"
+#include "paper/gallery.h"
 #include "paper/profiles.h"
 #include "paper/readings.h"
 #include "paper/report.h"
@@ -250,6 +251,7 @@ int reproduce(const ReproduceOptions& o) {
     ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     ctx.warnings = warnings;
     write_report(ctx);
+    write_gallery(ctx);
     write_file_atomic(out / "STATUS", "complete\n");
     for (const auto& w : warnings) std::cerr << "cipg: warning: " << w << '\n';
     std::cerr << "cipg: reproduction complete in " << static_cast<int>(ctx.wall_seconds + 0.5) << " s ("

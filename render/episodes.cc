@@ -1,5 +1,7 @@
 #include "render/episodes.h"
 
+#include <algorithm>
+
 namespace cipg {
 
 bool render_episodes(Environment& env, const std::function<int(std::span<const double>, int)>& actions,
@@ -11,6 +13,10 @@ bool render_episodes(Environment& env, const std::function<int(std::span<const d
   const int step_limit = o.max_steps < 0 ? spec.max_episode_steps : o.max_steps;
   Scene scene;
   Overlay overlay;
+  // the return after each step of the current episode, for the overlay's plot; grows during the
+  // first episode only (capacity is kept), so later frames allocate nothing
+  std::vector<double> returns;
+  returns.reserve(static_cast<size_t>(std::clamp(step_limit, 0, 1 << 16)) + 1);
   if (o.overlay) {
     overlay.environment = o.environment_label;
     overlay.algorithm = o.algorithm_label;
@@ -23,6 +29,8 @@ bool render_episodes(Environment& env, const std::function<int(std::span<const d
       overlay.step = step;
       overlay.episode_return = ret;
       overlay.status = status;
+      returns.push_back(ret);
+      overlay.returns = returns;
     }
     renderer.draw(scene, overlay, rgb);
     sink.write(rgb);
@@ -40,6 +48,7 @@ bool render_episodes(Environment& env, const std::function<int(std::span<const d
     }
     overlay.episode = o.overlay ? episode + 1 : -1;
     double ret = 0;
+    returns.clear();
     frame(0, ret, "");
     for (int t = 0; t < step_limit; ++t) {
       if (!going()) return false;

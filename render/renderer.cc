@@ -12,11 +12,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <iostream>
 #include <mutex>
 #include <stdexcept>
 
 #include "core/error.h"
-#include "render/stroke_font.h"
+#include "render/font.h"
 #include "render/tessellator.h"
 
 namespace cipg {
@@ -45,16 +46,21 @@ void main() {
 // Coverage of the pixel by its shape under a one-pixel box filter (tessellator.h): per axis, the
 // length of [x - 1/2, x + 1/2] inside [-h, h]; for a disc, a one-pixel ramp across its rim. A ramp
 // centred on radius c integrates to pi (c^2 + 1/12), so it is centred on c = sqrt(r^2 - 1/12) to
-// keep the disc's area pi r^2; discs smaller than a pixel are scaled down further.
+// keep the disc's area pi r^2; discs smaller than a pixel are scaled down further. A glyph
+// (radius < 0) is pixel-aligned: the interpolated atlas coordinate at the pixel centre is
+// (texel + 1/2), and the texel holds FreeType's coverage.
 constexpr const char* kFragmentShader = R"(#version 330 core
 in vec4 v_color;
 in vec2 v_local;
 flat in vec3 v_shape;
+uniform sampler2D glyphs;
 out vec4 frag_color;
 float span(float x, float h) { return clamp(min(x + 0.5, h) - max(x - 0.5, -h), 0.0, 1.0); }
 void main() {
   float coverage;
-  if (v_shape.z > 0.0)
+  if (v_shape.z < 0.0)
+    coverage = texelFetch(glyphs, ivec2(v_local), 0).r;
+  else if (v_shape.z > 0.0)
     coverage = clamp(sqrt(max(v_shape.z * v_shape.z - 1.0 / 12.0, 0.0)) + 0.5 - length(v_local), 0.0, 1.0) *
                min(1.0, 1.5707963 * v_shape.z);
   else
@@ -100,11 +106,52 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so
 
 bool Overlay::empty() const {
   return environment.empty() && algorithm.empty() && iteration < 0 && episode < 0 && step < 0 &&
-         std::isnan(episode_return) && status.empty();
+         std::isnan(episode_return) && status.empty() && returns.empty();
 }
 
 double overlay_text_height(int width, int height) {
   return std::clamp(std::round(std::min(height, width * 3 / 4) / 32.0), 7.0, 48.0);
+}
+
+namespace {
+
+// Overlay proportions, in units of the text's cap height h.
+constexpr double kPad = 0.6;        // band margins
+constexpr double kPitch = 1.6;      // baseline to baseline
+constexpr double kPlotLines = 3.2;  // the plot's height when there are fewer text lines
+constexpr double kPlotWidth = 0.28;  // the plot's share of the frame width
+
+int overlay_lines(const Overlay& o) {
+  return int(!o.environment.empty()) + int(!o.algorithm.empty() || o.iteration >= 0) +
+         int(o.episode >= 0 || o.step >= 0 || !std::isnan(o.episode_return) || !o.status.empty());
+}
+
+// The scene's view in the part of the frame below a band of `band` pixels.
+ViewTransform view_below(const Scene& scene, int width, int height, int band) {
+  ViewTransform t = fit_view(scene, width, height - band);
+  t.top += band / t.scale;
+  return t;
+}
+
+}  // namespace
+
+OverlayLayout overlay_layout(const Overlay& o, int width, int height) {
+  OverlayLayout l;
+  if (o.empty()) return l;
+  const double h = overlay_text_height(width, height);
+  l.text_height = h;
+  l.lines = overlay_lines(o);
+  const double text_block = 2 * kPad * h + h + std::max(l.lines - 1, 0) * kPitch * h;
+  const bool plot = !o.returns.empty();
+  const double block = plot ? std::max(text_block, (2 * kPad + kPlotLines) * h) : text_block;
+  // a band of at most a third of the frame: the scene keeps the rest
+  l.band = std::min(static_cast<int>(std::ceil(block)), height / 3);
+  if (plot) {
+    const double inset = 0.5 * kPad * h;
+    l.plot_max = {width - kPad * h, l.band - inset};
+    l.plot_min = {l.plot_max.x - std::round(kPlotWidth * width), inset};
+  }
+  return l;
 }
 
 struct Renderer::Impl {
@@ -117,7 +164,12 @@ struct Renderer::Impl {
   int samples = 1;
   size_t vbo_bytes = 0;
   Tessellator tessellator;
-  char lines[4][192] = {};
+  std::unique_ptr<Font> font;
+  GLuint atlas = 0;
+  uint64_t atlas_uploaded = ~uint64_t{0};
+  char lines[3][192] = {};
+  char labels[1][64] = {};
+  std::vector<Vec2> plot_points;
 
   Impl() = default;
   Impl(const Impl&) = delete;
@@ -131,6 +183,7 @@ struct Renderer::Impl {
       glDeleteFramebuffers(1, &fbo_resolve);
       glDeleteRenderbuffers(1, &rb_resolve);
       glDeleteBuffers(1, &vbo);
+      glDeleteTextures(1, &atlas);
       glDeleteVertexArrays(1, &vao);
       glDeleteProgram(program);
     }
@@ -141,7 +194,9 @@ struct Renderer::Impl {
     if (OSMesaGetCurrentContext() != context && !OSMesaMakeCurrent(context, default_buffer, GL_UNSIGNED_BYTE, 1, 1))
       throw std::runtime_error("renderer: OSMesaMakeCurrent failed");
   }
-  void add_overlay(const Overlay& o, int width, int height);
+  void add_overlay(const Overlay& o, const OverlayLayout& layout, int width);
+  void add_return_plot(std::span<const double> returns, const OverlayLayout& layout);
+  void upload_atlas();
 };
 
 Renderer::Renderer(int width, int height, RendererOptions options)
@@ -185,6 +240,20 @@ Renderer::Renderer(int width, int height, RendererOptions options)
                                                              std::to_string(max_side) + " pixels per side");
   m.samples = std::min(options.samples, std::max(1, max_samples));
   m.tessellator = Tessellator(m.samples == 1);  // MSAA smooths edges itself: no fringes
+  if (!options.stroke_font) {
+    m.font = options.font.empty() ? Font::open_default() : std::make_unique<Font>(options.font);
+    if (!m.font) {
+      static std::once_flag warned;
+      std::call_once(warned, [] {
+        std::cerr << "cipg: warning: no font file for frame text (looked for $" << kFontEnvironmentVariable
+                  << " and DejaVu Sans in";
+        for (const char* p : default_font_paths()) std::cerr << ' ' << p;
+        std::cerr << "); frames use the built-in stroke font (capitals only). Install fonts-dejavu-core or set "
+                  << kFontEnvironmentVariable << " to a .ttf file\n";
+      });
+    }
+  }
+  m.tessellator.set_font(m.font.get());
 
   const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
   m.program = glCreateProgram();
@@ -197,6 +266,19 @@ Renderer::Renderer(int width, int height, RendererOptions options)
   glGetProgramiv(m.program, GL_LINK_STATUS, &linked);
   if (!linked) throw std::runtime_error("renderer: shader program does not link");
   m.pixel_to_ndc = glGetUniformLocation(m.program, "pixel_to_ndc");
+  glUseProgram(m.program);
+  glUniform1i(glGetUniformLocation(m.program, "glyphs"), 0);
+  // the glyph atlas (one channel, read texel by texel); 1x1 until a font adds glyphs
+  glGenTextures(1, &m.atlas);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, m.atlas);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  const uint8_t blank = 0;
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, 1, 1, 0, GL_RED, GL_UNSIGNED_BYTE, &blank);
 
   glGenVertexArrays(1, &m.vao);
   glBindVertexArray(m.vao);
@@ -251,44 +333,120 @@ std::string Renderer::gl_info() const {
   return std::string(renderer ? renderer : "?") + ", " + (version ? version : "?");
 }
 
-void Renderer::Impl::add_overlay(const Overlay& o, int width, int height) {
+std::string Renderer::font_description() const {
+  return impl_->font ? impl_->font->name() + " (" + impl_->font->path() + ")" : std::string("built-in stroke font");
+}
+
+ViewTransform Renderer::view(const Scene& scene, const Overlay& overlay) const {
+  return view_below(scene, width_, height_, overlay_layout(overlay, width_, height_).band);
+}
+
+void Renderer::Impl::upload_atlas() {
+  if (!font || font->atlas_version() == atlas_uploaded) return;
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, atlas);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, font->atlas_width(), font->atlas_height(), 0, GL_RED, GL_UNSIGNED_BYTE,
+               font->atlas().data());
+  atlas_uploaded = font->atlas_version();
+}
+
+void Renderer::Impl::add_overlay(const Overlay& o, const OverlayLayout& layout, int width) {
+  constexpr Color kInk{0.1f, 0.1f, 0.13f, 1}, kMuted{0.35f, 0.37f, 0.42f, 1};
+  // the band: opaque, with a hairline rule above the scene
+  const double band = layout.band;
+  tessellator.box({0.5 * width, 0.5 * band}, {1, 0}, 0.5 * width, 0.5 * band, {0.985f, 0.985f, 0.98f, 1});
+  tessellator.box({0.5 * width, band - 0.5}, {1, 0}, 0.5 * width, 0.5, {0.78f, 0.79f, 0.82f, 1});
+
+  const char* sep = font ? "  \u00b7  " : "   ";  // a middle dot where the font has one
   int count = 0;
   auto line = [&]() -> char* { return lines[count++]; };
   constexpr size_t kLen = sizeof lines[0];
+  auto append = [&](char* l, size_t& n, const char* format, auto... args) {
+    if (n >= kLen) return;
+    const int w = std::snprintf(l + n, kLen - n, "%s", n > 0 ? sep : "");
+    n = std::min(kLen, n + static_cast<size_t>(std::max(w, 0)));
+    if (n >= kLen) return;
+    const int v = std::snprintf(l + n, kLen - n, format, args...);
+    n = std::min(kLen, n + static_cast<size_t>(std::max(v, 0)));
+  };
   if (!o.environment.empty()) std::snprintf(line(), kLen, "%s", o.environment.c_str());
   if (!o.algorithm.empty() || o.iteration >= 0) {
     char* l = line();
-    int n = std::snprintf(l, kLen, "%s", o.algorithm.c_str());
-    if (o.iteration >= 0)
-      std::snprintf(l + n, kLen - static_cast<size_t>(n), "%sITERATION %d", n > 0 ? "  " : "", o.iteration);
+    size_t n = 0;
+    l[0] = 0;
+    if (!o.algorithm.empty()) append(l, n, "%s", o.algorithm.c_str());
+    if (o.iteration >= 0) append(l, n, "iteration %d", o.iteration);
   }
-  if (o.episode >= 0 || o.step >= 0) {
+  if (o.episode >= 0 || o.step >= 0 || !std::isnan(o.episode_return) || !o.status.empty()) {
     char* l = line();
-    int n = 0;
-    if (o.episode >= 0) n = std::snprintf(l, kLen, "EPISODE %d", o.episode);
-    if (o.step >= 0) std::snprintf(l + n, kLen - static_cast<size_t>(n), "%sSTEP %d", n > 0 ? "  " : "", o.step);
+    size_t n = 0;
+    l[0] = 0;
+    if (o.episode >= 0) append(l, n, "episode %d", o.episode);
+    if (o.step >= 0) append(l, n, "step %d", o.step);
+    if (!std::isnan(o.episode_return)) append(l, n, "return %.4g", o.episode_return);
+    if (!o.status.empty()) append(l, n, "%s", o.status.c_str());
   }
-  if (!std::isnan(o.episode_return) || !o.status.empty()) {
-    char* l = line();
-    int n = 0;
-    if (!std::isnan(o.episode_return)) n = std::snprintf(l, kLen, "RETURN %.4g", o.episode_return);
-    if (!o.status.empty())
-      std::snprintf(l + n, kLen - static_cast<size_t>(n), "%s%s", n > 0 ? "  " : "", o.status.c_str());
-  }
-  if (count == 0) return;
-  // widest line at unit height; the text shrinks to fit the frame's width if it must
-  double unit_w = 0;
-  for (int k = 0; k < count; ++k) unit_w = std::max(unit_w, text_width(lines[k], 1.0));
-  // the panel spans a margin, two paddings and the text: (unit_w + 1.8) h; keep 0.6 h to spare
-  const double h = std::min(overlay_text_height(width, height), width / (unit_w + 2.4));
-  const double pad = 0.6 * h, pitch = 1.7 * h;
-  const double text_w = unit_w * h;
-  const double x0 = pad, y0 = pad;
-  const double x1 = std::min(x0 + text_w + 2 * pad, static_cast<double>(width));
-  const double y1 = y0 + 2 * pad + (count - 1) * pitch + h;
-  tessellator.box({0.5 * (x0 + x1), 0.5 * (y0 + y1)}, {1, 0}, 0.5 * (x1 - x0), 0.5 * (y1 - y0), {1, 1, 1, 0.78f});
+  const double h0 = layout.text_height, pad = kPad * h0;
+  const double right = layout.plot_max.x > layout.plot_min.x ? layout.plot_min.x - pad : width - pad;
+  // the widest line sets the size: shrink to the room left of the plot if it must
+  double widest = 0;
+  for (int k = 0; k < count; ++k) widest = std::max(widest, tessellator.text_width(lines[k], h0));
+  const double h = widest > right - pad && widest > 0 ? h0 * (right - pad) / widest : h0;
+  // lines centred in the band as a block
+  const double block = h + (count - 1) * kPitch * h;
+  const double first = 0.5 * (band - block) + h;
   for (int k = 0; k < count; ++k)
-    tessellator.text(lines[k], {x0 + pad, y0 + pad + h + k * pitch}, h, {0.1f, 0.1f, 0.13f, 1});
+    tessellator.text(lines[k], {pad, first + k * kPitch * h}, h, k == 0 ? kInk : kMuted);
+  if (!o.returns.empty()) add_return_plot(o.returns, layout);
+}
+
+void Renderer::Impl::add_return_plot(std::span<const double> returns, const OverlayLayout& layout) {
+  const Vec2 lo = layout.plot_min, hi = layout.plot_max;
+  if (!(hi.x - lo.x > 8) || !(hi.y - lo.y > 8)) return;  // no room
+  const double h = layout.text_height;
+  tessellator.box({0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y)}, {1, 0}, 0.5 * (hi.x - lo.x), 0.5 * (hi.y - lo.y),
+                  {0.93f, 0.945f, 0.97f, 1});
+  // value range: always including 0, so the sign of the return reads at a glance
+  double ymin = 0, ymax = 0;
+  for (double r : returns)
+    if (std::isfinite(r)) {
+      ymin = std::min(ymin, r);
+      ymax = std::max(ymax, r);
+    }
+  if (ymax - ymin < 1e-12) ymax = ymin + 1;
+  const double label_h = std::max(0.72 * h, kMinTextHeight);
+  const double inset = 0.35 * h;
+  // the curve's area: below the caption line, inside the inset
+  const double x0 = lo.x + inset, x1 = hi.x - inset;
+  const double y0 = lo.y + inset + 1.5 * label_h, y1 = hi.y - inset;
+  if (!(y1 - y0 > 2)) return;
+  auto px = [&](size_t k, double r) {
+    const double u = returns.size() > 1 ? static_cast<double>(k) / static_cast<double>(returns.size() - 1) : 1.0;
+    return Vec2{x0 + u * (x1 - x0), y1 - (r - ymin) / (ymax - ymin) * (y1 - y0)};
+  };
+  if (ymin < 0 && ymax > 0) {  // the zero line
+    const double yz = px(0, 0).y;
+    tessellator.box({0.5 * (x0 + x1), yz}, {1, 0}, 0.5 * (x1 - x0), 0.5, {0.62f, 0.64f, 0.7f, 1});
+  }
+  // at most about two points per pixel column
+  const size_t n = returns.size();
+  const size_t columns = static_cast<size_t>(std::max(1.0, 2 * (x1 - x0)));
+  const size_t stride = std::max<size_t>(1, (n + columns - 1) / columns);
+  plot_points.clear();
+  for (size_t k = 0; k < n; k += stride)
+    if (std::isfinite(returns[k])) plot_points.push_back(px(k, returns[k]));
+  if ((n - 1) % stride != 0 && std::isfinite(returns[n - 1])) plot_points.push_back(px(n - 1, returns[n - 1]));
+  constexpr Color kCurve{0.13f, 0.36f, 0.72f, 1};
+  if (plot_points.size() >= 2) tessellator.stroke(plot_points, std::max(1.5, h / 6), false, kCurve);
+  if (!plot_points.empty()) tessellator.disc(plot_points.back(), std::max(1.5, h / 4.5), kCurve);
+  // caption, and the range at the right
+  constexpr Color kLabel{0.3f, 0.32f, 0.38f, 1};
+  tessellator.text("return", {lo.x + inset, lo.y + inset + label_h}, label_h, kLabel);
+  std::snprintf(labels[0], sizeof labels[0], "%.4g to %.4g", ymin, ymax);
+  const double range_w = tessellator.text_width(labels[0], label_h);
+  if (lo.x + inset + tessellator.text_width("return", label_h) + label_h + range_w < x1)
+    tessellator.text(labels[0], {x1 - range_w, lo.y + inset + label_h}, label_h, kLabel);
 }
 
 void Renderer::draw(const Scene& scene, const Overlay& overlay, std::span<uint8_t> rgb) {
@@ -299,8 +457,10 @@ void Renderer::draw(const Scene& scene, const Overlay& overlay, std::span<uint8_
   Impl& m = *impl_;
   m.make_current();
   m.tessellator.clear();
-  m.tessellator.add_scene(scene, fit_view(scene, width_, height_));
-  if (!overlay.empty()) m.add_overlay(overlay, width_, height_);
+  const OverlayLayout layout = overlay_layout(overlay, width_, height_);
+  m.tessellator.add_scene(scene, view_below(scene, width_, height_, layout.band));
+  if (layout.band > 0) m.add_overlay(overlay, layout, width_);
+  m.upload_atlas();
   const auto& vertices = m.tessellator.vertices();
 
   glBindFramebuffer(GL_FRAMEBUFFER, m.samples > 1 ? m.fbo_msaa : m.fbo_resolve);

@@ -16,20 +16,36 @@
 
 namespace cipg {
 
-/// Text drawn in the top-left corner of a frame; a field at its "unset" value is left out.
+/// What a frame shows of its run and episode, drawn in a band above the scene (the scene is fitted
+/// into the rest of the frame, so the band never covers it): identity lines on the left, a plot
+/// of the episode's return so far on the right. A field at its "unset" value is left out.
 struct Overlay {
   std::string environment;  ///< e.g. "pendulum / bullet"; empty = no environment line
-  std::string algorithm;    ///< e.g. "CIPG" or "scripted actions"; empty = none
+  std::string algorithm;    ///< e.g. "cipg-rrc, run 0" or "scripted actions"; empty = none
   int iteration = -1;       ///< learning iteration of the policy; < 0 = none
   int episode = -1;         ///< 1-based episode number; < 0 = none
   int step = -1;            ///< step within the episode; < 0 = none
   /// return so far; NaN = none
   double episode_return = std::numeric_limits<double>::quiet_NaN();
   std::string status;  ///< e.g. "terminated"; empty = none
+  /// The return after 0, 1, ..., k steps of the episode (returns[0] = 0), plotted; empty = no plot.
+  std::span<const double> returns;
 
   /// True when no field is set (nothing is drawn).
   bool empty() const;
 };
+
+/// Where an overlay goes in a frame, pixels.
+struct OverlayLayout {
+  int band = 0;              ///< height of the band above the scene; 0 = no overlay
+  int lines = 0;             ///< text lines in the band
+  double text_height = 0;    ///< cap height of the text before any shrinking to fit the width
+  Vec2 plot_min, plot_max;   ///< the return plot's rectangle (top-left, bottom-right); empty = no plot
+};
+
+/// The layout of `overlay` in a width x height frame; it depends only on which fields are set, so
+/// every frame of an episode has the same band.
+OverlayLayout overlay_layout(const Overlay& overlay, int width, int height);
 
 /// Renderer settings.
 struct RendererOptions {
@@ -39,6 +55,10 @@ struct RendererOptions {
   int samples = 1;
   int gl_major = 3;  ///< lowest core-profile OpenGL version to ask OSMesa for (the shaders need 3.3)
   int gl_minor = 3;
+  /// Font file of the frame text; "" = $CIPG_FONT if set, else DejaVu Sans from default_font_paths()
+  /// (font.h), else the built-in stroke font (capitals only; a warning says so once per process).
+  std::string font;
+  bool stroke_font = false;  ///< true: always the built-in stroke font
 };
 
 /// Smallest and largest frame side the renderer accepts, pixels.
@@ -69,8 +89,10 @@ class Renderer {
   int width() const { return width_; }
   /// Frame height, pixels.
   int height() const { return height_; }
-  /// The world-to-pixel map this renderer applies to `scene`.
-  ViewTransform view(const Scene& scene) const { return fit_view(scene, width_, height_); }
+  /// The world-to-pixel map this renderer applies to `scene` drawn with `overlay` (below its band).
+  ViewTransform view(const Scene& scene, const Overlay& overlay = {}) const;
+  /// The frame text's font, e.g. "DejaVu Sans Book (/usr/share/fonts/...)" or "built-in stroke font".
+  std::string font_description() const;
   /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile)
   /// Mesa 22.3.6".
   std::string gl_info() const;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "render/font.h"
 #include "render/stroke_font.h"
 
 namespace cipg {
@@ -406,8 +407,41 @@ void Tessellator::arrow(Vec2 tail, Vec2 head, double width, Color color) {
   fill_ring(false, width, color);
 }
 
+double Tessellator::text_width(std::string_view text, double height) const {
+  return font_ ? font_->text_width(text, height) : cipg::text_width(text, height);
+}
+
 void Tessellator::text(std::string_view text, Vec2 origin, double height, Color color) {
   if (!(height > 0)) return;
+  if (!font_) {
+    stroke_text(text, origin, height, color);
+    return;
+  }
+  // whole-pixel pen and baseline: each glyph quad covers its atlas bitmap texel for pixel
+  const int size = font_->pixel_size(height);
+  const auto rgba = to_rgba8(color);
+  int pen = static_cast<int>(std::lround(origin.x)) - font_->measure(text, size).left;
+  const int baseline = static_cast<int>(std::lround(origin.y));
+  unsigned previous = 0;
+  for (size_t at = 0; at < text.size();) {
+    const AtlasGlyph& g = font_->glyph(next_code_point(text, at), size);
+    pen += font_->kerning(previous, g.index, size);
+    previous = g.index;
+    if (g.width > 0) {
+      const float x0 = static_cast<float>(pen + g.left), y0 = static_cast<float>(baseline + g.top);
+      const float w = static_cast<float>(g.width), h = static_cast<float>(g.height);
+      const float u0 = static_cast<float>(g.atlas_x), v0 = static_cast<float>(g.atlas_y);
+      auto corner = [&](float dx, float dy) {
+        return PixelVertex{x0 + dx, y0 + dy, rgba, u0 + dx, v0 + dy, kNoEdge, kNoEdge, -1.0f};
+      };
+      const PixelVertex c0 = corner(0, 0), c1 = corner(w, 0), c2 = corner(w, h), c3 = corner(0, h);
+      vertices_.insert(vertices_.end(), {c0, c1, c2, c0, c2, c3});
+    }
+    pen += g.advance;
+  }
+}
+
+void Tessellator::stroke_text(std::string_view text, Vec2 origin, double height, Color color) {
   const double unit = height / kFontCapHeight;
   const double width = kFontStroke * unit;
   for (size_t k = 0; k < text.size(); ++k) {

@@ -14,6 +14,10 @@
 //    alpha falling linearly to 0, the box-filter coverage of a straight edge. Shapes thinner than
 //    a pixel scale their alpha so they keep their ink.
 // Either costs a few triangles, instead of the 4x fill and resolve of MSAA.
+//
+// Text comes from an outline font (font.h) when one is set: one pixel-aligned quad per glyph whose
+// corners carry atlas texel coordinates, marked by radius < 0; the shader reads the glyph's
+// coverage from the atlas texture. Without a font, text is stroked in the built-in stroke font.
 
 #include <array>
 #include <cstdint>
@@ -31,12 +35,14 @@ inline constexpr float kNoEdge = 1e6f;
 
 /// One triangle corner: pixel position (x right, y down), straight (non-premultiplied) RGBA8 and
 /// the analytic-coverage shape it belongs to (see the file comment); plain triangles have none.
+class Font;
+
 struct PixelVertex {
   float x = 0, y = 0;
   std::array<uint8_t, 4> rgba{};
   float u = 0, v = 0;                        ///< this corner in the shape's frame, pixels
   float half_u = kNoEdge, half_v = kNoEdge;  ///< box half-extents along u and v, pixels
-  float radius = 0;                          ///< > 0: a disc of this radius around (u, v) = 0
+  float radius = 0;  ///< > 0: a disc of this radius around (u, v) = 0; < 0: a glyph, (u, v) = atlas texel
 };
 
 /// Triangulates the simple polygon `points` (either orientation, concave allowed, no holes) by ear
@@ -63,6 +69,13 @@ class Tessellator {
  public:
   /// `antialias` adds the edge fringes (turn it off when the target is multisampled).
   explicit Tessellator(bool antialias = true) : antialias_(antialias) {}
+
+  /// Draws text with `font` (not owned; nullptr = the built-in stroke font).
+  void set_font(Font* font) { font_ = font; }
+  /// The outline font in use, or nullptr.
+  Font* font() const { return font_; }
+  /// Width of the ink of `text` at cap height `height` pixels, in the font in use.
+  double text_width(std::string_view text, double height) const;
 
   /// Drops the triangles of the previous frame (keeps capacity).
   void clear() { vertices_.clear(); }
@@ -101,7 +114,10 @@ class Tessellator {
   void fill_ring(bool convex, double thickness, Color color);
   void segment(Vec2 a, Vec2 b, double width, double cap, Color color);
 
+  void stroke_text(std::string_view text, Vec2 origin, double height, Color color);
+
   bool antialias_;
+  Font* font_ = nullptr;
   std::vector<PixelVertex> vertices_;
   std::vector<Vec2> ring_, inner_, outer_;  // fill_ring(): outline, inset and outset
   std::vector<Vec2> points_;                // stroke(): distinct points
