@@ -91,6 +91,14 @@ void Font::set_size(int size) {
 const AtlasGlyph& Font::glyph(char32_t c, int size) {
   const uint64_t key = (static_cast<uint64_t>(size) << 32) | static_cast<uint64_t>(c);
   if (const auto it = glyphs_.find(key); it != glyphs_.end()) return it->second;
+  if (std::find(sizes_.begin(), sizes_.end(), size) == sizes_.end()) {
+    // a new size: rasterise printable ASCII and the middle dot at once, so that frames whose text
+    // changes (step counts, returns) find their glyphs cached and allocate nothing
+    sizes_.push_back(size);
+    for (char32_t a = 32; a < 127; ++a) glyph(a, size);
+    glyph(0xB7, size);
+    if (const auto it = glyphs_.find(key); it != glyphs_.end()) return it->second;
+  }
   set_size(size);
   AtlasGlyph g;
   const FT_Face f = face_->face;

@@ -83,6 +83,7 @@ class Font {
   int current_size_ = 0;
   double cap_ratio_ = 0.73;  // capital height / em, from the font's 'H'
   std::unordered_map<uint64_t, AtlasGlyph> glyphs_;
+  std::vector<int> sizes_;  // sizes whose ASCII glyphs are in the atlas
   std::vector<uint8_t> atlas_;
   int atlas_height_ = 0;
   int shelf_x_ = 0, shelf_y_ = 0, shelf_height_ = 0;  // the row being filled

@@ -119,7 +119,7 @@ namespace {
 constexpr double kPad = 0.6;        // band margins
 constexpr double kPitch = 1.6;      // baseline to baseline
 constexpr double kPlotLines = 3.2;  // the plot's height when there are fewer text lines
-constexpr double kPlotWidth = 0.28;  // the plot's share of the frame width
+constexpr double kPlotWidth = 0.25;  // the plot's share of the frame width
 
 int overlay_lines(const Overlay& o) {
   return int(!o.environment.empty()) + int(!o.algorithm.empty() || o.iteration >= 0) +
@@ -168,6 +168,7 @@ struct Renderer::Impl {
   GLuint atlas = 0;
   uint64_t atlas_uploaded = ~uint64_t{0};
   char lines[3][192] = {};
+  char probe[192] = {};  // add_overlay(): the episode line with stand-in numbers
   char labels[1][64] = {};
   std::vector<Vec2> plot_points;
 
@@ -358,7 +359,7 @@ void Renderer::Impl::add_overlay(const Overlay& o, const OverlayLayout& layout, 
   tessellator.box({0.5 * width, 0.5 * band}, {1, 0}, 0.5 * width, 0.5 * band, {0.985f, 0.985f, 0.98f, 1});
   tessellator.box({0.5 * width, band - 0.5}, {1, 0}, 0.5 * width, 0.5, {0.78f, 0.79f, 0.82f, 1});
 
-  const char* sep = font ? "  \u00b7  " : "   ";  // a middle dot where the font has one
+  const char* sep = font ? " \u00b7 " : "  ";  // a middle dot where the font has one
   int count = 0;
   auto line = [&]() -> char* { return lines[count++]; };
   constexpr size_t kLen = sizeof lines[0];
@@ -389,9 +390,24 @@ void Renderer::Impl::add_overlay(const Overlay& o, const OverlayLayout& layout, 
   }
   const double h0 = layout.text_height, pad = kPad * h0;
   const double right = layout.plot_max.x > layout.plot_min.x ? layout.plot_min.x - pad : width - pad;
-  // the widest line sets the size: shrink to the room left of the plot if it must
+  // The widest line sets the size: shrink to the room left of the plot if it must. The episode
+  // line is measured as a stand-in with wide numbers and a status, so the size stays the same
+  // through an episode whose step count and return grow.
   double widest = 0;
-  for (int k = 0; k < count; ++k) widest = std::max(widest, tessellator.text_width(lines[k], h0));
+  for (int k = 0; k < count; ++k) {
+    const bool episode_line = k == count - 1 && (o.episode >= 0 || o.step >= 0 || !std::isnan(o.episode_return));
+    if (!episode_line) {
+      widest = std::max(widest, tessellator.text_width(lines[k], h0));
+      continue;
+    }
+    size_t n = 0;
+    probe[0] = 0;
+    if (o.episode >= 0) append(probe, n, "episode %d", std::max(o.episode, 10));
+    if (o.step >= 0) append(probe, n, "step %d", std::max(o.step, 1000));
+    if (!std::isnan(o.episode_return)) append(probe, n, "return %s", "-00.00");
+    append(probe, n, "%s", o.status.size() > 10 ? o.status.c_str() : "terminated");
+    widest = std::max(widest, tessellator.text_width(probe, h0));
+  }
   const double h = widest > right - pad && widest > 0 ? h0 * (right - pad) / widest : h0;
   // lines centred in the band as a block
   const double block = h + (count - 1) * kPitch * h;

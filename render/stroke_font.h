@@ -1,6 +1,7 @@
 #pragma once
-// A tiny built-in monospace stroke font (digits, upper-case letters, common symbols), so frames
-// carry text without any font file. Lower-case letters are drawn as upper case.
+// A tiny built-in monospace stroke font (digits, upper-case letters, common symbols): the fallback
+// for frame text when no outline font file is found (font.h). Lower-case letters are drawn as
+// upper case.
 //
 // Glyphs live on a grid of font units: x in [0, 8], y in [0, 12] (y up, baseline 0, cap height 12).
 // A glyph is a list of polylines; each is stroked kFontStroke units wide with square caps.

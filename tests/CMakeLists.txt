@@ -27,6 +27,8 @@ cipg_test(test_stats SOURCES test_stats.cc LIBS cipg_experiments)
 cipg_test(test_plot SOURCES test_plot.cc LIBS cipg_experiments)
 cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_paper)
 add_dependencies(test_experiments cipg)
+cipg_test(test_gallery SOURCES test_gallery.cc cli_harness.cc LIBS cipg_core)
+add_dependencies(test_gallery cipg)
 # The user's view: a toy environment, task and algorithm registered from outside the library.
 cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments)
 cipg_test(test_budget SOURCES test_budget.cc cli_harness.cc LIBS cipg_experiments)

@@ -20,6 +20,7 @@ extern "C" {
 #include "envs/mountain_car.h"
 #include "envs/pendulum.h"
 #include "envs/registry.h"
+#include "render/font.h"
 #include "render/output.h"
 #include "render/png.h"
 #include "render/renderer.h"
@@ -341,24 +342,207 @@ TEST(Renderer, ChainAgentIsAtItsState) {
   }
 }
 
-TEST(Renderer, OverlayDrawsTextInTheTopLeftCorner) {
-  const Scene scene = env_scene("chain", {10});
-  Renderer r(320, 240);
-  const std::vector<uint8_t> plain(r.draw(scene).begin(), r.draw(scene).end());
+// The identity of a policy's run, as `cipg reproduce` writes it into its videos.
+Overlay run_overlay() {
   Overlay o;
-  o.environment = "chain / analytic";
+  o.environment = "pendulum / analytic";
+  o.algorithm = "cipg-rrc (greedy), run 0";
+  o.iteration = 30;
+  o.episode = 1;
   o.step = 12;
-  o.episode_return = 1;
-  const auto with = r.draw(scene, o);
-  double changed_top_left = 0, changed_elsewhere = 0;
-  for (int y = 0; y < 240; ++y)
-    for (int x = 0; x < 320; ++x) {
-      const size_t at = (size_t(y) * 320 + size_t(x)) * 3;
-      const bool differs = with[at] != plain[at] || with[at + 1] != plain[at + 1] || with[at + 2] != plain[at + 2];
-      (x < 200 && y < 60 ? changed_top_left : changed_elsewhere) += differs;
+  o.episode_return = 12;
+  return o;
+}
+
+// The overlay is a band above the scene: below it the frame is the scene drawn alone into the
+// rest of the frame, pixel for pixel; the band itself carries the text.
+TEST(Renderer, OverlayIsABandAboveTheScene) {
+  const Scene scene = env_scene("chain", {10});
+  const Overlay o = run_overlay();
+  const int w = 320, h = 240;
+  const OverlayLayout layout = overlay_layout(o, w, h);
+  ASSERT_GT(layout.band, 20);
+  ASSERT_LT(layout.band, h / 3 + 1);
+  EXPECT_EQ(layout.lines, 3);
+  Renderer full(w, h), rest(w, h - layout.band);
+  const auto with = full.draw(scene, o);
+  const auto alone = rest.draw(scene);
+  int worst = 0;
+  for (int y = layout.band; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      worst = std::max(worst, distance(pixel(with, w, {x + 0.5, y + 0.5}), pixel(alone, w, {x + 0.5, y - layout.band + 0.5})));
+  // Measured 0: the same triangles shifted by a whole number of pixels.
+  EXPECT_LE(worst, kInteriorTolerance);
+  // the view the renderer reports is the one it drew with
+  const ViewTransform v = full.view(scene, o), u = rest.view(scene);
+  EXPECT_DOUBLE_EQ(v.scale, u.scale);
+  EXPECT_NEAR(v.to_pixel({10, 0}).y, u.to_pixel({10, 0}).y + layout.band, 1e-9);
+  int ink = 0;
+  for (int y = 0; y < layout.band; ++y)
+    for (int x = 0; x < w / 2; ++x) ink += distance(pixel(with, w, {x + 0.5, y + 0.5}), kWhite) > 100;
+  EXPECT_GT(ink, 200) << "no text in the band";
+}
+
+// The issue this layout fixes: a translucent panel over the top of an upright pole.
+TEST(Renderer, OverlayLeavesThePoleTopUncovered) {
+  const PendulumParams p;
+  const double pole = 2 * p.half_length, cart_h = 0.25 * pole;
+  for (double x : {-1.5, 0.0, 1.5}) {
+    const Scene scene = env_scene("pendulum", {0, 0, x, 0});
+    Renderer r(480, 360);
+    Overlay o = run_overlay();
+    const std::vector<double> returns(13, 1.0);
+    o.returns = returns;
+    const auto rgb = r.draw(scene, o);
+    const Vec2 top = r.view(scene, o).to_pixel({x, cart_h / 2 + 0.97 * pole});
+    EXPECT_GT(top.y, overlay_layout(o, 480, 360).band) << x;
+    EXPECT_LE(distance(pixel(rgb, 480, top), kPole), kInteriorTolerance) << "pole top at x = " << x;
+  }
+}
+
+// Pixels of the plot rectangle close to the curve's colour.
+std::vector<Vec2> curve_pixels(std::span<const uint8_t> rgb, int width, const OverlayLayout& l) {
+  const Rgb curve = rgb8({0.13f, 0.36f, 0.72f, 1});
+  std::vector<Vec2> found;
+  for (int y = static_cast<int>(l.plot_min.y); y < static_cast<int>(l.plot_max.y); ++y)
+    for (int x = static_cast<int>(l.plot_min.x); x < static_cast<int>(l.plot_max.x); ++x)
+      if (distance(pixel(rgb, width, {x + 0.5, y + 0.5}), curve) <= 8) found.push_back({x + 0.5, y + 0.5});
+  return found;
+}
+
+// The plot draws the return so far: rising returns end top-right, falling ones bottom-right, and
+// the curve spans the plot's width at any episode length.
+TEST(Renderer, ReturnPlotFollowsTheReturns) {
+  const Scene scene = env_scene("mountain_car", {-0.5, 0});
+  Renderer r(480, 360);
+  for (const int steps : {20, 3000}) {
+    std::vector<double> up(static_cast<size_t>(steps) + 1), down(up.size());
+    for (size_t k = 0; k < up.size(); ++k) {
+      up[k] = static_cast<double>(k);
+      down[k] = -static_cast<double>(k);
     }
-  EXPECT_GT(changed_top_left, 300);
-  EXPECT_EQ(changed_elsewhere, 0);
+    for (const bool rising : {true, false}) {
+      Overlay o = run_overlay();
+      o.returns = rising ? up : down;
+      const OverlayLayout l = overlay_layout(o, 480, 360);
+      ASSERT_GT(l.plot_max.x - l.plot_min.x, 100);
+      const std::vector<uint8_t> rgb(r.draw(scene, o).begin(), r.draw(scene, o).end());
+      const auto pts = curve_pixels(rgb, 480, l);
+      ASSERT_GT(pts.size(), 60u) << steps;
+      double x_lo = 1e9, x_hi = -1e9;
+      Vec2 left{1e9, 0}, right{-1e9, 0};
+      for (const Vec2& p : pts) {
+        x_lo = std::min(x_lo, p.x);
+        x_hi = std::max(x_hi, p.x);
+        if (p.x < left.x) left = p;
+        if (p.x > right.x) right = p;
+      }
+      EXPECT_GT(x_hi - x_lo, 0.8 * (l.plot_max.x - l.plot_min.x)) << steps;
+      const double mid = 0.5 * (l.plot_min.y + l.plot_max.y);
+      // y grows downward: a rising curve ends above where it starts
+      if (rising) {
+        EXPECT_LT(right.y, mid) << steps;
+        EXPECT_GT(left.y, mid) << steps;
+      } else {
+        EXPECT_GT(right.y, mid) << steps;
+        EXPECT_LT(left.y, mid) << steps;
+      }
+    }
+  }
+}
+
+// Frame text comes from DejaVu Sans (fonts-dejavu-core, installed by scripts/setup.sh): lower
+// case differs from upper case, and edges carry intermediate coverage (anti-aliasing).
+TEST(Font, TextIsMixedCaseAndAntialiased) {
+  Renderer r(240, 60);
+  ASSERT_NE(r.font_description().find("DejaVu Sans"), std::string::npos)
+      << r.font_description() << ": install fonts-dejavu-core (scripts/setup.sh)";
+  auto draw = [&](const char* text) {
+    Scene s;
+    s.view_min = {0, 0};
+    s.view_max = {4, 1};
+    s.background = {1, 1, 1, 1};
+    s.label({0.1, 0.3}, text, 0.4, {0, 0, 0, 1});
+    const auto rgb = r.draw(s);
+    return std::vector<uint8_t>(rgb.begin(), rgb.end());
+  };
+  const auto lower = draw("episode"), upper = draw("EPISODE");
+  EXPECT_GT(rms(lower, upper), 5.0);
+  int ink = 0, partial = 0;
+  for (size_t i = 0; i < lower.size(); i += 3) {
+    ink += lower[i] < 128;
+    partial += lower[i] > 20 && lower[i] < 235;
+  }
+  EXPECT_GT(ink, 100);
+  EXPECT_GT(partial, ink / 4) << "edges are not anti-aliased";
+  // deterministic: a second renderer with its own atlas draws the same pixels
+  Renderer again(240, 60);
+  Scene s;
+  s.view_min = {0, 0};
+  s.view_max = {4, 1};
+  s.label({0.1, 0.3}, "episode", 0.4, {0, 0, 0, 1});
+  s.background = {1, 1, 1, 1};
+  const auto twice = again.draw(s);
+  EXPECT_TRUE(std::equal(lower.begin(), lower.end(), twice.begin(), twice.end()));
+}
+
+// Scene labels keep their anchor: centred text is centred on its anchor within a pixel, and its
+// measured width is the width of the ink drawn.
+TEST(Font, LabelsAreMeasuredAndAlignedByTheirInk) {
+  Renderer r(400, 100);
+  Scene s;
+  s.view_min = {0, 0};
+  s.view_max = {4, 1};
+  s.background = {1, 1, 1, 1};
+  s.label({2.0, 0.4}, "Return 42", 0.3, {0, 0, 0, 1}, 0.5);
+  const auto rgb = r.draw(s);
+  int x_lo = 400, x_hi = -1;
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 400; ++x)
+      if (rgb[(size_t(y) * 400 + size_t(x)) * 3] < 200) {
+        x_lo = std::min(x_lo, x);
+        x_hi = std::max(x_hi, x);
+      }
+  ASSERT_GE(x_hi, x_lo);
+  EXPECT_NEAR(0.5 * (x_lo + x_hi + 1), 200, 1.5);
+  Font font(default_font_paths()[0]);
+  EXPECT_NEAR(x_hi + 1 - x_lo, font.text_width("Return 42", 30), 2.0);
+  EXPECT_EQ(font.pixel_size(30), static_cast<int>(std::lround(30 / 0.729)));  // DejaVu: capitals 0.729 em
+}
+
+TEST(Font, BadFontFilesAreClearErrors) {
+  RendererOptions missing;
+  missing.font = "/nonexistent/Font.ttf";
+  try {
+    Renderer r(64, 64, missing);
+    ADD_FAILURE() << "a missing font file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("font file '/nonexistent/Font.ttf' does not exist"), std::string::npos)
+        << e.what();
+  }
+  const fs::path not_font = fs::path(testing::make_temp_dir("font")) / "notes.ttf";
+  write_png(not_font, Image{2, 2, std::vector<uint8_t>(12, 0)});
+  RendererOptions wrong;
+  wrong.font = not_font.string();
+  try {
+    Renderer r(64, 64, wrong);
+    ADD_FAILURE() << "a PNG as a font";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a font FreeType can read"), std::string::npos) << e.what();
+  }
+  RendererOptions stroke;
+  stroke.stroke_font = true;
+  EXPECT_EQ(Renderer(64, 64, stroke).font_description(), "built-in stroke font");
+}
+
+TEST(Font, DecodesUtf8) {
+  const std::string text = "a\xc2\xb7\xce\xb2\xe2\x82\xac\xf0\x9f\x98\x80\xff";
+  std::vector<char32_t> got;
+  for (size_t at = 0; at < text.size();) got.push_back(next_code_point(text, at));
+  EXPECT_EQ(got, (std::vector<char32_t>{U'a', 0xB7, 0x3B2, 0x20AC, 0x1F600, 0xFFFD}));
+  size_t at = 0;
+  EXPECT_EQ(next_code_point("\xe2\x82", at), char32_t{0xFFFD});  // truncated: one byte at a time
+  EXPECT_EQ(at, 1u);
 }
 
 TEST(Renderer, CallerOwnedBufferMatchesTheOwnBuffer) {
@@ -481,6 +665,21 @@ TEST(Golden, EnvironmentsMatchTheCommittedImages) {
 }
 
 TEST(Golden, PrimitivesMatchTheCommittedImage) { check_golden("primitives", render_primitives()); }
+
+// A cart-pole frame with the whole overlay (identity, episode line, return plot) at the size of
+// `cipg reproduce`'s videos.
+TEST(Golden, OverlayMatchesTheCommittedImage) {
+  Renderer r(480, 360);
+  Overlay o = run_overlay();
+  o.status = "terminated";
+  std::vector<double> returns(61);
+  for (size_t k = 0; k < returns.size(); ++k) returns[k] = static_cast<double>(k) * (1 - 0.01 * static_cast<double>(k));
+  o.returns = returns;
+  o.episode_return = returns.back();
+  o.step = 60;
+  const auto rgb = r.draw(env_scene("pendulum", {0.1, 0, -0.6, 0}), o);
+  check_golden("overlay", {480, 360, std::vector<uint8_t>(rgb.begin(), rgb.end())});
+}
 
 // The tolerance is not so loose that a small real change passes.
 TEST(GoldenSensitivity, SmallStateChangesExceedTheTolerance) {

@@ -69,6 +69,8 @@ TEST(RenderAllocations, SteadyStateFramesAllocateNothing) {
     overlay.episode = 1;
     overlay.step = 0;
     overlay.episode_return = 0;
+    const std::vector<double> warm_returns(40, 1.0);
+    overlay.returns = warm_returns;  // the plot's point buffer reaches its working size
     std::vector<uint8_t> rgb(160 * 120 * 3);
     VideoWriter mp4(dir / "a.mp4", 160, 120), gif(dir / "a.gif", 160, 120);
     for (const Scene& s : scenes) {  // warm-up: buffers reach their working sizes
@@ -76,10 +78,15 @@ TEST(RenderAllocations, SteadyStateFramesAllocateNothing) {
       mp4.write(rgb);
       gif.write(rgb);
     }
+    std::vector<double> returns;  // the episode recorder's history, capacity reserved up front
+    returns.reserve(41);
     g_allocations = 0;
     g_counting = true;
     for (int k = 0; k < 40; ++k) {
       overlay.step = k;
+      returns.push_back(-0.5 * k);
+      overlay.returns = returns;
+      overlay.episode_return = returns.back();
       overlay.status = k % 2 ? "terminated" : "";  // short strings stay in place
       renderer.draw(scenes[static_cast<size_t>(k) % scenes.size()], overlay, rgb);
       mp4.write(rgb);

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "envs/registry.h"
 #include "render/png.h"
@@ -31,14 +33,34 @@ std::vector<Scene> trajectory_scenes(const std::string& id) {
   return scenes;
 }
 
-Overlay bench_overlay(const std::string& id) {
+// The overlay of a policy's video: identity, episode line and the return plot of `returns`
+// (the first `step` + 1 entries are shown).
+Overlay bench_overlay(const std::string& id, const std::vector<double>& returns = {}) {
   Overlay o;
   o.environment = id + " / analytic";
-  o.algorithm = "scripted actions";
+  o.algorithm = "cipg-rrc (greedy), run 0";
+  o.iteration = 30;
   o.episode = 1;
   o.step = 0;
   o.episode_return = 0;
+  if (!returns.empty()) o.returns = std::span<const double>(returns).first(1);
   return o;
+}
+
+// A return history of one step per scene: -1 per step (the car's reward), as the recorder keeps it.
+std::vector<double> bench_returns(size_t steps) {
+  std::vector<double> r(steps + 1);
+  for (size_t k = 0; k < r.size(); ++k) r[k] = -static_cast<double>(k);
+  return r;
+}
+
+// Sets the overlay's fields for frame i of the trajectory (step count, return, plot).
+void advance_overlay(Overlay& o, const std::vector<double>& returns, size_t i) {
+  o.step = static_cast<int>(i);
+  if (returns.empty()) return;
+  const size_t k = i % (returns.size() - 1);
+  o.returns = std::span<const double>(returns).first(k + 1);
+  o.episode_return = returns[k];
 }
 
 std::filesystem::path temp_path(const std::string& name) {
@@ -50,11 +72,31 @@ void BM_Render_Draw(benchmark::State& state, std::string id) {
   RendererOptions options;
   options.samples = static_cast<int>(state.range(0));
   Renderer renderer(kWidth, kHeight, options);
-  Overlay overlay = bench_overlay(id);
+  const auto returns = bench_returns(scenes.size());
+  Overlay overlay = bench_overlay(id, returns);
   std::vector<uint8_t> rgb(static_cast<size_t>(kWidth) * kHeight * 3);
   size_t i = 0;
   for (auto _ : state) {
-    overlay.step = static_cast<int>(i);
+    advance_overlay(overlay, returns, i);
+    renderer.draw(scenes[i++ % scenes.size()], overlay, rgb);
+    benchmark::DoNotOptimize(rgb.data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// The cost of the frame text: the same frames (overlay and plot) with DejaVu Sans (font = 1) or the
+// built-in stroke font (font = 0), and with no overlay at all (font = -1).
+void BM_Render_DrawText(benchmark::State& state, std::string id) {
+  const auto scenes = trajectory_scenes(id);
+  RendererOptions options;
+  options.stroke_font = state.range(0) == 0;
+  Renderer renderer(kWidth, kHeight, options);
+  const auto returns = bench_returns(scenes.size());
+  Overlay overlay = state.range(0) < 0 ? Overlay{} : bench_overlay(id, returns);
+  std::vector<uint8_t> rgb(static_cast<size_t>(kWidth) * kHeight * 3);
+  size_t i = 0;
+  for (auto _ : state) {
+    if (state.range(0) >= 0) advance_overlay(overlay, returns, i);
     renderer.draw(scenes[i++ % scenes.size()], overlay, rgb);
     benchmark::DoNotOptimize(rgb.data());
   }
@@ -65,7 +107,8 @@ void BM_Render_Draw(benchmark::State& state, std::string id) {
 void BM_Render_DrawEncode(benchmark::State& state, std::string id, std::string ext, std::string preset) {
   const auto scenes = trajectory_scenes(id);
   Renderer renderer(kWidth, kHeight);
-  Overlay overlay = bench_overlay(id);
+  const auto returns = bench_returns(scenes.size());
+  Overlay overlay = bench_overlay(id, returns);
   std::vector<uint8_t> rgb(static_cast<size_t>(kWidth) * kHeight * 3);
   const auto path = temp_path(id + ext);
   VideoOptions options;
@@ -74,7 +117,7 @@ void BM_Render_DrawEncode(benchmark::State& state, std::string id, std::string e
     VideoWriter writer(path, kWidth, kHeight, options);
     size_t i = 0;
     for (auto _ : state) {
-      overlay.step = static_cast<int>(i);
+      advance_overlay(overlay, returns, i);
       renderer.draw(scenes[i++ % scenes.size()], overlay, rgb);
       writer.write(rgb);
     }
@@ -134,6 +177,12 @@ const bool registered = [] {
         ->Arg(1)
         ->Arg(2)
         ->Arg(4)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_Render_DrawText/" + id).c_str(), BM_Render_DrawText, id)
+        ->ArgName("font")
+        ->Arg(-1)
+        ->Arg(0)
+        ->Arg(1)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_Render_DrawEncodeH264/" + id).c_str(), BM_Render_DrawEncode, id, ".mp4",
                                  "ultrafast")
