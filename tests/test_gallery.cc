@@ -15,16 +15,14 @@
 namespace cipg {
 namespace {
 namespace fs = std::filesystem;
-using testing::make_temp_dir;
 using testing::read_text;
-using testing::run_cipg;
 
 // One tiny reproduction (with its videos) shared by the tests of this file.
 class Gallery : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    out_ = new fs::path(fs::path(make_temp_dir("gallery")) / "out");
-    const auto r = run_cipg({"reproduce", "--profile", "tiny", "--no-progress", "-o", out_->string()});
+    out_ = new fs::path(fs::path(testing::make_temp_dir("gallery")) / "out");
+    const auto r = testing::run_cipg({"reproduce", "--profile", "tiny", "--no-progress", "-o", out_->string()});
     status_ = r.exit_code;
     err_ = new std::string(r.err);
   }

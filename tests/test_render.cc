@@ -453,20 +453,25 @@ TEST(Renderer, ReturnPlotFollowsTheReturns) {
 
 // Frame text comes from DejaVu Sans (fonts-dejavu-core, installed by scripts/setup.sh): lower
 // case differs from upper case, and edges carry intermediate coverage (anti-aliasing).
+// A white scene of 4 x 1 world units with one black label.
+Scene text_scene(const char* text, Vec2 anchor, double height, double align = 0) {
+  Scene s;
+  s.view_min = {0, 0};
+  s.view_max = {4, 1};
+  s.background = {1, 1, 1, 1};
+  s.label(anchor, text, height, {0, 0, 0, 1}, align);
+  return s;
+}
+
 TEST(Font, TextIsMixedCaseAndAntialiased) {
   Renderer r(240, 60);
   ASSERT_NE(r.font_description().find("DejaVu Sans"), std::string::npos)
       << r.font_description() << ": install fonts-dejavu-core (scripts/setup.sh)";
-  auto draw = [&](const char* text) {
-    Scene s;
-    s.view_min = {0, 0};
-    s.view_max = {4, 1};
-    s.background = {1, 1, 1, 1};
-    s.label({0.1, 0.3}, text, 0.4, {0, 0, 0, 1});
-    const auto rgb = r.draw(s);
+  auto draw = [&](Renderer& with, const char* text) {
+    const auto rgb = with.draw(text_scene(text, {0.1, 0.3}, 0.4));
     return std::vector<uint8_t>(rgb.begin(), rgb.end());
   };
-  const auto lower = draw("episode"), upper = draw("EPISODE");
+  const auto lower = draw(r, "episode"), upper = draw(r, "EPISODE");
   EXPECT_GT(rms(lower, upper), 5.0);
   int ink = 0, partial = 0;
   for (size_t i = 0; i < lower.size(); i += 3) {
@@ -477,25 +482,14 @@ TEST(Font, TextIsMixedCaseAndAntialiased) {
   EXPECT_GT(partial, ink / 4) << "edges are not anti-aliased";
   // deterministic: a second renderer with its own atlas draws the same pixels
   Renderer again(240, 60);
-  Scene s;
-  s.view_min = {0, 0};
-  s.view_max = {4, 1};
-  s.label({0.1, 0.3}, "episode", 0.4, {0, 0, 0, 1});
-  s.background = {1, 1, 1, 1};
-  const auto twice = again.draw(s);
-  EXPECT_TRUE(std::equal(lower.begin(), lower.end(), twice.begin(), twice.end()));
+  EXPECT_EQ(draw(again, "episode"), lower);
 }
 
 // Scene labels keep their anchor: centred text is centred on its anchor within a pixel, and its
 // measured width is the width of the ink drawn.
 TEST(Font, LabelsAreMeasuredAndAlignedByTheirInk) {
   Renderer r(400, 100);
-  Scene s;
-  s.view_min = {0, 0};
-  s.view_max = {4, 1};
-  s.background = {1, 1, 1, 1};
-  s.label({2.0, 0.4}, "Return 42", 0.3, {0, 0, 0, 1}, 0.5);
-  const auto rgb = r.draw(s);
+  const auto rgb = r.draw(text_scene("Return 42", {2.0, 0.4}, 0.3, 0.5));
   int x_lo = 400, x_hi = -1;
   for (int y = 0; y < 100; ++y)
     for (int x = 0; x < 400; ++x)
@@ -510,26 +504,26 @@ TEST(Font, LabelsAreMeasuredAndAlignedByTheirInk) {
   EXPECT_EQ(font.pixel_size(30), static_cast<int>(std::lround(30 / 0.729)));  // DejaVu: capitals 0.729 em
 }
 
+// The message of the InputError a Renderer with `options` throws ("" if it throws none).
+std::string renderer_error(const RendererOptions& options) {
+  try {
+    Renderer r(64, 64, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(Font, BadFontFilesAreClearErrors) {
   RendererOptions missing;
   missing.font = "/nonexistent/Font.ttf";
-  try {
-    Renderer r(64, 64, missing);
-    ADD_FAILURE() << "a missing font file";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("font file '/nonexistent/Font.ttf' does not exist"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_NE(renderer_error(missing).find("font file '/nonexistent/Font.ttf' does not exist"), std::string::npos)
+      << renderer_error(missing);
   const fs::path not_font = fs::path(testing::make_temp_dir("font")) / "notes.ttf";
   write_png(not_font, Image{2, 2, std::vector<uint8_t>(12, 0)});
   RendererOptions wrong;
   wrong.font = not_font.string();
-  try {
-    Renderer r(64, 64, wrong);
-    ADD_FAILURE() << "a PNG as a font";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("is not a font FreeType can read"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(renderer_error(wrong).find("is not a font FreeType can read"), std::string::npos) << renderer_error(wrong);
   RendererOptions stroke;
   stroke.stroke_font = true;
   EXPECT_EQ(Renderer(64, 64, stroke).font_description(), "built-in stroke font");
