@@ -430,7 +430,12 @@ void Renderer::Impl::add_return_plot(std::span<const double> returns, const Over
       ymin = std::min(ymin, r);
       ymax = std::max(ymax, r);
     }
-  if (ymax - ymin < 1e-12) ymax = ymin + 1;
+  // an all-zero return so far: the line at mid-height, captioned "0"
+  const bool flat = ymax - ymin < 1e-12;
+  if (flat) {
+    ymin -= 1;
+    ymax += 1;
+  }
   const double label_h = std::max(0.72 * h, kMinTextHeight);
   const double inset = 0.35 * h;
   // the curve's area: below the caption line, inside the inset
@@ -441,7 +446,7 @@ void Renderer::Impl::add_return_plot(std::span<const double> returns, const Over
     const double u = returns.size() > 1 ? static_cast<double>(k) / static_cast<double>(returns.size() - 1) : 1.0;
     return Vec2{x0 + u * (x1 - x0), y1 - (r - ymin) / (ymax - ymin) * (y1 - y0)};
   };
-  if (ymin < 0 && ymax > 0) {  // the zero line
+  if (!flat && ymin < 0 && ymax > 0) {  // the zero line
     const double yz = px(0, 0).y;
     tessellator.box({0.5 * (x0 + x1), yz}, {1, 0}, 0.5 * (x1 - x0), 0.5, {0.62f, 0.64f, 0.7f, 1});
   }
@@ -453,13 +458,19 @@ void Renderer::Impl::add_return_plot(std::span<const double> returns, const Over
   for (size_t k = 0; k < n; k += stride)
     if (std::isfinite(returns[k])) plot_points.push_back(px(k, returns[k]));
   if ((n - 1) % stride != 0 && std::isfinite(returns[n - 1])) plot_points.push_back(px(n - 1, returns[n - 1]));
+  // before the first step: a level line across the plot, so the first frame already shows the
+  // curve's colours (a GIF's palette is built from its first frame)
+  if (n == 1 && plot_points.size() == 1) plot_points.insert(plot_points.begin(), Vec2{x0, plot_points[0].y});
   constexpr Color kCurve{0.13f, 0.36f, 0.72f, 1};
   if (plot_points.size() >= 2) tessellator.stroke(plot_points, std::max(1.5, h / 6), false, kCurve);
   if (!plot_points.empty()) tessellator.disc(plot_points.back(), std::max(1.5, h / 4.5), kCurve);
   // caption, and the range at the right
   constexpr Color kLabel{0.3f, 0.32f, 0.38f, 1};
   tessellator.text("return", {lo.x + inset, lo.y + inset + label_h}, label_h, kLabel);
-  std::snprintf(labels[0], sizeof labels[0], "%.4g to %.4g", ymin, ymax);
+  if (flat)
+    std::snprintf(labels[0], sizeof labels[0], "0");
+  else
+    std::snprintf(labels[0], sizeof labels[0], "%.4g to %.4g", ymin, ymax);
   const double range_w = tessellator.text_width(labels[0], label_h);
   if (lo.x + inset + tessellator.text_width("return", label_h) + label_h + range_w < x1)
     tessellator.text(labels[0], {x1 - range_w, lo.y + inset + label_h}, label_h, kLabel);
