@@ -13,10 +13,10 @@ bool render_episodes(Environment& env, const std::function<int(std::span<const d
   const int step_limit = o.max_steps < 0 ? spec.max_episode_steps : o.max_steps;
   Scene scene;
   Overlay overlay;
-  // the return after each step of the current episode, for the overlay's plot; grows during the
-  // first episode only (capacity is kept), so later frames allocate nothing
+  // the return after each step of the current episode, for the overlay's plot; reserved for the
+  // step limit (up to 65536 steps), so frames allocate nothing
   std::vector<double> returns;
-  returns.reserve(static_cast<size_t>(std::clamp(step_limit, 0, 1 << 16)) + 1);
+  if (o.overlay) returns.reserve(static_cast<size_t>(std::clamp(step_limit, 0, 1 << 16)) + 1);
   if (o.overlay) {
     overlay.environment = o.environment_label;
     overlay.algorithm = o.algorithm_label;
