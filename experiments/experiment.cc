@@ -82,7 +82,7 @@ unsigned long long run_seed(const ExperimentSpec& spec, int run) {
 }
 
 RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going, bool* complete,
-                         const std::function<void(int)>& on_iteration) {
+                         const IterationObserver& on_iteration) {
   RunResult result;
   result.run = run;
   result.seed = run_seed(spec, run);
@@ -128,6 +128,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   };
 
   evaluate(0);
+  if (!interrupted && on_iteration) on_iteration(result.iterations.back());
   Eigen::MatrixXd last_completed_policy = algorithm->policy().parameters();
   bool finished = !interrupted;
   for (int it = 1; it <= spec.iterations && finished; ++it) {
@@ -154,7 +155,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       finished = false;
       break;
     }
-    if (on_iteration) on_iteration(it);
+    if (on_iteration) on_iteration(result.iterations.back());
   }
   result.final_policy = std::move(last_completed_policy);  // a diverged iteration's U may be non-finite
   if (complete) *complete = finished;

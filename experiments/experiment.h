@@ -84,11 +84,15 @@ struct RunResult {
 /// Seed of run `run` of an experiment: shared by every algorithm (common random numbers).
 unsigned long long run_seed(const ExperimentSpec& spec, int run);
 
+/// Called with the metrics of each evaluated iteration (0, the initial policy, first) as soon as
+/// they are known; for progress displays and live logs (they change nothing of the run).
+using IterationObserver = std::function<void(const IterationMetrics&)>;
+
 /// Runs run `run` of `spec`; `keep_going` is polled between iterations, and the interrupt flag
 /// (core/interrupt.h) inside training and evaluation every 1024 samples or steps; either abandons
 /// the run, which is then reported with fewer iterations and `complete` false.
 RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going,
-                         bool* complete = nullptr, const std::function<void(int)>& on_iteration = {});
+                         bool* complete = nullptr, const IterationObserver& on_iteration = {});
 
 /// Per-thread CPU time in seconds.
 double thread_cpu_seconds();

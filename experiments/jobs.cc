@@ -1,9 +1,11 @@
 #include "experiments/jobs.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "core/error.h"
 #include "core/io.h"
+#include "experiments/live_metrics.h"
 #include "experiments/metrics.h"
 #include "experiments/plot.h"
 #include "experiments/results_io.h"
@@ -162,6 +164,24 @@ void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunR
   ++progress.computed;
 }
 
+std::vector<std::string> compute_missing_runs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress,
+                                              const RunnerOptions& options) {
+  std::vector<std::unique_ptr<LiveMetricsLog>> logs(jobs.size());
+  for (size_t j = 0; j < jobs.size(); ++j) logs[j] = std::make_unique<LiveMetricsLog>(jobs[j].dir);
+  RunnerOptions runner = options;
+  runner.on_iteration = [&](size_t i, const IterationMetrics& m) {
+    const size_t j = progress.task_job[i];
+    logs[j]->append(jobs[j].spec, progress.tasks[i].run, m);
+    if (options.on_iteration) options.on_iteration(i, m);
+  };
+  run_tasks(progress.tasks, runner,
+            [&](size_t i, RunResult&& r) { store_finished_run(jobs, progress.task_job[i], std::move(r), progress); });
+  std::vector<std::string> warnings;
+  for (const auto& log : logs)
+    if (!log->warning().empty()) warnings.push_back(log->warning());
+  return warnings;
+}
+
 namespace {
 
 // A finished run read back from its record (written by store_finished_run or found on resume);
@@ -269,14 +289,16 @@ void mark_folder_failed(const fs::path& dir, const std::string& failure, const s
 JobsOutcome execute_jobs(const std::vector<ExperimentJob>& jobs, const RunnerOptions& options, bool resume,
                          bool figures, bool keep_runs) {
   JobsProgress progress = prepare_jobs(jobs, resume);
+  std::vector<std::string> log_warnings;
   try {
-    run_tasks(progress.tasks, options,
-              [&](size_t i, RunResult&& r) { store_finished_run(jobs, progress.task_job[i], std::move(r), progress); });
+    log_warnings = compute_missing_runs(jobs, progress, options);
   } catch (const std::exception& e) {
     mark_jobs_failed(jobs, progress, e.what());
     throw;
   }
-  return finish_jobs(jobs, progress, figures, keep_runs);
+  JobsOutcome outcome = finish_jobs(jobs, progress, figures, keep_runs);
+  outcome.warnings.insert(outcome.warnings.end(), log_warnings.begin(), log_warnings.end());
+  return outcome;
 }
 
 }  // namespace cipg

@@ -14,6 +14,7 @@
 //   raw.csv runs.csv summary.csv   tables (see write_result_tables)
 //   figures/*.png|svg   per-iteration metrics with 95% intervals (if figures are requested)
 //   STATUS              "complete", or what is missing
+//   metrics.jsonl       live log: one JSON line per evaluated iteration (not a result; see live_metrics.h)
 
 #include <filesystem>
 #include <functional>
@@ -83,6 +84,12 @@ JobsProgress prepare_jobs(const std::vector<ExperimentJob>& jobs, bool resume, c
 /// not kept: finish_jobs reads the record back).
 void store_finished_run(const std::vector<ExperimentJob>& jobs, size_t job, RunResult&& result,
                         JobsProgress& progress);
+
+/// Computes progress.tasks on a pool of threads (run_tasks), storing each finished run
+/// (store_finished_run) and appending every evaluated iteration to its job's live log
+/// dir/metrics.jsonl (experiments/live_metrics.h); returns a warning per log that had to stop.
+std::vector<std::string> compute_missing_runs(const std::vector<ExperimentJob>& jobs, JobsProgress& progress,
+                                              const RunnerOptions& options);
 
 /// Called for each finished run of a complete job, in run order, while its tables are written (the
 /// run is read back from its record and dropped afterwards unless keep_runs).

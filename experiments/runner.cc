@@ -1,34 +1,18 @@
 #include "experiments/runner.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <mutex>
 #include <exception>
 #include <numeric>
 #include <thread>
 
+#include "core/progress.h"
 #include "core/thread_pool.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
 
 namespace cipg {
-namespace {
-
-std::string format_duration(double seconds) {
-  if (!(seconds >= 0) || seconds > 1e7) return "--:--";
-  const long s = static_cast<long>(seconds + 0.5);
-  char buf[32];
-  if (s >= 3600)
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-  return buf;
-}
-
-}  // namespace
 
 int resolve_threads(int requested) {
   if (requested > 0) return requested;
@@ -60,17 +44,10 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
   std::mutex lock;
   size_t completed = 0;
   double done_cost = 0;  // completed runs plus finished iterations of running ones (under lock)
-  const bool draw = options.progress && isatty(STDERR_FILENO);
-  const auto start = std::chrono::steady_clock::now();
-  std::string current;
-
-  auto redraw = [&] {
-    if (!draw) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = done_cost > 0 ? elapsed * (total_cost - done_cost) / done_cost : -1;
-    std::fprintf(stderr, "\r\033[K%s runs %zu/%zu  %s  elapsed %s  remaining ~%s", options.label.c_str(), completed,
-                 tasks.size(), current.c_str(), format_duration(elapsed).c_str(), format_duration(eta).c_str());
-    std::fflush(stderr);
+  Progress progress(options.label.empty() ? "runs" : options.label, static_cast<long long>(tasks.size()), "runs",
+                    progress_options(options.progress));
+  auto report = [&](const std::string& detail) {
+    progress.update(static_cast<long long>(completed), detail, total_cost > 0 ? done_cost / total_cost : -1);
   };
 
   auto work = [&] {
@@ -84,30 +61,26 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
       bool complete = false;
       RunResult r = run_experiment(
           *task.spec, task.run, [] { return !interrupt_requested(); }, &complete,
-          [&](int it) {
+          [&](const IterationMetrics& m) {
             std::lock_guard<std::mutex> g(lock);
+            if (options.on_iteration) options.on_iteration(i, m);
+            if (m.iteration == 0) return;  // the initial policy's evaluation: no training credited
             done_cost += per_iteration;
             credited += per_iteration;
-            current = task.spec->name() + " run " + std::to_string(task.run) + " iteration " + std::to_string(it) +
-                      "/" + std::to_string(task.spec->iterations);
-            redraw();
+            report(task.spec->name() + " run " + std::to_string(task.run) + " iteration " +
+                   std::to_string(m.iteration) + "/" + std::to_string(task.spec->iterations));
           });
       std::lock_guard<std::mutex> g(lock);
       if (!complete) return;  // abandoned on interrupt: not delivered
       done_cost += cost[i] - credited;
       ++completed;
       on_done(i, std::move(r));
-      redraw();
+      report(task.spec->name() + " run " + std::to_string(task.run) + " finished");
     }
   };
   const int threads = std::min<int>(resolve_threads(options.threads), static_cast<int>(std::max<size_t>(1, tasks.size())));
-  try {
-    run_workers(threads, work, request_interrupt);
-  } catch (...) {
-    if (draw) std::fprintf(stderr, "\n");
-    throw;
-  }
-  if (draw) std::fprintf(stderr, "\n");
+  run_workers(threads, work, request_interrupt);  // on an error, ~Progress ends the line
+  progress.finish(interrupt_requested() ? "interrupted" : "");
   return completed;
 }
 

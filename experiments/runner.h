@@ -22,8 +22,11 @@ struct RunTask {
 /// How to execute a task list.
 struct RunnerOptions {
   int threads = 0;         ///< 0 = all hardware threads
-  bool progress = true;    ///< draw a progress line on stderr when it is a terminal
-  std::string label;       ///< prefix of the progress line
+  bool progress = true;    ///< progress on stderr (core/progress.h: redrawn on a terminal, lines elsewhere)
+  std::string label;       ///< what the progress line is of ("run", "reproduce", "sweep")
+  /// Called with (task index, metrics) for every evaluated iteration of every task, serialised
+  /// under the runner's lock, as soon as the iteration is done (live logs); may be empty.
+  std::function<void(size_t, const IterationMetrics&)> on_iteration;
 };
 
 /// Executes `tasks` in parallel (largest first); `on_done(index, result)` is called once per

@@ -234,14 +234,15 @@ SweepOutcome run_sweep(const SweepPlan& plan, const fs::path& out, const SweepOp
   JobsProgress progress = prepare_jobs(jobs, options.resume, owned);
   RunnerOptions runner = options.runner;
   if (runner.label.empty()) runner.label = "sweep";
+  std::vector<std::string> log_warnings;
   try {
-    run_tasks(progress.tasks, runner, [&](size_t i, RunResult&& r) {
-      store_finished_run(jobs, progress.task_job[i], std::move(r), progress);
-    });
+    log_warnings = compute_missing_runs(jobs, progress, runner);
   } catch (...) {  // a full disk: the cells and the sweep say "incomplete" with the reason
     fail_sweep(plan, out, jobs, progress, std::current_exception());
   }
-  return finish_sweep(plan, out, jobs, progress, options);
+  SweepOutcome outcome = finish_sweep(plan, out, jobs, progress, options);
+  outcome.warnings.insert(outcome.warnings.end(), log_warnings.begin(), log_warnings.end());
+  return outcome;
 }
 
 SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>& parts, bool figures) {

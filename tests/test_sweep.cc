@@ -435,7 +435,7 @@ TEST(SweepCli, BadSweepFileExitsWithCodeTwoNamingTheFile) {
 TEST(SweepLocal, WritesCellsTidySummaryAndFigures) {
   const std::string dir = make_temp_dir("sweep_local");
   write_text(dir + "/s.toml", kSweep);
-  const auto r = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/out"});
+  const auto r = run_cipg({"sweep", dir + "/s.toml", "--quiet", "-o", dir + "/out"});  // no progress lines
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "cipg: sweep of 8 cells: 16 runs (16 computed, 0 reused); results in " + dir + "/out\n");
   const fs::path out = fs::path(dir) / "out";
