@@ -123,7 +123,7 @@ std::vector<Crossing> find_crossings(const Fig2Result& r) {
 
 }  // namespace
 
-Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads) {
+Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads, const std::function<void(int)>& on_run) {
   require_input(p.record_every <= p.samples, "figure fig2: record_every (" + std::to_string(p.record_every) +
                                                   ") must not exceed samples (" + std::to_string(p.samples) +
                                                   "): no norm would be recorded");
@@ -131,11 +131,15 @@ Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads
   std::vector<std::vector<std::vector<std::pair<double, double>>>> per_run(static_cast<size_t>(p.runs));
   std::atomic<int> next{0};
   std::atomic<bool> failed{false};
+  std::atomic<int> finished{0};
   run_workers(
       std::min(resolve_threads(threads), p.runs),
       [&] {
-        for (int r = next++; r < p.runs && !failed && !interrupt_requested(); r = next++)
+        for (int r = next++; r < p.runs && !failed && !interrupt_requested(); r = next++) {
           per_run[static_cast<size_t>(r)] = one_run(p, env_params, derive_seed(p.seed, 0xF162, static_cast<uint64_t>(r)));
+          const int n = ++finished;
+          if (on_run) on_run(n);
+        }
       },
       [&] { failed = true; });
   if (interrupt_requested()) throw Interrupted();  // some runs are missing or cut short

@@ -4,6 +4,7 @@
 // critic of a run consumes the same sample stream (common random numbers).
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,8 +58,10 @@ struct Fig2Result {
   const NormCurve& curve(const std::string& critic) const;
 };
 
-/// Runs the experiment (runs in parallel on `threads`, results independent of it).
-Fig2Result run_fig2(const Fig2Params& params, const ParamMap& env_params, int threads);
+/// Runs the experiment (runs in parallel on `threads`, results independent of it);
+/// `on_run(finished)` (thread-safe, may be empty) is called as each run ends, for progress.
+Fig2Result run_fig2(const Fig2Params& params, const ParamMap& env_params, int threads,
+                    const std::function<void(int)>& on_run = {});
 
 /// Writes config.toml, norms.csv, crossings.csv and fig2.{dat,gp,png,svg} into `dir`; returns warnings.
 std::vector<std::string> write_fig2(const std::filesystem::path& dir, const Fig2Params& params,

@@ -14,6 +14,7 @@
 #include "core/interrupt.h"
 #include "core/io.h"
 #include "core/output_folder.h"
+#include "core/progress.h"
 #include "envs/registry.h"
 #include "experiments/budget.h"
 #include "experiments/config_file.h"
@@ -80,8 +81,11 @@ ParamMap profile_overrides(const ReproduceProfile& p, const Task& task, unsigned
 
 std::string reproduce_config_text(const ReproduceOptions& o, const ReproduceProfile& p) {
   std::ostringstream s;
+  // TOML integers are int64: a seed from 2^63 up is written as a string of its digits
+  const std::string seed_text =
+      o.seed > 9223372036854775807ULL ? "\"" + std::to_string(o.seed) + "\"" : std::to_string(o.seed);
   s << "# cipg reproduce invocation\nprofile = \"" << p.name << "\"\nbackend = \"" << o.backend
-    << "\"\nseed = " << o.seed << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << '\n';
+    << "\"\nseed = " << seed_text << "\nruns = " << p.runs << "\neval_episodes = " << p.eval_episodes << '\n';
   for (const auto& id : paper_task_ids()) {
     const Task& task = find_task(id);
     s << id << "_iterations = " << p.task_iterations(task) << '\n'
@@ -194,7 +198,8 @@ int reproduce(const ReproduceOptions& o) {
     // --- Fig. 2 (fast; recomputed on resume, deterministic) -------------------------------------
     std::optional<Fig2Result> fig2_computed;
     try {
-      fig2_computed = run_fig2(fig2, {}, o.threads);
+      Progress fig2_progress("reproduce: Fig. 2", fig2.runs, "runs", progress_options(o.progress));
+      fig2_computed = run_fig2(fig2, {}, o.threads, [&](int n) { fig2_progress.update(n, ""); });
     } catch (const Interrupted&) {
       return stop_interrupted("during Fig. 2", "", 0);
     }
@@ -204,7 +209,7 @@ int reproduce(const ReproduceOptions& o) {
     RunnerOptions ro;
     ro.threads = o.threads;
     ro.progress = o.progress;
-    ro.label = "reproduce";
+    ro.label = "reproduce: runs";
     JobsOutcome outcome = execute_jobs(jobs, ro, o.resume, /*figures=*/false);
     for (auto& w : outcome.warnings) warnings.push_back(w);
 
@@ -231,8 +236,14 @@ int reproduce(const ReproduceOptions& o) {
     ctx.jobs = &report_jobs;
     ctx.computed = outcome.computed;
     ctx.reused = outcome.reused;
-    for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
-    for (auto& w : report::write_performance_profiles(ctx)) warnings.push_back(w);
+    {
+      Progress figures("reproduce: figures", 2, "steps", progress_options(o.progress));
+      figures.update(0, "the paper's figures");
+      for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
+      figures.update(1, "performance profiles");
+      for (auto& w : report::write_performance_profiles(ctx)) warnings.push_back(w);
+      figures.update(2, "");
+    }
     if (interrupt_requested())
       return stop_interrupted("while drawing the figures", "  the figures and REPORT.md\n", outcome.computed);
     if (o.make_videos) {

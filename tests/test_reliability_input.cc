@@ -381,7 +381,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFlag{"render_seed_negative", {"render", "--env", "chain", "--actions", "1", "--seed", "-1", "-o", "@DIR/x.gif"},
                 "--seed: '-1' is invalid; expected an integer in [0, 18446744073709551615]"},
         BadFlag{"reproduce_seed_beyond_type", {"reproduce", "--profile", "tiny", "--seed", "18446744073709551621", "-o", "@DIR/o"},
-                "--seed: '18446744073709551621' is invalid; expected an integer in [0, 9223372036854775807]"},
+                "--seed: '18446744073709551621' is invalid; expected an integer in [0, 18446744073709551615]"},
         BadFlag{"reproduce_seed_negative", {"reproduce", "--profile", "tiny", "--seed", "-1", "-o", "@DIR/o"},
                 "--seed: '-1' is invalid"},
         BadFlag{"run_runs_hex", run_with({"--runs", "0x10"}), "--runs: '0x10' is not a decimal integer"},

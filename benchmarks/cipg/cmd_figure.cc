@@ -3,6 +3,7 @@
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "core/progress.h"
 #include "paper/fig2.h"
 
 namespace cipg::cli {
@@ -13,7 +14,9 @@ int run_figure(const FigureOptions& o) {
   const ParamMap env_params = parse_assignments(o.env_params, "--env-param");
   const Fig2Params params = make_params<Fig2Params>(parse_assignments(o.params, "--set"), "figure fig2");
   const std::string out = o.out.empty() ? default_output_folder("fig2") : o.out;
-  const Fig2Result result = run_fig2(params, env_params, o.threads);
+  Progress progress("figure fig2", params.runs, "runs", progress_options(o.progress));
+  const Fig2Result result = run_fig2(params, env_params, o.threads, [&](int n) { progress.update(n, ""); });
+  progress.finish();
   for (const auto& w : write_fig2(out, params, env_params, result)) std::cerr << "cipg: warning: " << w << '\n';
   StandardOutput stdout_file;
   std::ostream& text = stdout_file.stream();

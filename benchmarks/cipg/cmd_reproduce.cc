@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -8,6 +9,8 @@
 #include "paper/reproduce.h"
 #include "experiments/results_io.h"
 #include "core/interrupt.h"
+#include "core/progress.h"
+#include "experiments/headline.h"
 #include "render/episodes.h"
 
 namespace cipg::cli {
@@ -15,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // One evaluation episode of run 0's final policy of selected experiments, as MP4 videos.
-std::vector<std::pair<std::string, std::string>> render_final_policies(const fs::path& out) {
+std::vector<std::pair<std::string, std::string>> render_final_policies(const fs::path& out, bool show_progress) {
   struct Clip {
     std::string experiment;  // folder, relative to out
     std::string title;
@@ -34,10 +37,15 @@ std::vector<std::pair<std::string, std::string>> render_final_policies(const fs:
   std::vector<std::pair<std::string, std::string>> made;
   std::unique_ptr<Renderer> renderer;
   ensure_writable_directory(out / "videos", "output folder");
+  std::vector<const Clip*> present;  // the clips whose experiment ran (physics ones only with --backend physics)
   for (const Clip& c : clips) {
-    const fs::path policy_path = policy_file_path(out / c.experiment, 0);
     std::error_code ec;
-    if (!fs::exists(policy_path, ec)) continue;
+    if (fs::exists(policy_file_path(out / c.experiment, 0), ec)) present.push_back(&c);
+  }
+  Progress progress("reproduce: videos", static_cast<long long>(present.size()), "videos", progress_options(show_progress));
+  for (size_t k = 0; k < present.size(); ++k) {
+    const Clip& c = *present[k];
+    const fs::path policy_path = policy_file_path(out / c.experiment, 0);
     const PolicyFile policy = read_policy_file(policy_path);
     auto env = make_environment(policy.spec.env, policy.spec.backend, policy.spec.env_params);
     const bool greedy = policy.spec.evaluation.greedy;
@@ -56,12 +64,36 @@ std::vector<std::pair<std::string, std::string>> render_final_policies(const fs:
     const fs::path file = out / "videos" / (name + ".mp4");
     auto sink = open_frame_sink(file.string(), 480, 360, video);
     render_episodes(*env, policy_actions(policy, env->spec(), greedy, derive_seed(policy.spec.seed, 0x71E)), options,
-                    *renderer, *sink, [] { return !interrupt_requested(); });
+                    *renderer, *sink, [&] {
+                      const double within = std::min(1.0, sink->frames() / (c.max_steps + 1.0));
+                      progress.update(static_cast<long long>(k),
+                                      c.experiment + " frame " + std::to_string(sink->frames()),
+                                      (static_cast<double>(k) + within) / static_cast<double>(present.size()));
+                      return !interrupt_requested();
+                    });
     if (interrupt_requested()) break;
     sink->finish();
     made.emplace_back(c.title, fs::relative(file, out).string());
+    progress.update(static_cast<long long>(k + 1), c.experiment + " written");
   }
+  progress.finish(interrupt_requested() ? "interrupted" : "");
   return made;
+}
+
+// The headline of every main experiment of the as-written reading (the folders directly under
+// `out` holding a summary table), in name order, and where REPORT.md is.
+void print_headlines(const fs::path& out) {
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec))
+    if (e.is_directory() && fs::exists(e.path() / "summary.csv", ec)) dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  StandardOutput text;
+  text.stream() << "Final iteration of each main experiment as written (mean [95% bootstrap interval] over the runs; "
+                   "the other readings, the claims and their verdicts are in REPORT.md):\n";
+  for (const auto& d : dirs) text.stream() << "  " << experiment_headline(d) << '\n';
+  text.stream() << "REPORT.md: " << (out / "REPORT.md").string() << '\n';
+  text.commit();
 }
 
 }  // namespace
@@ -81,9 +113,11 @@ int run_reproduce(const ReproduceCliOptions& o) {
   r.progress = o.progress;
   r.seed = static_cast<unsigned long long>(o.seed);
   r.command_line = o.command_line;
-  if (o.videos) r.make_videos = render_final_policies;
+  if (o.videos) r.make_videos = [progress = o.progress](const fs::path& out) { return render_final_policies(out, progress); };
   install_interrupt_handlers();
-  return reproduce(r);
+  const int code = reproduce(r);
+  if (code == 0) print_headlines(r.out);
+  return code;
 }
 
 }  // namespace cipg::cli

@@ -9,6 +9,7 @@
 #include "envs/registry.h"
 #include "tasks/task.h"
 #include "experiments/budget.h"
+#include "experiments/headline.h"
 #include "experiments/jobs.h"
 #include "experiments/results_io.h"
 
@@ -69,7 +70,7 @@ int run_run(const RunOptions& o) {
   RunnerOptions ro;
   ro.threads = o.threads;
   ro.progress = o.progress;
-  ro.label = spec.name();
+  ro.label = "run";  // the line's detail names the experiment
   install_interrupt_handlers();
   // resume = true: the folder was checked above to be empty (.lock aside) or this run's, and
   // resuming an empty folder is a fresh start (prepare_jobs would count .lock as results)
@@ -83,6 +84,10 @@ int run_run(const RunOptions& o) {
   const size_t diverged = outcome.diverged;
   std::cerr << "cipg: " << spec.runs << " runs (" << outcome.computed << " computed, " << outcome.reused
             << " reused), " << diverged << " diverged; results in " << out << '\n';
+  StandardOutput headline;  // the results themselves go to standard output
+  headline.stream() << experiment_headline(out) << "\n(mean [95% bootstrap interval] over the runs; per iteration: "
+                    << (std::filesystem::path(out) / "summary.csv").string() << "; docs/results.md describes the files)\n";
+  headline.commit();
   return 0;
 }
 

@@ -68,6 +68,7 @@ struct FigureOptions {
   std::vector<std::string> params;
   int threads = 0;
   std::string out;
+  bool progress = true;  ///< progress on stderr (--quiet turns it off)
 };
 int run_figure(const FigureOptions& o);
 
@@ -79,7 +80,7 @@ struct ReproduceCliOptions {
   int threads = 0;
   bool resume = false;
   bool force = false;  ///< start even when the budget estimate exceeds its bounds
-  long long seed = 1;
+  unsigned long long seed = 1;
   bool progress = true;
   bool videos = true;
   std::string command_line;
@@ -131,7 +132,13 @@ struct RenderOptions {
   int crf = 20;                      ///< x264 constant rate factor (.mp4 only)
   bool overlay = true;            ///< draw the environment/episode/step/return text
   std::string out;                ///< .mp4, .gif, a PNG pattern with %05d, or a folder
+  int max_frames = -1;            ///< stop after this many frames; -1 = no limit
+  bool yes = false;               ///< allow more than kPngFramesLimit PNG frames without max_frames
+  bool progress = true;           ///< progress on stderr (--quiet turns it off)
 };
+
+/// Most PNG frames `cipg render` writes without --max-frames or --yes (one file each).
+inline constexpr int kPngFramesLimit = 1000;
 int run_render(const RenderOptions& o);
 
 }  // namespace cipg::cli

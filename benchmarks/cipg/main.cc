@@ -16,6 +16,32 @@
 
 namespace {
 
+// CLI11's help layout without its artefacts: a negated flag is listed as "--no-videos", not
+// "--no-videos{false}"; an option's default shows as "=value" unless it is a "not given" marker
+// (the description then says what happens without it).
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_name(const CLI::Option* opt, bool is_positional) const override {
+    std::string name = CLI::Formatter::make_option_name(opt, is_positional);
+    for (size_t open = name.find('{'); open != std::string::npos; open = name.find('{', open)) {
+      const size_t close = name.find('}', open);
+      name.erase(open, close == std::string::npos ? std::string::npos : close - open + 1);
+    }
+    return name;
+  }
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    std::string text;
+    if (opt->get_type_size() != 0) {
+      if (!opt->get_type_name().empty()) text += " " + opt->get_type_name();
+      const std::string value = opt->get_default_str();
+      if (!value.empty() && value != "-1" && value != "[]" && value != "{}") text += "=" + value;
+      if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) text += " ...";
+      if (opt->get_required()) text += " REQUIRED";
+    }
+    return text;
+  }
+};
+
 /// Valid worker-thread counts: 0 means all cores.
 const CLI::Range kThreads(0, 4096);
 
@@ -33,6 +59,17 @@ CLI::Validator seed_check(const std::string& max) {
         return "";
       },
       "");
+}
+
+// A --seed option: typed UINT64 in every subcommand, 0 to 2^64 - 1, decimal.
+void add_seed(CLI::App& cmd, unsigned long long& seed, const std::string& description) {
+  cmd.add_option("--seed", seed, description)->type_name("UINT64")->transform(seed_check("18446744073709551615"));
+}
+
+// -q,--quiet (and its older name --no-progress): no progress display on standard error.
+void add_quiet(CLI::App& cmd, bool& progress) {
+  cmd.add_flag("!-q,!--quiet", progress, "Print no progress on standard error (results and errors still are)");
+  cmd.add_flag("!--no-progress", progress, "The same as --quiet");
 }
 
 // Every option that takes a value: an empty value is refused (it would silently mean "not given");
@@ -91,11 +128,12 @@ void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   cmd->add_option("--backend", o.backend, "Backend: analytic" + physics_backends_text());
   cmd->add_option("-p,--param", o.params, "Environment parameter key=value (repeatable)");
   cmd->add_option("--state", o.state, "Start state v1,v2,... (default: a seeded random start state)");
-  cmd->add_option("--actions", o.actions, "Action sequence: indices or names, 'a*k' repeats (e.g. 2*10,0*5)");
+  cmd->add_option("--actions", o.actions,
+                  "Action sequence: indices or names, 'a*k' repeats (e.g. 2*10,0*5); with neither --actions nor "
+                  "--policy, actions are drawn uniformly at random (seeded by --seed)");
   cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` or `cipg reproduce`");
   cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
-  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start state, noise), 0 to 2^64 - 1")
-      ->transform(seed_check("18446744073709551615"));
+  add_seed(*cmd, o.seed, "Seed of the environment RNG (start state, noise, random actions), 0 to 2^64 - 1");
   cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
   cmd->add_option("--max-steps", o.max_steps, "Step limit (default: the environment's)")->check(CLI::Range(1, 100000000));
   cmd->add_option("-o,--out", o.out, "Output CSV file, '-' for standard output");
@@ -112,13 +150,13 @@ void add_run(CLI::App& app, cipg::cli::RunOptions& o) {
   cmd->add_option("-s,--set", o.params, "Experiment parameter key=value (repeatable; see --list-params)");
   cmd->add_option("--runs", o.runs, "Independent runs (default 20)")->check(CLI::Range(1, 1000000));
   cmd->add_option("--iterations", o.iterations, "Iterations per run (default: the paper's)")->check(CLI::Range(0, 1000000));
-  cmd->add_option("--seed", o.seed, "Master seed, 0 to 2^64 - 1 (default 1)")->type_name("UINT64");
+  cmd->add_option("--seed", o.seed, "Master seed, 0 to 2^64 - 1 (default 1, or the config file's)")->type_name("UINT64");
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("-o,--out", o.out, "Output folder (default results/run-<experiment>-<time>)");
   cmd->add_flag("--resume", o.resume, "Finish the missing runs of an interrupted output folder");
   cmd->add_flag("--force", o.force, "Start even when the estimated time (24 h) or memory (half of RAM) bound is exceeded");
   cmd->add_flag("--list-params", o.list_params, "Print every experiment parameter with its resolved value and exit");
-  cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
+  add_quiet(*cmd, o.progress);
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_run(o)}; });
 }
 
@@ -131,6 +169,7 @@ void add_figure(CLI::App& app, cipg::cli::FigureOptions& o) {
                   "rlstd_xi, rc_xi, rrc_xi, frrc_xi, chain_sigma");
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
   cmd->add_option("-o,--out", o.out, "Output folder (default results/fig2-<time>)");
+  add_quiet(*cmd, o.progress);
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_figure(o)}; });
 }
 
@@ -140,11 +179,11 @@ void add_reproduce(CLI::App& app, cipg::cli::ReproduceCliOptions& o) {
   cmd->add_option("--backend", o.backend, "analytic (default) or physics (pendulum on Bullet, car on Box2D, beside analytic)");
   cmd->add_option("-o,--out", o.out, "Output folder (default results/reproduce-<profile>-<time>)");
   cmd->add_option("-j,--threads", o.threads, "Worker threads (default: all cores)")->check(kThreads);
-  cmd->add_option("--seed", o.seed, "Master seed, 0 to 2^63 - 1 (default 1)")->transform(seed_check("9223372036854775807"));
+  add_seed(*cmd, o.seed, "Master seed of every experiment and of Fig. 2, 0 to 2^64 - 1");
   cmd->add_flag("--resume", o.resume, "Finish an interrupted reproduction in --out, computing only missing runs");
   cmd->add_flag("--force", o.force, "Start even when the estimated time (24 h) or memory (half of RAM) bound is exceeded");
   cmd->add_flag("!--no-videos", o.videos, "Do not render videos of the final policies (OSMesa)");
-  cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
+  add_quiet(*cmd, o.progress);
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_reproduce(o)}; });
 }
 
@@ -160,7 +199,7 @@ void add_sweep(CLI::App& app, cipg::cli::SweepCliOptions& o, cipg::cli::SweepMer
   cmd->add_option("--shard", o.shard, "Compute only slice i/N (runs whose global index mod N == i) into --out");
   cmd->add_option("--mpi", o.mpi, "auto (default: MPI when started by mpirun/srun), on, off");
   cmd->add_flag("!--no-figures", o.figures, "Do not draw figures (gnuplot)");
-  cmd->add_flag("!--no-progress", o.progress, "Do not draw the progress line");
+  add_quiet(*cmd, o.progress);
   cmd->add_flag("--list-cells", o.list_cells, "Print the cells (folder, seed, values) and exit");
   auto* merge = cmd->add_subcommand("merge", "Combine shard folders of one sweep into the layout of an unsharded sweep");
   merge->add_option("out", m.out, "Output folder (must be empty or absent)")->required();
@@ -181,8 +220,7 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
   cmd->add_option("--actions", o.actions, "Action sequence replayed in every episode (e.g. 2*10,0*5)");
   cmd->add_option("--policy", o.policy, "Policy file written by `cipg run` or `cipg reproduce` (policies/run_NNN.json)");
   cmd->add_flag("--greedy", o.greedy, "Take the most probable action of the policy");
-  cmd->add_option("--seed", o.seed, "Seed of the environment RNG (start states, noise), 0 to 2^64 - 1")
-      ->transform(seed_check("18446744073709551615"));
+  add_seed(*cmd, o.seed, "Seed of the environment RNG (start states, noise), 0 to 2^64 - 1");
   cmd->add_option("--noise", o.noise, "Dynamics noise on or off (true/false)");
   cmd->add_option("--episodes", o.episodes, "Number of episodes, drawn one after the other (1-1000)");
   cmd->add_option("--max-steps", o.max_steps, "Step limit per episode (default: the environment's)");
@@ -192,8 +230,15 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
   cmd->add_option("--preset", o.preset, "x264 speed preset for .mp4: ultrafast (default), superfast, veryfast, ...");
   cmd->add_option("--crf", o.crf, "x264 constant rate factor for .mp4, 0-51 (default 20; lower is better)");
   cmd->add_option("--overlay", o.overlay, "Draw the environment, episode, step and return text (true/false)");
-  cmd->add_option("-o,--out", o.out, "Output: file.mp4, file.gif, a PNG pattern frames/step_%05d.png, or a folder")
+  cmd->add_option("-o,--out", o.out,
+                  "Output: file.mp4, file.gif, a PNG pattern frames/step_%05d.png, or a folder (created if missing)")
       ->required();
+  cmd->add_option("--max-frames", o.max_frames,
+                  "Stop after this many frames (default: no limit; more than " + std::to_string(cipg::cli::kPngFramesLimit) +
+                      " PNG frames need --max-frames or --yes)")
+      ->check(CLI::Range(1, 100000000));
+  cmd->add_flag("-y,--yes", o.yes, "Write more than " + std::to_string(cipg::cli::kPngFramesLimit) + " PNG frames without --max-frames");
+  add_quiet(*cmd, o.progress);
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_render(o)}; });
 }
 
@@ -201,7 +246,9 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
 
 int main(int argc, char** argv) {
   cipg::use_checked_standard_output();  // write errors on stdout keep their reason (checked at the end)
-  CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)"};
+  CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)", "cipg"};
+  app.formatter(std::make_shared<HelpFormatter>());
+  app.option_defaults()->always_capture_default();  // every default in --help
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cipg ") + cipg::version() + " (" + cipg::git_commit() + ")");
   // listed in --help in this order: the main job first
