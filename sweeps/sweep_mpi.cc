@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "core/hash.h"
 #include "core/io.h"
+#include "core/progress.h"
 #include "experiments/results_io.h"
 
 #if CIPG_WITH_MPI
@@ -388,6 +389,7 @@ struct Coordinator {
     const auto start = std::chrono::steady_clock::now();
     auto last_line = start;
     const bool tty = options.runner.progress && isatty(STDERR_FILENO);
+    const double line_interval = progress_options(true).interval_seconds;  // off a terminal (core/progress.h)
 
     per_rank.assign(static_cast<size_t>(ranks), 0);
     auto deliver = [&](const Unit& u, RunResult&& r, int from) {
@@ -404,7 +406,7 @@ struct Coordinator {
       if (tty) {
         std::fprintf(stderr, "\r\033[Ksweep: runs %zu/%zu on %d ranks  elapsed %s", delivered, total, ranks,
                      clock_text(elapsed).c_str());
-      } else if (options.runner.progress && now - last_line > std::chrono::seconds(60)) {
+      } else if (options.runner.progress && std::chrono::duration<double>(now - last_line).count() >= line_interval) {
         std::fprintf(stderr, "cipg sweep: %zu/%zu runs done on %d ranks, elapsed %s\n", delivered, total, ranks,
                      clock_text(elapsed).c_str());
         last_line = now;

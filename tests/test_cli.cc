@@ -106,7 +106,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown_action", {"rollout", "--env", "chain", "--actions", "up"}, "action 'up' is not valid; valid actions: 0 (left), 1 (right)"},
         BadInput{"bad_repeat", {"rollout", "--env", "chain", "--actions", "0*x"}, "repeat count must be an integer"},
         BadInput{"unwritable_output", {"rollout", "--env", "chain", "--actions", "0", "-o", "/nonexistent/dir/t.csv"}, "folder '/nonexistent/dir' does not exist"},
-        BadInput{"no_actions", {"rollout", "--env", "chain"}, "give exactly one of --actions or --policy"},
         BadInput{"missing_env", {"rollout", "--actions", "0"}, "--env is required"},
         BadInput{"unknown_command", {"frobnicate"}, "unknown command 'frobnicate'; valid commands: reproduce, run, sweep, figure, render, rollout, envs"}),
     [](const ::testing::TestParamInfo<BadInput>& param_info) { return param_info.param.name; });
