@@ -70,6 +70,7 @@ void Progress::finish(const std::string& summary) {
   finished_ = true;
   if (!options_.enabled) return;
   if (!summary.empty()) detail_ = summary;
+  if (total_ > 0 && done_ >= total_) fraction_ = 1;  // not 99% from rounding in the weights
   print(true);
 }
 

@@ -62,6 +62,9 @@ void LiveMetricsLog::append(const ExperimentSpec& spec, int run, const Iteration
       warning_ = "the live log " + path_.string() + " stopped: " + std::strerror(errno);
       if (file_) std::fclose(file_);
       file_ = nullptr;
+      std::error_code ec;  // an empty log left by a failed first line says nothing: remove it
+      if (std::filesystem::exists(path_, ec) && std::filesystem::file_size(path_, ec) == 0)
+        std::filesystem::remove(path_, ec);
     }
   } catch (const std::exception& e) {  // a log line must never stop a run
     warning_ = "the live log " + path_.string() + " stopped: " + e.what();

@@ -198,10 +198,11 @@ TEST(CliLiveMetrics, GrowsWhileTheRunRunsAndAgreesWithRawCsv) {
   }
   EXPECT_EQ(by_key.size(), lines.size()) << "a (run, iteration) appears twice";
   // within a run, iterations come in order and time does not go back
+  auto value = [&](int run, int it, const char* key) { return by_key[std::make_pair(run, it)][key].get<double>(); };
   for (int run = 0; run < 2; ++run)
     for (int it = 1; it <= 400; ++it) {
-      EXPECT_GE(by_key[{run, it}]["elapsed_seconds"].get<double>(), by_key[{run, it - 1}]["elapsed_seconds"].get<double>());
-      EXPECT_GE(by_key[{run, it}]["train_cpu_seconds"].get<double>(), by_key[{run, it - 1}]["train_cpu_seconds"].get<double>());
+      EXPECT_GE(value(run, it, "elapsed_seconds"), value(run, it - 1, "elapsed_seconds"));
+      EXPECT_GE(value(run, it, "train_cpu_seconds"), value(run, it - 1, "train_cpu_seconds"));
     }
   // the same numbers as the result table, bit for bit
   const auto raw = parse_csv(read_text(out + "/raw.csv"));
@@ -228,6 +229,7 @@ TEST(CliHelpText, NoArtefactsNoPathsEveryDefaultShown) {
     EXPECT_EQ(r.out.rfind("Usage: cipg " + cmd + " ", 0), 0u) << r.out.substr(0, 120);
     EXPECT_EQ(r.out.find(CIPG_EXE), std::string::npos) << cmd << " names the binary's path";
     EXPECT_EQ(r.out.find("=-1"), std::string::npos) << cmd;
+    EXPECT_EQ(r.out.find("INT:"), std::string::npos) << cmd << ": CLI11's check text in a type";
   }
   const auto top = run_cipg({"--help"});
   EXPECT_EQ(top.out.rfind("cipg: critic-iteration policy gradient", 0), 0u) << top.out.substr(0, 200);
@@ -363,7 +365,7 @@ TEST(CliDefaults, LargeRendersSayWhatTheyWriteAndNeedConsent) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/g"), fs::directory_iterator()), frames);
   std::uintmax_t bytes = 0;
   for (const auto& e : fs::directory_iterator(dir + "/g")) bytes += fs::file_size(e.path());
-  EXPECT_NEAR(std::stod(m[2]), bytes / 1000.0, 0.051) << "the size printed is the size written";
+  EXPECT_NEAR(std::stod(m[2]), static_cast<double>(bytes) / 1000.0, 0.051) << "the size printed is the size written";
   // a video is one file: no consent needed
   const auto video = with({"-o", dir + "/car.gif"});
   EXPECT_EQ(video.exit_code, 0) << video.err;

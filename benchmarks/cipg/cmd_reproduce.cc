@@ -99,7 +99,6 @@ void print_headlines(const fs::path& out) {
 }  // namespace
 
 int run_reproduce(const ReproduceCliOptions& o) {
-  require_input(o.seed >= 0, "reproduce: --seed must be a non-negative integer");
   require_input(o.threads >= 0, "reproduce: --threads must be 0 (all cores) or a positive integer");
   ReproduceOptions r;
   r.profile = o.profile;

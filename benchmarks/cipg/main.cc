@@ -32,8 +32,10 @@ class HelpFormatter : public CLI::Formatter {
   std::string make_option_opts(const CLI::Option* opt) const override {
     std::string text;
     if (opt->get_type_size() != 0) {
-      if (!opt->get_type_name().empty()) text += " " + opt->get_type_name();
-      const std::string value = opt->get_default_str();
+      const std::string type = opt->get_type_name();  // "INT:INT in [0 - 4096]": the range is CLI11's check text
+      if (!type.empty()) text += " " + type.substr(0, type.find(':'));
+      std::string value = opt->get_default_str();
+      if (type == "BOOLEAN" && (value == "1" || value == "0")) value = value == "1" ? "true" : "false";
       if (!value.empty() && value != "-1" && value != "[]" && value != "{}") text += "=" + value;
       if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) text += " ...";
       if (opt->get_required()) text += " REQUIRED";
