@@ -69,7 +69,7 @@ void Progress::finish(const std::string& summary) {
   if (finished_) return;
   finished_ = true;
   if (!options_.enabled) return;
-  if (!summary.empty()) detail_ = summary;
+  detail_ = summary;  // what was running is over
   if (total_ > 0 && done_ >= total_) fraction_ = 1;  // not 99% from rounding in the weights
   print(true);
 }

@@ -226,7 +226,7 @@ TEST(CliHelpText, NoArtefactsNoPathsEveryDefaultShown) {
     const auto r = run_cipg({cmd, "--help"});
     ASSERT_EQ(r.exit_code, 0) << cmd;
     EXPECT_EQ(r.out.find('{'), std::string::npos) << cmd << ":\n" << r.out;
-    EXPECT_EQ(r.out.rfind("Usage: cipg " + cmd + " ", 0), 0u) << r.out.substr(0, 120);
+    EXPECT_NE(r.out.find("\nUsage: cipg " + cmd + " [OPTIONS]"), std::string::npos) << r.out.substr(0, 200);
     EXPECT_EQ(r.out.find(CIPG_EXE), std::string::npos) << cmd << " names the binary's path";
     EXPECT_EQ(r.out.find("=-1"), std::string::npos) << cmd;
     EXPECT_EQ(r.out.find("INT:"), std::string::npos) << cmd << ": CLI11's check text in a type";
