@@ -91,6 +91,25 @@ TEST(CliProgress, RunPrintsLinesOffATerminalAtTheInterval) {
   fs::remove_all(dir);
 }
 
+// On a terminal (a pseudo-terminal made by util-linux `script`) the line is redrawn in place and
+// ended once; the results follow on their own lines.
+TEST(CliProgress, RunRedrawsOneLineOnATerminal) {
+  const std::string script = testing::find_on_path("script");
+  if (script.empty()) GTEST_SKIP() << "no `script` (bsdutils) to make a terminal";
+  const std::string dir = testing::make_temp_dir("progress_tty");
+  const auto r = testing::run_command({script, "-qec",
+                                       std::string(CIPG_EXE) + " run --env chain --algorithm c-pg --runs 2 --iterations 30 -o " +
+                                           dir + "/o",
+                                       "/dev/null"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.rfind("\r\033[Krun: 0/2 runs (0%)", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\r\033[Krun: 2/2 runs (100%), elapsed "), std::string::npos) << r.out;
+  EXPECT_EQ(count(r.out, "run: 2/2 runs (100%)"), 1u) << r.out;
+  EXPECT_EQ(count(r.out, "\nrun: "), 0u) << "a new line per update on a terminal:\n" << r.out;
+  EXPECT_NE(r.out.find("\nchain-analytic-c-pg after 30 iterations (2 runs): mse_vstar "), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 // Every phase of a reproduction reports off a terminal, the videos included; the end names the
 // headline numbers (stdout) and where REPORT.md is.
 TEST(CliProgress, ReproduceReportsEveryPhaseAndEndsWithTheHeadline) {
