@@ -59,6 +59,7 @@ void Progress::update(long long done, const std::string& detail, double fraction
   fraction_ = fraction >= 0 ? fraction : total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 0;
   detail_ = detail;
   if (!options_.enabled || finished_) return;
+  if (total_ > 0 && done_ >= total_) return;  // all done: the final line (finish) follows
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();
   if (since >= (terminal_ ? 0.1 : options_.interval_seconds)) print(false);
