@@ -57,7 +57,15 @@ void LiveMetricsLog::append(const ExperimentSpec& spec, int run, const Iteration
   try {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const std::string line = live_metrics_line(spec, run, m, elapsed, std::chrono::system_clock::now()) + "\n";
-    if (!file_) file_ = std::fopen(path_.c_str(), "a");
+    if (!file_) {
+      file_ = std::fopen(path_.c_str(), "a+");
+      // a line torn by a killed process (kill -9) is ended, so the next one starts on its own line
+      if (file_ && std::fseek(file_, -1, SEEK_END) == 0) {
+        const int last = std::fgetc(file_);
+        std::fseek(file_, 0, SEEK_END);  // from reading to writing needs a positioning call
+        if (last != '\n' && last != EOF) std::fputc('\n', file_);
+      }
+    }
     if (!file_ || std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0) {
       warning_ = "the live log " + path_.string() + " stopped: " + std::strerror(errno);
       if (file_) std::fclose(file_);
