@@ -242,6 +242,7 @@ int reproduce(const ReproduceOptions& o) {
       for (auto& w : write_paper_figures(ctx)) warnings.push_back(w);
       figures.update(1, "performance profiles");
       for (auto& w : report::write_performance_profiles(ctx)) warnings.push_back(w);
+      figures.update(2, "");
       figures.finish();
     }
     if (interrupt_requested())
