@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/error.h"
+
 namespace cipg {
 
 ProgressOptions progress_options(bool enabled) {
@@ -14,7 +16,11 @@ ProgressOptions progress_options(bool enabled) {
   if (const char* text = std::getenv("CIPG_PROGRESS_SECONDS")) {
     char* end = nullptr;
     const double s = std::strtod(text, &end);
-    if (end != text && *end == '\0' && s > 0 && s < 1e6) o.interval_seconds = s;
+    require_input(end != text && *end == '\0' && s > 0 && s < 1e6,
+                  std::string("environment variable CIPG_PROGRESS_SECONDS='") + text +
+                      "' is invalid; expected the seconds between progress lines off a terminal, a number in (0, "
+                      "1000000), or leave it unset for 5");
+    o.interval_seconds = s;
   }
   return o;
 }

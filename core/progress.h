@@ -17,8 +17,9 @@ struct ProgressOptions {
   int terminal = -1;           ///< 1: draw as on a terminal, 0: plain lines, -1: ask isatty(stderr)
 };
 
-/// The default options: enabled as given, the interval from CIPG_PROGRESS_SECONDS if it is a
-/// positive number (seconds), else 5 s.
+/// The default options: enabled as given, the interval from CIPG_PROGRESS_SECONDS (seconds, a
+/// number in (0, 1e6)) if it is set, else 5 s. Throws InputError naming the variable if it is set
+/// to anything else (the executable checks it before any work).
 ProgressOptions progress_options(bool enabled);
 
 /// "m:ss" or "h:mm:ss"; "--:--" for a negative or absurd duration (seconds).

@@ -91,6 +91,20 @@ TEST(CliProgress, RunPrintsLinesOffATerminalAtTheInterval) {
   fs::remove_all(dir);
 }
 
+TEST(CliProgress, ABadIntervalIsRefusedBeforeAnyWork) {
+  const std::string dir = testing::make_temp_dir("progress_bad");
+  for (const char* bad : {"abc", "0", "-3", "5s", ""}) {
+    const ProgressInterval interval(bad);
+    const auto r = run_cipg({"run", "--env", "chain", "--algorithm", "c-pg", "--runs", "1", "-o", dir + "/o"});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find(std::string("environment variable CIPG_PROGRESS_SECONDS='") + bad + "' is invalid; expected"),
+              std::string::npos)
+        << r.err;
+    EXPECT_TRUE(fs::is_empty(dir)) << bad;
+  }
+  fs::remove_all(dir);
+}
+
 // On a terminal (a pseudo-terminal made by util-linux `script`) the line is redrawn in place and
 // ended once; the results follow on their own lines.
 TEST(CliProgress, RunRedrawsOneLineOnATerminal) {

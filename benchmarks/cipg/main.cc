@@ -10,6 +10,7 @@
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "core/progress.h"
 #include "core/version.h"
 #include "envs/registry.h"
 #include "algorithms/algorithm.h"
@@ -285,6 +286,7 @@ int main(int argc, char** argv) {
   }
   const int code = [&] {
     try {
+      cipg::progress_options(true);  // a bad CIPG_PROGRESS_SECONDS is refused before any work
       app.parse(argc, argv);
     } catch (const cipg::cli::RunResult& r) {
       return r.exit_code;
