@@ -1,5 +1,6 @@
 #include "core/progress.h"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -96,7 +97,11 @@ std::string Progress::line(bool final_line) const {
 
 void Progress::print(bool final_line) {
   last_print_ = std::chrono::steady_clock::now();
-  const std::string text = line(final_line);
+  std::string text = line(final_line);
+  winsize size{};
+  if (terminal_ && !final_line && ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1 &&
+      text.size() >= size.ws_col)
+    text.resize(size.ws_col - 1u);  // a wrapped line could not be redrawn in place
   if (terminal_) {
     std::fprintf(stderr, "\r\033[K%s%s", text.c_str(), final_line ? "\n" : "");
   } else {
