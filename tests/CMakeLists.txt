@@ -23,7 +23,7 @@ cipg_test(test_gym_parity SOURCES test_gym_parity.cc LIBS cipg_envs)
 cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
 # What the executable tells its user: progress, live metrics, headline, help text, seeds, defaults.
-cipg_test(test_cli_output SOURCES test_cli_output.cc cli_harness.cc LIBS cipg_core nlohmann_json::nlohmann_json)
+cipg_test(test_cli_output SOURCES test_cli_output.cc cli_harness.cc LIBS cipg_experiments nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_output cipg)
 cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc test_features.cc LIBS cipg_experiments)
 cipg_test(test_stats SOURCES test_stats.cc LIBS cipg_experiments)

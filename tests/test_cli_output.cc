@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/version.h"
+#include "experiments/experiment.h"
+#include "experiments/live_metrics.h"
 #include "tests/cli_harness.h"
 
 namespace cipg {
@@ -247,6 +250,33 @@ TEST(CliLiveMetrics, GrowsWhileTheRunRunsAndAgreesWithRawCsv) {
     for (const char* k : {"mse_vstar", "mse_vpi", "theta_norm", "u_norm"})
       EXPECT_EQ(j[k].get<double>(), std::stod(raw[row][col[k]])) << k << " row " << row;
   }
+  fs::remove_all(dir);
+}
+
+// A line torn by a killed process is ended before the next is appended; NaN metrics are null.
+TEST(CliLiveMetrics, AppendsAfterATornLineOnItsOwnLine) {
+  const std::string dir = testing::make_temp_dir("live_torn");
+  {
+    std::FILE* f = std::fopen((dir + "/metrics.jsonl").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("{\"experiment\":\"chain-analytic-c-pg\",\"ru", f);  // cut mid-line
+    std::fclose(f);
+  }
+  const ExperimentSpec spec = make_experiment("chain", "analytic", "c-pg");
+  IterationMetrics m;
+  m.iteration = 3;
+  m.mean_steps = std::nan("");
+  m.mse_vstar = 0.25;
+  LiveMetricsLog log(dir);
+  log.append(spec, 1, m);
+  EXPECT_EQ(log.warning(), "");
+  const auto lines = lines_of(read_text(dir + "/metrics.jsonl"));
+  ASSERT_EQ(lines.size(), 2u);
+  const nlohmann::json j = nlohmann::json::parse(lines[1]);
+  EXPECT_EQ(j["run"], 1);
+  EXPECT_EQ(j["iteration"], 3);
+  EXPECT_TRUE(j["mean_steps"].is_null());
+  EXPECT_EQ(j["mse_vstar"].get<double>(), 0.25);
   fs::remove_all(dir);
 }
 
