@@ -72,6 +72,11 @@ void Progress::update(long long done, const std::string& detail, double fraction
   if (since >= (terminal_ ? 0.1 : options_.interval_seconds)) print(false);
 }
 
+void Progress::set_total(long long total) {
+  std::lock_guard<std::mutex> g(mutex_);
+  total_ = total;
+}
+
 void Progress::finish(const std::string& summary) {
   std::lock_guard<std::mutex> g(mutex_);
   if (finished_) return;

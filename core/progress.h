@@ -39,6 +39,8 @@ class Progress {
   /// Records `done` units finished and `fraction` (0-1) of the work done (for the estimate; < 0:
   /// done / total), with `detail` saying what is running now; prints if it is time to.
   void update(long long done, const std::string& detail, double fraction = -1);
+  /// Replaces the total (an upper bound known better at the end, e.g. frames of episodes that ended early).
+  void set_total(long long total);
   /// Prints the final line of the phase (with `summary` if not empty) and stops printing.
   void finish(const std::string& summary = "");
   /// Seconds since the phase started.

@@ -417,6 +417,7 @@ TEST(CliDefaults, LargeRendersSayWhatTheyWriteAndNeedConsent) {
   EXPECT_NE(capped.err.find("render: up to 7 PNG files"), std::string::npos) << capped.err;
   EXPECT_NE(capped.err.find("render: 7 frames (1 episode, 16x16) to "), std::string::npos) << capped.err;
   EXPECT_NE(capped.err.find("stopped at --max-frames 7"), std::string::npos) << capped.err;
+  EXPECT_NE(capped.err.find("\nrender: 7/7 frames (100%)"), std::string::npos) << capped.err;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/f"), fs::directory_iterator()), 7);
   const auto yes = with({"--yes", "-o", dir + "/g/"});
   ASSERT_EQ(yes.exit_code, 0) << yes.err;
@@ -425,6 +426,9 @@ TEST(CliDefaults, LargeRendersSayWhatTheyWriteAndNeedConsent) {
   ASSERT_TRUE(std::regex_search(yes.err, m, done)) << yes.err;
   const int frames = std::stoi(m[1]);
   EXPECT_GT(frames, 1000);
+  EXPECT_NE(yes.err.find("\nrender: " + std::to_string(frames) + "/" + std::to_string(frames) + " frames (100%)"),
+            std::string::npos)
+      << yes.err;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/g"), fs::directory_iterator()), frames);
   std::uintmax_t bytes = 0;
   for (const auto& e : fs::directory_iterator(dir + "/g")) bytes += fs::file_size(e.path());

@@ -169,6 +169,7 @@ int run_render(const RenderOptions& o) {
   }
   sink->finish();
   folder.keep();
+  progress.set_total(sink->frames());  // episodes that ended early drew fewer frames than the bound
   progress.update(sink->frames(), "");  // the last frame (polled before it was drawn)
   progress.finish(capped ? "stopped at --max-frames" : "");
   std::cerr << "render: " << sink->frames() << (sink->frames() == 1 ? " frame (" : " frames (") << o.episodes
