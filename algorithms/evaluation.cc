@@ -1,30 +1,52 @@
 #include "algorithms/evaluation.h"
 
-#include <vector>
+#include <algorithm>
+#include <atomic>
+#include <span>
 
+#include "core/error.h"
 #include "core/interrupt.h"
+#include "core/thread_pool.h"
 
 namespace cipg {
 
-EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const GibbsPolicy& policy, int episodes,
-                             uint64_t seed, bool greedy) {
+namespace {
+
+uint64_t environment_stream(uint64_t seed, int episode) { return derive_seed(seed, 2, static_cast<uint64_t>(episode)); }
+uint64_t action_stream(uint64_t seed, int episode) { return derive_seed(seed, 1, static_cast<uint64_t>(episode)); }
+
+}  // namespace
+
+PolicyEvaluator::PolicyEvaluator(Environment& env, const FeatureMap& features, EvaluationOptions options)
+    : env_(env), features_(features), options_(std::move(options)) {
+  require_input(options_.batch_size >= 1, "evaluation: batch_size " + std::to_string(options_.batch_size) +
+                                              " is invalid; need >= 1");
+  require_input(options_.threads >= 1, "evaluation: threads " + std::to_string(options_.threads) +
+                                           " is invalid; need >= 1");
+  simd_ = options_.batched && make_simd_batch(env_, 1) != nullptr;
+}
+
+PolicyEvaluator::~PolicyEvaluator() = default;
+
+bool PolicyEvaluator::success(const StepResult& r) const {
+  const EnvSpec::Goal goal = env_.spec().goal;
+  return (goal == EnvSpec::Goal::kSurvive && r.truncated) || (goal == EnvSpec::Goal::kReach && r.terminated);
+}
+
+bool PolicyEvaluator::run_one_at_a_time(Environment& env, const GibbsPolicy& policy, int first, int stride,
+                                        int episodes, uint64_t seed, bool greedy) {
   const EnvSpec& spec = env.spec();
   std::vector<double> obs(static_cast<size_t>(spec.observation.dim()));
-  Eigen::VectorXd phi(features.dim()), probs(spec.num_actions());
-  Rng action_rng(derive_seed(seed, 1));
-  env.seed(derive_seed(seed, 2));
-  EpisodeStats stats;
-  stats.episodes = episodes;
-  long long total_steps = 0;
-  int successes = 0;
-  double total_return = 0;
+  Eigen::VectorXd phi(features_.dim()), probs(spec.num_actions());
+  Rng action_rng;
   InterruptPoll<1024> poll;  // every 1024 steps, across episodes
-  for (int e = 0; e < episodes; ++e) {
-    env.reset(obs);
+  for (int e = first; e < episodes; e += stride) {
+    env.reset(environment_stream(seed, e), obs);
+    action_rng.reseed(action_stream(seed, e));
+    Outcome& out = outcomes_[static_cast<size_t>(e)];
     StepResult r;
-    int steps = 0;
     do {
-      features.compute(obs, phi);
+      features_.compute(obs, phi);
       int action;
       if (greedy) {
         action = policy.greedy(phi);
@@ -33,23 +55,119 @@ EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const
         action = GibbsPolicy::sample(probs, action_rng);
       }
       r = env.step(action, obs);
-      total_return += r.reward;
-      ++steps;
-      if (poll.poll()) {
-        stats.interrupted = true;
-        return stats;
-      }
+      out.ret += r.reward;
+      ++out.steps;
+      if (poll.poll()) return false;
     } while (!r.done());
-    total_steps += steps;
-    if ((spec.goal == EnvSpec::Goal::kSurvive && r.truncated) || (spec.goal == EnvSpec::Goal::kReach && r.terminated))
-      ++successes;
+    out.success = success(r);
   }
-  if (episodes > 0) {
-    stats.mean_steps = static_cast<double>(total_steps) / episodes;
-    stats.success_rate = static_cast<double>(successes) / episodes;
-    stats.mean_return = total_return / episodes;
+  return true;
+}
+
+bool PolicyEvaluator::run_batched(const GibbsPolicy& policy, int episodes, uint64_t seed, bool greedy) {
+  const int capacity = std::min(episodes, options_.batch_size);
+  if (!batch_ || batch_->capacity() != capacity) {
+    batch_ = make_simd_batch(env_, capacity);
+    const auto stride = static_cast<size_t>(batch_->stride());
+    phi_.assign(static_cast<size_t>(features_.dim()) * stride, 0.0);
+    probs_.assign(static_cast<size_t>(policy.num_actions()) * stride, 0.0);
+    work_.assign(features_.batch_workspace(batch_->stride()), 0.0);
+    actions_.assign(stride, 0);
+    episode_of_.assign(static_cast<size_t>(capacity), 0);
+    action_rngs_.assign(static_cast<size_t>(capacity), Rng());
   }
+  BatchEnvironment& batch = *batch_;
+  const int stride = batch.stride();
+  const int m = policy.num_actions();
+  const double* obs[16];
+  const int obs_dim = std::min(16, batch.spec().observation.dim());
+  for (int c = 0; c < obs_dim; ++c) obs[c] = batch.observation(c);
+  const std::span<const double* const> obs_rows(obs, static_cast<size_t>(obs_dim));
+  auto start = [&](int lane, int episode) {
+    batch.reset_lane(lane, environment_stream(seed, episode));
+    action_rngs_[static_cast<size_t>(lane)].reseed(action_stream(seed, episode));
+    episode_of_[static_cast<size_t>(lane)] = episode;
+  };
+  int next = 0, count = 0;
+  for (; count < capacity; ++count) start(count, next++);
+  while (count > 0) {
+    features_.compute_batch(obs_rows, count, stride, phi_.data(), work_.data());
+    if (greedy) {
+      policy.greedy_batch(phi_.data(), stride, count, actions_.data(), probs_.data());
+    } else {
+      policy.probabilities_batch(phi_.data(), stride, count, probs_.data());
+      for (int i = 0; i < count; ++i)
+        actions_[static_cast<size_t>(i)] =
+            GibbsPolicy::sample_lane(probs_.data(), stride, m, i, action_rngs_[static_cast<size_t>(i)]);
+    }
+    batch.step(count, actions_);
+    // from the back, so that a finished lane takes over the last active one (already handled)
+    for (int i = count - 1; i >= 0; --i) {
+      Outcome& out = outcomes_[static_cast<size_t>(episode_of_[static_cast<size_t>(i)])];
+      out.ret += batch.reward(i);
+      ++out.steps;
+      if (!batch.terminated(i) && !batch.truncated(i)) continue;
+      StepResult r;
+      r.terminated = batch.terminated(i);
+      r.truncated = batch.truncated(i);
+      out.success = success(r);
+      if (next < episodes) {
+        start(i, next++);
+      } else {
+        --count;
+        batch.swap_lanes(i, count);
+        std::swap(action_rngs_[static_cast<size_t>(i)], action_rngs_[static_cast<size_t>(count)]);
+        std::swap(episode_of_[static_cast<size_t>(i)], episode_of_[static_cast<size_t>(count)]);
+      }
+    }
+    if (interrupt_requested()) return false;
+  }
+  return true;
+}
+
+EpisodeStats PolicyEvaluator::evaluate(const GibbsPolicy& policy, int episodes, uint64_t seed, bool greedy) {
+  EpisodeStats stats;
+  stats.episodes = episodes;
+  if (episodes <= 0) return stats;
+  outcomes_.assign(static_cast<size_t>(episodes), Outcome{});
+  bool complete;
+  if (simd_) {
+    complete = run_batched(policy, episodes, seed, greedy);
+  } else if (options_.threads > 1 && options_.make_environment && episodes > 1) {
+    const int threads = std::min(options_.threads, episodes);
+    while (static_cast<int>(extra_envs_.size()) < threads - 1) extra_envs_.push_back(options_.make_environment());
+    std::atomic<int> next_worker{0};
+    std::atomic<bool> all_complete{true};
+    // worker t runs episodes t, t + threads, ...: each episode's numbers come from its own streams
+    run_workers(threads, [&] {
+      const int t = next_worker.fetch_add(1);
+      Environment& env = t == 0 ? env_ : *extra_envs_[static_cast<size_t>(t - 1)];
+      if (!run_one_at_a_time(env, policy, t, threads, episodes, seed, greedy)) all_complete = false;
+    });
+    complete = all_complete;
+  } else {
+    complete = run_one_at_a_time(env_, policy, 0, 1, episodes, seed, greedy);
+  }
+  // sums in episode order: the same numbers however the episodes were run
+  long long total_steps = 0;
+  int successes = 0;
+  double total_return = 0;
+  for (const Outcome& o : outcomes_) {
+    total_steps += o.steps;
+    successes += o.success ? 1 : 0;
+    total_return += o.ret;
+  }
+  stats.interrupted = !complete;
+  stats.mean_steps = static_cast<double>(total_steps) / episodes;
+  stats.success_rate = static_cast<double>(successes) / episodes;
+  stats.mean_return = total_return / episodes;
   return stats;
+}
+
+EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const GibbsPolicy& policy, int episodes,
+                             uint64_t seed, bool greedy, const EvaluationOptions& options) {
+  PolicyEvaluator evaluator(env, features, options);
+  return evaluator.evaluate(policy, episodes, seed, greedy);
 }
 
 }  // namespace cipg

@@ -1,11 +1,23 @@
 #pragma once
 // The paper's evaluation protocol for episodic tasks: run the current policy for a number of
 // episodes (at most the environment's max_episode_steps each) and report mean steps and success.
+//
+// Episode e of an evaluation with seed `seed` draws its start state and noise from the stream
+// derive_seed(seed, 2, e) and its actions from derive_seed(seed, 1, e), whichever way it is run:
+// as a lane of a SIMD batch (envs/batch_env.h; the analytic car, pendulum and cart-pole), one
+// after another on one environment, or spread over threads each with its own environment (the
+// physics backends). The statistics are sums over episodes in episode order, so they do not depend
+// on the batch size or the number of threads; the batched path differs from the one-at-a-time
+// path only by the rounding of the vector math (docs/determinism.md).
 
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
 
 #include "algorithms/features.h"
 #include "algorithms/policy.h"
+#include "envs/batch_env.h"
 #include "envs/environment.h"
 
 namespace cipg {
@@ -19,11 +31,54 @@ struct EpisodeStats {
   bool interrupted = false; ///< stopped early by an interrupt (core/interrupt.h); the other fields are partial
 };
 
-/// Runs `episodes` episodes of pi_u from start states drawn by the environment (its RNG reseeded
-/// from `seed`), with actions sampled from pi_u (or greedy). Allocates only its work buffers.
-/// Polls interrupt_requested() every 1024 steps and returns early, with `interrupted` set, once it
-/// is true.
+/// How the episodes of an evaluation are run (none of it changes which numbers an episode draws).
+struct EvaluationOptions {
+  bool batched = true;  ///< run the episodes as SIMD batches where the environment has one (else one at a time)
+  int batch_size = 1024;  ///< most lanes of a batch; ended episodes hand their lane to the next episode
+  int threads = 1;      ///< threads for environments without a SIMD batch (needs make_environment when > 1)
+  /// Builds another copy of the evaluated environment, one per extra thread.
+  std::function<std::unique_ptr<Environment>()> make_environment;
+};
+
+/// Evaluates policies on one environment, keeping its batch, extra environments and buffers between calls.
+class PolicyEvaluator {
+ public:
+  /// An evaluator of episodes on `env` (kept by reference) with `features`.
+  PolicyEvaluator(Environment& env, const FeatureMap& features, EvaluationOptions options = {});
+  ~PolicyEvaluator();
+
+  /// Runs `episodes` episodes of pi_u (sampled, or greedy) from start states drawn by the
+  /// environment, episode e on the streams derive_seed(seed, 2, e) and derive_seed(seed, 1, e).
+  /// Polls interrupt_requested() every 1024 steps (every batch step on the batched path) and
+  /// returns early, with `interrupted` set, once it is true.
+  EpisodeStats evaluate(const GibbsPolicy& policy, int episodes, uint64_t seed, bool greedy);
+
+ private:
+  struct Outcome {
+    int steps = 0;
+    bool success = false;
+    double ret = 0;
+  };
+  bool run_one_at_a_time(Environment& env, const GibbsPolicy& policy, int first, int stride, int episodes,
+                         uint64_t seed, bool greedy);
+  bool run_batched(const GibbsPolicy& policy, int episodes, uint64_t seed, bool greedy);
+  bool success(const StepResult& r) const;
+
+  Environment& env_;
+  const FeatureMap& features_;
+  EvaluationOptions options_;
+  bool simd_ = false;                           // batched and the environment has a SIMD batch
+  std::unique_ptr<BatchEnvironment> batch_;     // SIMD batch, or null
+  std::vector<std::unique_ptr<Environment>> extra_envs_;  // one per extra thread
+  std::vector<Outcome> outcomes_;               // per episode
+  std::vector<double> phi_, probs_, work_;      // batch blocks
+  std::vector<int> actions_, episode_of_;       // per lane
+  std::vector<Rng> action_rngs_;                // per lane
+};
+
+/// Runs `episodes` episodes of pi_u on `env` with `features` (see PolicyEvaluator::evaluate); a
+/// one-off evaluator, so it allocates its batch and buffers on every call.
 EpisodeStats evaluate_policy(Environment& env, const FeatureMap& features, const GibbsPolicy& policy, int episodes,
-                             uint64_t seed, bool greedy);
+                             uint64_t seed, bool greedy, const EvaluationOptions& options = {});
 
 }  // namespace cipg

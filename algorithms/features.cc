@@ -1,8 +1,10 @@
 #include "algorithms/features.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "algorithms/batch_kernels.h"
 #include "core/error.h"
 
 namespace cipg {
@@ -73,6 +75,67 @@ void RbfFeatures::compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorX
         rest /= size;
       }
       phi(out++) = v;
+    }
+  }
+}
+
+size_t FeatureMap::batch_workspace(int) const { return static_cast<size_t>(dim()); }
+
+void FeatureMap::compute_batch(std::span<const double* const> obs, int count, int stride, double* phi,
+                               double* work) const {
+  double lane_obs[16];
+  const size_t components = std::min<size_t>(obs.size(), 16);
+  const int n = dim();
+  Eigen::Map<Eigen::VectorXd> lane_phi(work, n);
+  for (int i = 0; i < count; ++i) {
+    for (size_t c = 0; c < components; ++c) lane_obs[c] = obs[c][i];
+    compute(std::span<const double>(lane_obs, components), lane_phi);
+    for (int k = 0; k < n; ++k) phi[static_cast<long>(k) * stride + i] = lane_phi(k);
+  }
+}
+
+size_t RbfFeatures::batch_workspace(int stride) const {
+  size_t rows = 0;
+  for (const auto& axis : axis_centers_) rows += axis.size();
+  return rows * static_cast<size_t>(stride);
+}
+
+void RbfFeatures::compute_batch(std::span<const double* const> obs, int count, int stride, double* phi,
+                                double* work) const {
+  const size_t d = axis_centers_.size();
+  const auto row = [stride](double* block, size_t r) { return block + static_cast<long>(r) * stride; };
+  // per-axis factor rows (axis i's first row in factors[i]), then their products over the grid
+  double* factors[kMaxAxes];
+  size_t used = 0;
+  for (size_t i = 0; i < d; ++i) {
+    factors[i] = row(work, used);
+    const auto& axis = axis_centers_[i];
+    batch_kernels::rbf_factors(obs[static_cast<size_t>(components_[i])], inv_scale_(static_cast<Eigen::Index>(i)),
+                               axis.data(), static_cast<int>(axis.size()), inv_two_sigma_sq_, factors[i], stride, count);
+    used += axis.size();
+  }
+  size_t out = 0;
+  if (constant_) std::fill(phi, phi + count, 1.0), ++out;
+  for (int k = 0; k < num_centers_; ++k, ++out) {
+    // v = f_{d-1} * f_{d-2} * ... * f_0 (the last axis varies fastest), in compute()'s order
+    int rest = k;
+    const int last_size = static_cast<int>(axis_centers_[d - 1].size());
+    double* target = row(phi, out);
+    const double* first = row(factors[d - 1], static_cast<size_t>(rest % last_size));
+    rest /= last_size;
+    if (d == 1) {
+      std::copy(first, first + count, target);
+      continue;
+    }
+    if (d == 2) {  // compute() forms f_0[a] * f_1[b]; the product commutes, so this is the same value
+      batch_kernels::multiply_rows(row(factors[0], static_cast<size_t>(rest)), first, target, count);
+      continue;
+    }
+    std::copy(first, first + count, target);
+    for (size_t i = d - 1; i-- > 0;) {
+      const int size = static_cast<int>(axis_centers_[i].size());
+      batch_kernels::multiply_rows(target, row(factors[i], static_cast<size_t>(rest % size)), target, count);
+      rest /= size;
     }
   }
 }

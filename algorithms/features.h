@@ -21,6 +21,14 @@ class FeatureMap {
   virtual int dim() const = 0;
   /// Writes phi(obs) (n) into `phi`; allocates nothing.
   virtual void compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const = 0;
+  /// Doubles of scratch compute_batch needs for blocks of `stride` lanes.
+  virtual size_t batch_workspace(int stride) const;
+  /// Writes phi of lanes [0, count) into the feature block `phi` (dim() rows, `stride` apart) from
+  /// observation rows `obs` (obs[c][i] = component c of lane i, rows padded to `stride`, a multiple
+  /// of 16); `work` holds batch_workspace(stride) doubles. Allocates nothing. The default computes
+  /// lane by lane with compute().
+  virtual void compute_batch(std::span<const double* const> obs, int count, int stride, double* phi,
+                             double* work) const;
 };
 
 /// Gaussian radial basis functions on a tensor grid of centres over a scaled observation,
@@ -42,6 +50,10 @@ class RbfFeatures final : public FeatureMap {
 
   int dim() const override { return num_centers_ + (constant_ ? 1 : 0); }
   void compute(std::span<const double> obs, Eigen::Ref<Eigen::VectorXd> phi) const override;
+  size_t batch_workspace(int stride) const override;
+  /// SIMD across lanes (Highway exp, at most 1 ulp from libm's), the grid products in compute()'s order.
+  void compute_batch(std::span<const double* const> obs, int count, int stride, double* phi,
+                     double* work) const override;
 
   /// Centres (K x d) in scaled coordinates, in feature order.
   Eigen::MatrixXd centers() const;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "algorithms/batch_kernels.h"
+
 namespace cipg {
 
 void GibbsPolicy::probabilities(const Eigen::Ref<const Eigen::VectorXd>& phi, Eigen::Ref<Eigen::VectorXd> probs) const {
@@ -21,15 +23,34 @@ void GibbsPolicy::probabilities(const Eigen::Ref<const Eigen::VectorXd>& phi, Ei
   probs /= total;
 }
 
-int GibbsPolicy::sample(const Eigen::Ref<const Eigen::VectorXd>& probs, Rng& rng) {
-  const double x = rng.uniform();
+namespace {
+
+// The first action whose cumulative probability exceeds the uniform draw x (the last one otherwise).
+int inverse_cdf(const double* probs, long stride, int m, double x) {
   double cumulative = 0;
-  const int m = static_cast<int>(probs.size());
   for (int a = 0; a < m - 1; ++a) {
-    cumulative += probs(a);
+    cumulative += probs[a * stride];
     if (x < cumulative) return a;
   }
   return m - 1;
+}
+
+}  // namespace
+
+int GibbsPolicy::sample(const Eigen::Ref<const Eigen::VectorXd>& probs, Rng& rng) {
+  return inverse_cdf(probs.data(), probs.innerStride(), static_cast<int>(probs.size()), rng.uniform());
+}
+
+int GibbsPolicy::sample_lane(const double* probs, int stride, int m, int lane, Rng& rng) {
+  return inverse_cdf(probs + lane, stride, m, rng.uniform());
+}
+
+void GibbsPolicy::probabilities_batch(const double* phi, int stride, int count, double* probs) const {
+  batch_kernels::gibbs_probabilities(u_.data(), feature_dim(), num_actions(), phi, probs, stride, count);
+}
+
+void GibbsPolicy::greedy_batch(const double* phi, int stride, int count, int* actions, double* scratch) const {
+  batch_kernels::gibbs_greedy(u_.data(), feature_dim(), num_actions(), phi, actions, scratch, stride, count);
 }
 
 int GibbsPolicy::greedy(const Eigen::Ref<const Eigen::VectorXd>& phi) const {

@@ -34,6 +34,16 @@ class GibbsPolicy {
   static int sample(const Eigen::Ref<const Eigen::VectorXd>& probs, Rng& rng);
   /// The most probable action (lowest index on ties).
   int greedy(const Eigen::Ref<const Eigen::VectorXd>& phi) const;
+  /// Writes pi(.|s) of lanes [0, count) into `probs` (m rows, `stride` apart) from the feature block
+  /// `phi` (n rows, `stride` apart, a multiple of 16); SIMD across lanes (logits summed over
+  /// features in ascending order, Highway exp), so it may differ from probabilities() by rounding.
+  void probabilities_batch(const double* phi, int stride, int count, double* probs) const;
+  /// Writes the most probable action of lanes [0, count) (lowest index on ties); `scratch` holds
+  /// m * stride doubles.
+  void greedy_batch(const double* phi, int stride, int count, int* actions, double* scratch) const;
+  /// Draws an action from lane `lane` of a probability block (m rows, `stride` apart) with one
+  /// uniform draw of `rng`, by the rule of sample().
+  static int sample_lane(const double* probs, int stride, int m, int lane, Rng& rng);
   /// Writes psi(s, a) as an n x m matrix (block b in column b) given pi(.|s) `probs`.
   void compatible_features(const Eigen::Ref<const Eigen::VectorXd>& phi, int action,
                            const Eigen::Ref<const Eigen::VectorXd>& probs, Eigen::Ref<Eigen::MatrixXd> psi) const;

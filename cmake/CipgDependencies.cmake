@@ -5,6 +5,9 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# Google Highway (libhwy-dev): SIMD with runtime dispatch and vectorised sin/cos/exp for the batched
+# analytic environments, features and policy (envs/batch_analytic.cc, algorithms/batch_kernels.cc).
+find_package(hwy 1.0 CONFIG REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 add_library(cipg_pcg INTERFACE)
 target_include_directories(cipg_pcg SYSTEM INTERFACE ${PCG_INCLUDE_DIR})

@@ -8,10 +8,11 @@
 # registry when its register_*_environments() is called (envs/bullet_registry.h,
 # envs/box2d_registry.h): a static library's self-registering object would be dropped by the linker.
 add_library(cipg_envs STATIC scene.cc environment.cc chain_walk.cc pendulum.cc mountain_car.cc cartpole.cc acrobot.cc
-                             registry.cc env_text.cc)
+                             registry.cc env_text.cc batch_env.cc batch_analytic.cc)
 cipg_library(cipg_envs envs HEADERS environment.h scene.h chain_walk.h pendulum.h mountain_car.h cartpole.h acrobot.h
-                                    registry.h env_text.h)
-target_link_libraries(cipg_envs PUBLIC cipg_core Eigen3::Eigen)
+                                    registry.h env_text.h batch_env.h)
+# Highway stays inside batch_analytic.cc (no installed header includes it)
+target_link_libraries(cipg_envs PUBLIC cipg_core Eigen3::Eigen PRIVATE hwy::hwy)
 
 # Not installed: bullet_engines.h (the Bullet worlds behind the three backends).
 add_library(cipg_envs_bullet STATIC bullet_engines.cc bullet_pendulum.cc bullet_cartpole.cc bullet_acrobot.cc

@@ -1,0 +1,111 @@
+#pragma once
+// B environments of one kind stepped together (the evaluation engine's batch).
+//
+// A batch holds `capacity` lanes. Lane i is one episode: its state, its step counter and its own
+// RNG stream (noise and start state), reseeded by reset_lane(i, seed) exactly as
+// Environment::reset(seed) reseeds a scalar environment, so lane i of a batch and a scalar
+// environment reset with the same seed draw the same numbers. step(count, actions) advances lanes
+// [0, count) together; lanes at or past `count` are left alone (callers compact the active
+// episodes to the front with swap_lanes). Every lane's arithmetic is element-wise, so a lane's
+// result does not depend on the batch size, on its lane index or on the other lanes.
+//
+// Observations are a structure-of-arrays block: component c of lane i is observation(c)[i]; rows
+// are padded to stride() lanes (a multiple of every SIMD width).
+//
+// The analytic mountain car, pendulum and Gymnasium cart-pole have SIMD batches
+// (envs/batch_analytic.cc, Google Highway with runtime dispatch); every other environment (chain,
+// acrobot, the physics backends) gets a batch of B scalar environments with the same interface.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "core/params.h"
+#include "envs/environment.h"
+
+namespace cipg {
+
+/// The batch interface (non-virtual public API over protected model hooks, like Environment).
+class BatchEnvironment {
+ public:
+  virtual ~BatchEnvironment() = default;
+
+  /// Static description of every lane's environment.
+  const EnvSpec& spec() const { return spec_; }
+  /// Number of lanes.
+  int capacity() const { return capacity_; }
+  /// Row length of the observation block (capacity rounded up to a multiple of 16).
+  int stride() const { return stride_; }
+
+  /// Reseeds lane `lane`'s RNG with `seed`, draws a start state from it and restarts its step counter.
+  void reset_lane(int lane, uint64_t seed);
+  /// Sets lane `lane`'s full state after validating it like Environment::set_state (throws InputError).
+  void set_lane_state(int lane, std::span<const double> state);
+  /// Writes lane `lane`'s full state (spec().state.dim() values).
+  virtual void get_lane_state(int lane, std::span<double> state) const = 0;
+
+  /// Advances lanes [0, count) one control step under actions[i] (count values in [0, num_actions)).
+  void step(int count, std::span<const int> actions);
+  /// Exchanges two lanes entirely (state, step counter, RNG stream).
+  void swap_lanes(int a, int b);
+
+  /// Row `component` of the observation block (stride() values; lanes >= count are stale).
+  const double* observation(int component) const { return observation_row(component); }
+  /// Reward of lane `lane`'s last step.
+  double reward(int lane) const { return reward_[static_cast<size_t>(lane)]; }
+  /// True when lane `lane`'s last step reached a terminal state.
+  bool terminated(int lane) const { return terminated_[static_cast<size_t>(lane)] != 0; }
+  /// True when lane `lane`'s last step hit the step limit in a non-terminal state.
+  bool truncated(int lane) const { return truncated_[static_cast<size_t>(lane)] != 0; }
+  /// Steps lane `lane` has taken since its last reset or set_lane_state.
+  int elapsed_steps(int lane) const { return elapsed_[static_cast<size_t>(lane)]; }
+
+ protected:
+  BatchEnvironment(EnvSpec spec, int capacity);
+
+  /// Reseeds `lane`'s RNG with `seed`, draws a start state from it and writes it.
+  virtual void start_lane(int lane, uint64_t seed) = 0;
+  /// Writes a validated state into `lane`.
+  virtual void write_lane(int lane, std::span<const double> state) = 0;
+  /// Advances lanes [0, count): writes reward_ and terminated_ of each (actions range-checked).
+  virtual void advance(int count, std::span<const int> actions) = 0;
+  /// Exchanges the model data of two lanes (the base swaps counters, rewards and flags).
+  virtual void swap_model_lanes(int a, int b) = 0;
+  /// Row `component` of the observation block.
+  virtual const double* observation_row(int component) const = 0;
+  /// Extra validity rule of a lane state (e.g. integrality); returns an error text or "".
+  virtual std::string check_lane_state(std::span<const double> state) const;
+
+  std::vector<double> reward_;
+  std::vector<uint8_t> terminated_;
+
+ private:
+  EnvSpec spec_;
+  int capacity_;
+  int stride_;
+  std::vector<uint8_t> truncated_;
+  std::vector<int> elapsed_;
+};
+
+/// Builds a batch of `capacity` lanes of environment `id` on `backend` with `params` over the
+/// defaults (the same parameters make_environment takes): a SIMD batch for the analytic mountain
+/// car, pendulum and cart-pole, otherwise `capacity` scalar environments. Throws InputError like
+/// make_environment, and for capacity < 1.
+std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, std::string_view backend,
+                                                         const ParamMap& params, int capacity);
+
+/// The SIMD batch of an analytic environment `env` (its parameters copied), or nullptr when `env`
+/// has none.
+std::unique_ptr<BatchEnvironment> make_simd_batch(const Environment& env, int capacity);
+
+/// A batch of `capacity` scalar environments, each built by `make` (all of one kind).
+std::unique_ptr<BatchEnvironment> make_scalar_batch(const std::function<std::unique_ptr<Environment>()>& make,
+                                                    int capacity);
+
+/// The SIMD instruction set the batch kernels dispatch to on this machine (e.g. "AVX2").
+std::string_view batch_simd_target();
+
+}  // namespace cipg
