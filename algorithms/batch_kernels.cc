@@ -18,11 +18,11 @@ void RbfFactors(const double* obs, double inv_scale, const double* centers, int 
   const auto scale = hn::Set(d, inv_scale), width = hn::Set(d, inv_two_sigma_sq);
   const int n = static_cast<int>(hn::Lanes(d));
   for (int i = 0; i < count; i += n) {
-    const auto z = hn::Mul(hn::Load(d, obs + i), scale);
+    const auto z = hn::Mul(hn::LoadU(d, obs + i), scale);
     for (int k = 0; k < num_centers; ++k) {
       // exp(-diff * diff * inv_two_sigma_sq), as the scalar RbfFeatures::compute orders it
       const auto diff = hn::Sub(z, hn::Set(d, centers[k]));
-      hn::Store(hn::Exp(d, hn::Mul(hn::Mul(hn::Neg(diff), diff), width)), d, out + static_cast<long>(k) * stride + i);
+      hn::StoreU(hn::Exp(d, hn::Mul(hn::Mul(hn::Neg(diff), diff), width)), d, out + static_cast<long>(k) * stride + i);
     }
   }
 }
@@ -30,7 +30,7 @@ void RbfFactors(const double* obs, double inv_scale, const double* centers, int 
 void MultiplyRows(const double* a, const double* b, double* out, int count) {
   const hn::ScalableTag<double> d;
   const int n = static_cast<int>(hn::Lanes(d));
-  for (int i = 0; i < count; i += n) hn::Store(hn::Mul(hn::Load(d, a + i), hn::Load(d, b + i)), d, out + i);
+  for (int i = 0; i < count; i += n) hn::StoreU(hn::Mul(hn::LoadU(d, a + i), hn::LoadU(d, b + i)), d, out + i);
 }
 
 // logits row a = sum_k u(k, a) phi[k], k ascending, into out (m rows)
@@ -38,9 +38,9 @@ template <class D>
 void Logits(D d, const double* u, int n, int m, const double* phi, double* out, int stride, int i) {
   for (int a = 0; a < m; ++a) {
     const double* col = u + static_cast<long>(a) * n;
-    auto acc = hn::Mul(hn::Set(d, col[0]), hn::Load(d, phi + i));
-    for (int k = 1; k < n; ++k) acc = hn::Add(acc, hn::Mul(hn::Set(d, col[k]), hn::Load(d, phi + static_cast<long>(k) * stride + i)));
-    hn::Store(acc, d, out + static_cast<long>(a) * stride + i);
+    auto acc = hn::Mul(hn::Set(d, col[0]), hn::LoadU(d, phi + i));
+    for (int k = 1; k < n; ++k) acc = hn::Add(acc, hn::Mul(hn::Set(d, col[k]), hn::LoadU(d, phi + static_cast<long>(k) * stride + i)));
+    hn::StoreU(acc, d, out + static_cast<long>(a) * stride + i);
   }
 }
 
@@ -49,19 +49,19 @@ void GibbsProbabilities(const double* u, int n, int m, const double* phi, double
   const int lanes = static_cast<int>(hn::Lanes(d));
   for (int i = 0; i < count; i += lanes) {
     Logits(d, u, n, m, phi, probs, stride, i);
-    auto top = hn::Load(d, probs + i);
-    for (int a = 1; a < m; ++a) top = hn::Max(top, hn::Load(d, probs + static_cast<long>(a) * stride + i));
+    auto top = hn::LoadU(d, probs + i);
+    for (int a = 1; a < m; ++a) top = hn::Max(top, hn::LoadU(d, probs + static_cast<long>(a) * stride + i));
     // exp(l_a - top); the top logit gives exp(0) = 1 exactly, as in the scalar policy
     auto total = hn::Zero(d);
     for (int a = 0; a < m; ++a) {
       double* row = probs + static_cast<long>(a) * stride + i;
-      const auto e = hn::Exp(d, hn::Sub(hn::Load(d, row), top));
-      hn::Store(e, d, row);
+      const auto e = hn::Exp(d, hn::Sub(hn::LoadU(d, row), top));
+      hn::StoreU(e, d, row);
       total = hn::Add(total, e);
     }
     for (int a = 0; a < m; ++a) {
       double* row = probs + static_cast<long>(a) * stride + i;
-      hn::Store(hn::Div(hn::Load(d, row), total), d, row);
+      hn::StoreU(hn::Div(hn::LoadU(d, row), total), d, row);
     }
   }
 }

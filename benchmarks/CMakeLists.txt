@@ -6,7 +6,8 @@ target_link_libraries(cipg PRIVATE cipg_paper cipg_sweep cipg_render cipg_all_ba
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   # One Google Benchmark executable; each area adds its file here.
-  add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc micro/bench_algorithms.cc micro/bench_render.cc)
+  add_executable(cipg_bench micro/bench_envs.cc micro/bench_critics.cc micro/bench_algorithms.cc micro/bench_render.cc
+                            micro/bench_batch.cc)
   target_link_libraries(cipg_bench PRIVATE cipg_experiments cipg_render cipg_all_backends cipg_options benchmark::benchmark_main)
   # long-run soak (a benchmark, not a test): cipg_soak --steps 10000000
   add_executable(cipg_soak soak.cc)

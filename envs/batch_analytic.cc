@@ -34,17 +34,17 @@ void CarStep(const MountainCarParams& p, double* x, double* v, const double* thr
   const auto zero = hn::Zero(d), one = hn::Set(d, 1.0);
   const int n = static_cast<int>(hn::Lanes(d));
   for (int i = 0; i < count; i += n) {
-    auto xi = hn::Load(d, x + i);
-    auto vi = hn::Load(d, v + i);
-    const auto a = hn::Load(d, thrust + i);
+    auto xi = hn::LoadU(d, x + i);
+    auto vi = hn::LoadU(d, v + i);
+    const auto a = hn::LoadU(d, thrust + i);
     // v' = clip(v + gain a - gravity cos(freq x)), then x' = clip(x + v'), v' = 0 at the left wall
     vi = hn::Sub(hn::Add(vi, hn::Mul(gain, a)), hn::Mul(gravity, hn::Cos(d, hn::Mul(freq, xi))));
     vi = hn::Min(hn::Max(vi, vmin), vmax);
     xi = hn::Min(hn::Max(hn::Add(xi, vi), xmin), xgoal);
     vi = hn::IfThenElse(hn::Eq(xi, xmin), zero, vi);
-    hn::Store(xi, d, x + i);
-    hn::Store(vi, d, v + i);
-    hn::Store(hn::IfThenElse(hn::Ge(xi, xgoal), one, zero), d, done + i);
+    hn::StoreU(xi, d, x + i);
+    hn::StoreU(vi, d, v + i);
+    hn::StoreU(hn::IfThenElse(hn::Ge(xi, xgoal), one, zero), d, done + i);
   }
 }
 
@@ -74,8 +74,8 @@ void PendulumStep(const PendulumParams& p, double* theta, double* rate, double* 
   };
   const int n = static_cast<int>(hn::Lanes(d));
   for (int i = 0; i < count; i += n) {
-    V th = hn::Load(d, theta + i), td = hn::Load(d, rate + i), px = hn::Load(d, x + i), vx = hn::Load(d, x_dot + i);
-    const V f = hn::Load(d, force + i);
+    V th = hn::LoadU(d, theta + i), td = hn::LoadU(d, rate + i), px = hn::LoadU(d, x + i), vx = hn::LoadU(d, x_dot + i);
+    const V f = hn::LoadU(d, force + i);
     for (int k = 0; k < p.substeps; ++k) {
       V k1t, k1x, k2t, k2x, k3t, k3x, k4t, k4x;  // theta_dd and x_dd of each stage
       derivative(th, td, f, k1t, k1x);
@@ -98,11 +98,11 @@ void PendulumStep(const PendulumParams& p, double* theta, double* rate, double* 
       px = hn::Add(px, combine(vx, vx2, vx3, vx4));
       vx = hn::Add(vx, combine(k1x, k2x, k3x, k4x));
     }
-    hn::Store(th, d, theta + i);
-    hn::Store(td, d, rate + i);
-    hn::Store(px, d, x + i);
-    hn::Store(vx, d, x_dot + i);
-    hn::Store(hn::IfThenElse(hn::Gt(hn::Abs(th), limit), one, zero), d, done + i);
+    hn::StoreU(th, d, theta + i);
+    hn::StoreU(td, d, rate + i);
+    hn::StoreU(px, d, x + i);
+    hn::StoreU(vx, d, x_dot + i);
+    hn::StoreU(hn::IfThenElse(hn::Gt(hn::Abs(th), limit), one, zero), d, done + i);
   }
 }
 
@@ -120,8 +120,8 @@ void CartPoleStep(const CartPoleParams& p, double* x, double* x_dot, double* the
   const bool euler = p.integrator == CartPoleIntegrator::kEuler;
   const int n = static_cast<int>(hn::Lanes(d));
   for (int i = 0; i < count; i += n) {
-    V px = hn::Load(d, x + i), vx = hn::Load(d, x_dot + i), th = hn::Load(d, theta + i), td = hn::Load(d, rate + i);
-    const V f = hn::Load(d, force + i);
+    V px = hn::LoadU(d, x + i), vx = hn::LoadU(d, x_dot + i), th = hn::LoadU(d, theta + i), td = hn::LoadU(d, rate + i);
+    const V f = hn::LoadU(d, force + i);
     const V c = hn::Cos(d, th), s = hn::Sin(d, th);
     const V temp = hn::Div(hn::Add(f, hn::Mul(hn::Mul(pml, hn::Mul(td, td)), s)), total_mass);
     const V theta_acc = hn::Div(hn::Sub(hn::Mul(g, s), hn::Mul(c, temp)),
@@ -138,12 +138,12 @@ void CartPoleStep(const CartPoleParams& p, double* x, double* x_dot, double* the
       td = hn::Add(td, hn::Mul(tau, theta_acc));
       th = hn::Add(th, hn::Mul(tau, td));
     }
-    hn::Store(px, d, x + i);
-    hn::Store(vx, d, x_dot + i);
-    hn::Store(th, d, theta + i);
-    hn::Store(td, d, rate + i);
+    hn::StoreU(px, d, x + i);
+    hn::StoreU(vx, d, x_dot + i);
+    hn::StoreU(th, d, theta + i);
+    hn::StoreU(td, d, rate + i);
     const auto failed = hn::Or(hn::Or(hn::Lt(px, hn::Neg(xt)), hn::Gt(px, xt)), hn::Or(hn::Lt(th, hn::Neg(tt)), hn::Gt(th, tt)));
-    hn::Store(hn::IfThenElse(failed, one, zero), d, done + i);
+    hn::StoreU(hn::IfThenElse(failed, one, zero), d, done + i);
   }
 }
 

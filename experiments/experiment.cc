@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -29,6 +30,8 @@ void EvaluationParams::bind(ParamList& p) {
   p.integer("eval_episodes", episodes, "episodes", "evaluation episodes per iteration", {0, 1e7});
   p.boolean("eval_greedy", greedy, "evaluate the greedy policy instead of the stochastic Gibbs policy (OPEN)");
   p.integer("eval_max_steps", max_steps, "steps", "evaluation episode limit; 0 = the environment's", {0, 1e8});
+  p.boolean("eval_batched", batched,
+            "run evaluation episodes as SIMD batches (analytic car, pendulum, cart-pole); false = one at a time");
 }
 
 void ExperimentSpec::bind(ParamList& p) {
@@ -82,7 +85,7 @@ unsigned long long run_seed(const ExperimentSpec& spec, int run) {
 }
 
 RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going, bool* complete,
-                         const std::function<void(int)>& on_iteration) {
+                         const std::function<void(int)>& on_iteration, int evaluation_threads) {
   RunResult result;
   result.run = run;
   result.seed = run_seed(spec, run);
@@ -94,6 +97,13 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   const auto algorithm = find_algorithm(spec.algorithm).make(spec.algorithm_params, algorithm_shape(env_spec, *features));
   Rng train_rng = training_streams(result.seed, *train_env);
   const bool episodic = eval_env->spec().goal != EnvSpec::Goal::kNone;
+  EvaluationOptions eval_options;
+  eval_options.batched = spec.evaluation.batched;
+  eval_options.threads = std::max(1, evaluation_threads);
+  eval_options.make_environment = [&spec] {
+    return make_environment(spec.env, spec.backend, evaluation_env_params(spec));
+  };
+  PolicyEvaluator evaluator(*eval_env, *features, eval_options);
 
   bool interrupted = false;  // an evaluation or training iteration stopped by an interrupt
   auto evaluate = [&](int iteration) {
@@ -107,9 +117,9 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
     m.train_cpu_seconds = result.train_cpu_seconds;
     m.mean_steps = m.success_rate = m.mse_vstar = m.mse_vpi = kNaN;
     if (episodic && spec.evaluation.episodes > 0) {
-      const EpisodeStats st = evaluate_policy(*eval_env, *features, algorithm->policy(), spec.evaluation.episodes,
-                                              derive_seed(result.seed, kEvalStream, static_cast<uint64_t>(iteration)),
-                                              spec.evaluation.greedy);
+      const EpisodeStats st = evaluator.evaluate(algorithm->policy(), spec.evaluation.episodes,
+                                                 derive_seed(result.seed, kEvalStream, static_cast<uint64_t>(iteration)),
+                                                 spec.evaluation.greedy);
       if (st.interrupted) {
         interrupted = true;
         return;

@@ -19,8 +19,9 @@ struct EvaluationParams {
   int episodes = 100;   ///< episodes per evaluation (task protocol)
   bool greedy = false;  ///< OPEN (evaluation policy): stochastic Gibbs (default) or greedy
   int max_steps = 0;    ///< episode step limit; 0 = the environment's (task protocol)
+  bool batched = true;  ///< run the episodes as one SIMD batch where the environment has one (docs/determinism.md)
 
-  /// Registers the fields ("eval_episodes", "eval_greedy", "eval_max_steps").
+  /// Registers the fields ("eval_episodes", "eval_greedy", "eval_max_steps", "eval_batched").
   void bind(ParamList& p);
 };
 
@@ -86,9 +87,12 @@ unsigned long long run_seed(const ExperimentSpec& spec, int run);
 
 /// Runs run `run` of `spec`; `keep_going` is polled between iterations, and the interrupt flag
 /// (core/interrupt.h) inside training and evaluation every 1024 samples or steps; either abandons
-/// the run, which is then reported with fewer iterations and `complete` false.
+/// the run, which is then reported with fewer iterations and `complete` false. Evaluation episodes
+/// of environments without a SIMD batch (the physics backends) are spread over `evaluation_threads`
+/// threads; the results do not depend on it.
 RunResult run_experiment(const ExperimentSpec& spec, int run, const std::function<bool()>& keep_going,
-                         bool* complete = nullptr, const std::function<void(int)>& on_iteration = {});
+                         bool* complete = nullptr, const std::function<void(int)>& on_iteration = {},
+                         int evaluation_threads = 1);
 
 /// Per-thread CPU time in seconds.
 double thread_cpu_seconds();

@@ -56,6 +56,9 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
   const double total_cost = std::accumulate(cost.begin(), cost.end(), 0.0);
 
+  // cores beyond one per run go to the evaluation episodes of environments without a SIMD batch
+  const int evaluation_threads =
+      std::max(1, resolve_threads(options.threads) / static_cast<int>(std::max<size_t>(1, tasks.size())));
   std::atomic<size_t> next{0};
   std::mutex lock;
   size_t completed = 0;
@@ -91,7 +94,8 @@ size_t run_tasks(const std::vector<RunTask>& tasks, const RunnerOptions& options
             current = task.spec->name() + " run " + std::to_string(task.run) + " iteration " + std::to_string(it) +
                       "/" + std::to_string(task.spec->iterations);
             redraw();
-          });
+          },
+          evaluation_threads);
       std::lock_guard<std::mutex> g(lock);
       if (!complete) return;  // abandoned on interrupt: not delivered
       done_cost += cost[i] - credited;
