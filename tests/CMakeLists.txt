@@ -24,8 +24,8 @@ cipg_test(test_cli SOURCES test_cli.cc cli_harness.cc LIBS cipg_envs)
 add_dependencies(test_cli cipg)
 cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc test_features.cc LIBS cipg_experiments)
 # The batched environments, features, policy and evaluation engine against their scalar forms; the
-# per-instruction-set checks drive Highway's dispatch directly.
-cipg_test(test_batch SOURCES test_batch_envs.cc test_batch_evaluation.cc LIBS cipg_tasks hwy::hwy)
+# per-instruction-set checks drive Highway's dispatch directly; alloc_counter.cc counts allocations.
+cipg_test(test_batch SOURCES test_batch_envs.cc test_batch_evaluation.cc alloc_counter.cc LIBS cipg_tasks hwy::hwy)
 cipg_test(test_stats SOURCES test_stats.cc LIBS cipg_experiments)
 cipg_test(test_plot SOURCES test_plot.cc LIBS cipg_experiments)
 cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_paper)

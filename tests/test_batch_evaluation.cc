@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "algorithms/evaluation.h"
+#include "tests/alloc_counter.h"
 #include "core/interrupt.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
@@ -189,6 +190,21 @@ TEST(BatchEvaluation, TheOneAtATimePathRunsEpisodeZeroOnTheFormerStreams) {
   EvaluationOptions options;
   options.batched = false;
   EXPECT_EQ(evaluate_policy(*env, *features, pi, 1, 21, false, options).mean_steps, steps);
+}
+
+TEST(BatchEvaluation, ARepeatedBatchedEvaluationAllocatesNothing) {
+  if (!testing::allocation_counting_available()) GTEST_SKIP() << "allocation counting needs the plain allocator";
+  for (const char* id : {"mountain_car", "pendulum", "cartpole"}) {
+    auto env = make_environment(id, "analytic", {{"max_episode_steps", "300"}});
+    auto features = make_task_features(env->spec());
+    const GibbsPolicy pi = leaning_policy(*features, env->spec().num_actions(), {{1, 3}});
+    PolicyEvaluator evaluator(*env, *features);
+    evaluator.evaluate(pi, 100, 1, false);  // builds the batch and its blocks
+    const long before = testing::allocation_count();
+    evaluator.evaluate(pi, 100, 2, false);
+    evaluator.evaluate(pi, 100, 3, true);
+    EXPECT_EQ(testing::allocation_count() - before, 0) << id;
+  }
 }
 
 TEST(BatchEvaluation, AnInterruptStopsBothPaths) {
