@@ -227,59 +227,61 @@ class SoaBatch : public BatchEnvironment {
   std::vector<Rng> rngs_;
 };
 
-class MountainCarBatch final : public SoaBatch {
- public:
-  MountainCarBatch(const MountainCarParams& p, int capacity)
-      : SoaBatch(mountain_car_spec(p, "analytic"), capacity), p_(p) {}
-
- protected:
-  void start_lane(int lane, uint64_t seed) override {
-    start_with(lane, seed, [&](Rng& rng, std::span<double> s) { mountain_car_start_state(p_, rng, s); });
+// What distinguishes the three models' batches: the spec, the start state, the per-lane input
+// (thrust or force, noise included), the kernel over the state rows and the rewards.
+struct CarModel {
+  using Params = MountainCarParams;
+  static EnvSpec spec(const Params& p) { return mountain_car_spec(p, "analytic"); }
+  static void start(const Params& p, Rng& rng, std::span<double> s) { mountain_car_start_state(p, rng, s); }
+  static double input(const Params&, int action, Rng&) { return action - 1.0; }
+  static void kernel(const Params& p, double* const* rows, const double* in, double* done, int count) {
+    HWY_DYNAMIC_DISPATCH(CarStep)(p, rows[0], rows[1], in, done, count);
   }
-  void advance(int count, std::span<const int> actions) override {
-    for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = actions[i] - 1.0;
-    HWY_DYNAMIC_DISPATCH(CarStep)(p_, row(0), row(1), input_.data(), done_.data(), count);
-    finish(count, 1.0, 0.0);
-  }
-
- private:
-  MountainCarParams p_;
+  static constexpr double kRewardDone = 1.0, kRewardOtherwise = 0.0;
 };
 
-class PendulumBatch final : public SoaBatch {
- public:
-  PendulumBatch(const PendulumParams& p, int capacity) : SoaBatch(pendulum_spec(p, "analytic"), capacity), p_(p) {}
-
- protected:
-  void start_lane(int lane, uint64_t seed) override {
-    start_with(lane, seed, [&](Rng& rng, std::span<double> s) { pendulum_start_state(p_, rng, s); });
+struct PendulumModel {
+  using Params = PendulumParams;
+  static EnvSpec spec(const Params& p) { return pendulum_spec(p, "analytic"); }
+  static void start(const Params& p, Rng& rng, std::span<double> s) { pendulum_start_state(p, rng, s); }
+  static double input(const Params& p, int action, Rng& rng) { return pendulum_force(p, action, rng); }
+  static void kernel(const Params& p, double* const* rows, const double* in, double* done, int count) {
+    HWY_DYNAMIC_DISPATCH(PendulumStep)(p, rows[0], rows[1], rows[2], rows[3], in, done, count);
   }
-  void advance(int count, std::span<const int> actions) override {
-    for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = pendulum_force(p_, actions[i], rngs_[i]);
-    HWY_DYNAMIC_DISPATCH(PendulumStep)(p_, row(0), row(1), row(2), row(3), input_.data(), done_.data(), count);
-    finish(count, -1.0, 0.0);
-  }
-
- private:
-  PendulumParams p_;
+  static constexpr double kRewardDone = -1.0, kRewardOtherwise = 0.0;
 };
 
-class CartPoleBatch final : public SoaBatch {
+struct CartPoleModel {
+  using Params = CartPoleParams;
+  static EnvSpec spec(const Params& p) { return cartpole_spec(p, "analytic"); }
+  static void start(const Params& p, Rng& rng, std::span<double> s) { cartpole_start_state(p, rng, s); }
+  static double input(const Params& p, int action, Rng&) { return cartpole_force(p, action); }
+  static void kernel(const Params& p, double* const* rows, const double* in, double* done, int count) {
+    HWY_DYNAMIC_DISPATCH(CartPoleStep)(p, rows[0], rows[1], rows[2], rows[3], in, done, count);
+  }
+  static constexpr double kRewardDone = 1.0, kRewardOtherwise = 1.0;
+};
+
+template <class Model>
+class ModelBatch final : public SoaBatch {
  public:
-  CartPoleBatch(const CartPoleParams& p, int capacity) : SoaBatch(cartpole_spec(p, "analytic"), capacity), p_(p) {}
+  ModelBatch(const typename Model::Params& p, int capacity) : SoaBatch(Model::spec(p), capacity), p_(p) {
+    for (int c = 0; c < dim_ && c < 4; ++c) rows_ptr_[c] = row(c);
+  }
 
  protected:
   void start_lane(int lane, uint64_t seed) override {
-    start_with(lane, seed, [&](Rng& rng, std::span<double> s) { cartpole_start_state(p_, rng, s); });
+    start_with(lane, seed, [&](Rng& rng, std::span<double> s) { Model::start(p_, rng, s); });
   }
   void advance(int count, std::span<const int> actions) override {
-    for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = cartpole_force(p_, actions[i]);
-    HWY_DYNAMIC_DISPATCH(CartPoleStep)(p_, row(0), row(1), row(2), row(3), input_.data(), done_.data(), count);
-    finish(count, 1.0, 1.0);
+    for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = Model::input(p_, actions[i], rngs_[i]);
+    Model::kernel(p_, rows_ptr_, input_.data(), done_.data(), count);
+    finish(count, Model::kRewardDone, Model::kRewardOtherwise);
   }
 
  private:
-  CartPoleParams p_;
+  typename Model::Params p_;
+  double* rows_ptr_[4] = {};
 };
 
 }  // namespace
@@ -287,11 +289,11 @@ class CartPoleBatch final : public SoaBatch {
 std::unique_ptr<BatchEnvironment> make_simd_batch(const Environment& env, int capacity) {
   if (capacity < 1 || env.spec().backend != "analytic") return nullptr;
   if (const auto* car = dynamic_cast<const MountainCar*>(&env))
-    return std::make_unique<MountainCarBatch>(car->params(), capacity);
+    return std::make_unique<ModelBatch<CarModel>>(car->params(), capacity);
   if (const auto* pendulum = dynamic_cast<const Pendulum*>(&env))
-    return std::make_unique<PendulumBatch>(pendulum->params(), capacity);
+    return std::make_unique<ModelBatch<PendulumModel>>(pendulum->params(), capacity);
   if (const auto* cartpole = dynamic_cast<const CartPole*>(&env))
-    return std::make_unique<CartPoleBatch>(cartpole->params(), capacity);
+    return std::make_unique<ModelBatch<CartPoleModel>>(cartpole->params(), capacity);
   return nullptr;
 }
 

@@ -32,6 +32,8 @@ namespace cipg {
 class BatchEnvironment {
  public:
   virtual ~BatchEnvironment() = default;
+  BatchEnvironment(const BatchEnvironment&) = delete;
+  BatchEnvironment& operator=(const BatchEnvironment&) = delete;
 
   /// Static description of every lane's environment.
   const EnvSpec& spec() const { return spec_; }
