@@ -35,6 +35,11 @@ cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_
 add_dependencies(test_experiments cipg)
 cipg_test(test_gallery SOURCES test_gallery.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_gallery cipg)
+# GCC 12 reports a false maybe-uninitialized inside <regex> (std::function in its NFA states) at
+# -O2 with the sanitizers; these two tests match output with std::regex.
+if(CIPG_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(test_cli_output.cc test_gallery.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 # The user's view: a toy environment, task and algorithm registered from outside the library.
 cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments)
 cipg_test(test_budget SOURCES test_budget.cc cli_harness.cc LIBS cipg_experiments)
