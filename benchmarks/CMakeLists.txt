@@ -1,8 +1,5 @@
-# The `cipg` executable (the paper's experiments, figures and tables) and the Google Benchmark suite.
-add_executable(cipg cipg/main.cc cipg/cmd_envs.cc cipg/cmd_rollout.cc cipg/cmd_run.cc cipg/cmd_figure.cc cipg/cmd_reproduce.cc
-                    cipg/cmd_sweep.cc cipg/cmd_render.cc)
-target_link_libraries(cipg PRIVATE cipg_paper cipg_sweep cipg_render cipg_all_backends cipg_options CLI11::CLI11)
-
+# The Google Benchmark suite, the soak run, the peer comparisons and benchmarks/run (the `cipg`
+# executable is in cli/).
 if(CIPG_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   # One Google Benchmark executable; each area adds its file here.

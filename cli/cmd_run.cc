@@ -1,7 +1,7 @@
 #include <ctime>
 #include <iostream>
 
-#include "benchmarks/cipg/commands.h"
+#include "cli/commands.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/io.h"

@@ -2,7 +2,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "benchmarks/cipg/commands.h"
+#include "cli/commands.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "core/rng.h"

@@ -1,5 +1,5 @@
-// The `cipg` executable: the command-line surface of the suite. This is the only file that
-// includes CLI11; each subcommand fills a plain option struct and calls its run_* function.
+// The command line of the suite (cipg::cli::main, cli/cli.h): the only file that includes CLI11;
+// each subcommand fills a plain option struct and calls its run_* function.
 
 #include <CLI/CLI.hpp>
 
@@ -7,11 +7,14 @@
 #include <cctype>
 #include <iostream>
 
-#include "benchmarks/cipg/commands.h"
+#include "cli/cli.h"
+#include "cli/commands.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "core/progress.h"
 #include "core/version.h"
+#include "envs/box2d_registry.h"
+#include "envs/bullet_registry.h"
 #include "envs/registry.h"
 #include "algorithms/algorithm.h"
 
@@ -247,7 +250,9 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int cipg::cli::main(int argc, char** argv) {
+  cipg::register_bullet_environments();  // idempotent: a program may have registered them already
+  cipg::register_box2d_environments();
   cipg::use_checked_standard_output();  // write errors on stdout keep their reason (checked at the end)
   CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)", "cipg"};
   app.formatter(std::make_shared<HelpFormatter>());

@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "benchmarks/cipg/commands.h"
+#include "cli/commands.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "envs/registry.h"

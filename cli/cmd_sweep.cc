@@ -1,6 +1,6 @@
 #include <iostream>
 
-#include "benchmarks/cipg/commands.h"
+#include "cli/commands.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/io.h"

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "benchmarks/cipg/commands.h"
+#include "cli/commands.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/io.h"
