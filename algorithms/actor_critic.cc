@@ -25,18 +25,35 @@ CriticKind variant_critic(ActorCriticVariant v) {
 }
 
 AlgorithmEntry entry(std::string name, std::string summary, double xi, ActorCriticVariant v, double cost = 0) {
-  AlgorithmEntry e;
+  ActorCriticParams defaults;
+  defaults.critic.xi = xi;
+  AlgorithmEntry e = algorithm_entry<ActorCriticParams>(
+      std::move(name), std::move(summary),
+      [v](const AlgorithmSetup& setup, const ActorCriticParams& params) {
+        return std::make_unique<ActorCritic>(v, setup.protocol, params, setup.shape, setup.features);
+      },
+      defaults);
   e.cost_per_feature = cost;
-  e.name = std::move(name);
-  e.summary = std::move(summary);
-  e.default_xi = xi;
-  e.make = [v](const AlgorithmParams& params, const AlgorithmShape& shape) -> std::unique_ptr<Algorithm> {
-    return std::make_unique<ActorCritic>(v, params, shape);
-  };
   return e;
 }
 
 }  // namespace
+
+void ActorCriticParams::bind(ParamList& p) {
+  p.real("beta0", beta0, "", "actor step size beta_t = beta0 beta_c / (beta_c + t)", {0, 1e6});
+  p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
+  p.enumeration("psi_policy", psi_policy, {"current", "behaviour"},
+                "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
+  p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
+                "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
+  p.enumeration("sampling", sampling, {"iid", "trajectory"},
+                "sample states i.i.d. from the training distribution (the paper's) or along episodes from the start "
+                "distribution");
+  p.integer("trajectory_length", trajectory_length, "steps",
+            "sampling = trajectory: a new episode after this many steps (0: at termination or the step limit only)",
+            {0, 1e9});
+  critic.bind(p);
+}
 
 std::vector<AlgorithmEntry> actor_critic_entries() {
   return {entry("c-pg", "TD(0) critic, actions from the live policy", 1e-4, ActorCriticVariant::kCpg),
@@ -46,11 +63,13 @@ std::vector<AlgorithmEntry> actor_critic_entries() {
           entry("cipg-frrc", "critic-iteration PG (Alg. 1) with the FRRC critic", 1e-4, ActorCriticVariant::kCipgFrrc)};
 }
 
-ActorCritic::ActorCritic(ActorCriticVariant variant, const AlgorithmParams& params, const AlgorithmShape& shape)
+ActorCritic::ActorCritic(ActorCriticVariant variant, const ProtocolParams& protocol, const ActorCriticParams& params,
+                         const AlgorithmShape& shape, std::shared_ptr<const FeatureMap> features)
     : variant_(variant),
+      protocol_(protocol),
       params_(params),
       critic_(make_critic(variant_critic(variant), shape.num_features, params.critic)),
-      policy_(shape.num_features, shape.num_actions),
+      actor_(std::move(features), shape.num_actions),
       behaviour_(shape.num_features, shape.num_actions),
       phi_(shape.num_features),
       phi_next_(shape.num_features),
@@ -64,12 +83,12 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
   const bool cipg = is_cipg(variant_);
   if (cipg) {
     critic_->reset();                                // Alg. 1 lines 2-3: rho = 0, b = 0, P = I / xi
-    behaviour_.parameters() = policy_.parameters();  // u_b frozen for the iteration
+    behaviour_.parameters() = actor_.gibbs().parameters();  // u_b frozen for the iteration
   }
-  const double g = params_.gamma;
-  const bool trajectory = params_.sampling == AlgorithmParams::Sampling::kTrajectory;
+  const double g = protocol_.gamma;
+  const bool trajectory = params_.sampling == ActorCriticParams::Sampling::kTrajectory;
   bool in_episode = false;  // trajectory sampling: every iteration starts a new episode
-  for (int k = 0; k < params_.samples_per_iteration; ++k) {
+  for (int k = 0; k < protocol_.samples_per_iteration; ++k) {
     // every 1024 samples: an interrupt abandons the iteration (false without a fault; the run
     // engine drops the run). A relaxed load: no allocation, no effect on the samples.
     if ((k & 1023) == 1023 && interrupt_requested()) return false;
@@ -84,7 +103,7 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
       env.observe(obs_);  // s <- s' of the previous sample
     }
     features.compute(obs_, phi_);
-    policy_.probabilities(phi_, probs_);  // pi_u(.|s)
+    actor_.gibbs().probabilities(phi_, probs_);  // pi_u(.|s)
     int action;
     if (cipg) {
       behaviour_.probabilities(phi_, behaviour_probs_);
@@ -103,7 +122,7 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
       return false;
     }
     const double delta = r.reward + discount * critic_->value(phi_next_) - critic_->value(phi_);
-    const double clock = params_.beta_clock == AlgorithmParams::BetaClock::kSample ? static_cast<double>(t_)
+    const double clock = params_.beta_clock == ActorCriticParams::BetaClock::kSample ? static_cast<double>(t_)
                                                                                    : static_cast<double>(iterations_);
     const double beta = params_.beta0 * params_.beta_c / (params_.beta_c + clock);
     if (!std::isfinite(delta)) {
@@ -115,16 +134,16 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
       fault_ = {f, iterations_ + 1, "actor"};
       return false;
     }
-    const bool psi_at_behaviour = cipg && params_.psi_policy == AlgorithmParams::PsiPolicy::kBehaviour;
-    policy_.ascend(phi_, action, psi_at_behaviour ? behaviour_probs_ : probs_, beta * delta);
+    const bool psi_at_behaviour = cipg && params_.psi_policy == ActorCriticParams::PsiPolicy::kBehaviour;
+    actor_.gibbs().ascend(phi_, action, psi_at_behaviour ? behaviour_probs_ : probs_, beta * delta);
     ++t_;
   }
-  if (!policy_.parameters().allFinite()) {
+  if (!actor_.gibbs().parameters().allFinite()) {
     NumericalFault f;
     f.kind = NumericalFault::Kind::kNonFinite;
-    f.sample = params_.samples_per_iteration - 1;
+    f.sample = protocol_.samples_per_iteration - 1;
     f.step = "actor parameters";
-    f.value = policy_.parameters().sum();
+    f.value = actor_.gibbs().parameters().sum();
     fault_ = {f, iterations_ + 1, "actor"};
     return false;
   }

@@ -7,23 +7,17 @@
 
 namespace cipg {
 
-void AlgorithmParams::bind(ParamList& p) {
+void ProtocolParams::bind(ParamList& p) {
   p.integer("samples_per_iteration", samples_per_iteration, "samples", "m: samples (transitions) per iteration",
             {1, 1e9});
   p.real("gamma", gamma, "", "discount factor", {0, 1});
-  p.real("beta0", beta0, "", "actor step size beta_t = beta0 beta_c / (beta_c + t)", {0, 1e6});
-  p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
-  p.enumeration("psi_policy", psi_policy, {"current", "behaviour"},
-                "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
-  p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
-                "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
-  p.enumeration("sampling", sampling, {"iid", "trajectory"},
-                "sample states i.i.d. from the training distribution (the paper's) or along episodes from the start "
-                "distribution");
-  p.integer("trajectory_length", trajectory_length, "steps",
-            "sampling = trajectory: a new episode after this many steps (0: at termination or the step limit only)",
-            {0, 1e9});
-  critic.bind(p);
+}
+
+std::vector<ParamSpec> algorithm_param_specs(const AlgorithmEntry& entry) {
+  AlgorithmOptions options = entry.defaults ? entry.defaults() : AlgorithmOptions();
+  ParamList list;
+  options.bind(list);
+  return list.specs();
 }
 
 std::string RunFault::describe() const {
@@ -56,6 +50,15 @@ const std::deque<AlgorithmEntry>& algorithm_registry() { return registry(); }
 
 void register_algorithm(AlgorithmEntry entry) {
   if (entry.name.empty() || !entry.make) throw std::invalid_argument("register_algorithm: a name and a factory are required");
+  {  // its own parameters must not shadow the protocol's (one name, one meaning)
+    ParamList protocol;
+    ProtocolParams defaults;
+    defaults.bind(protocol);
+    for (const ParamSpec& own : algorithm_param_specs(entry))
+      if (protocol.has(own.name))
+        throw std::invalid_argument("register_algorithm: '" + entry.name + "' declares the parameter '" + own.name +
+                                    "', which is the task protocol's");
+  }
   for (const auto& e : registry())
     if (e.name == entry.name) throw std::invalid_argument("register_algorithm: '" + entry.name + "' is already registered");
   registry().push_back(std::move(entry));

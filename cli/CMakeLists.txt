@@ -1,7 +1,7 @@
 # The command line: the `cipg` subcommands as a library (cipg_cli, cipg::cli, entry point
 # cli/cli.h; the option structs and plumbing in commands.h stay internal) and the `cipg`
 # executable, a thin main over it.
-add_library(cipg_cli STATIC app.cc cmd_envs.cc cmd_rollout.cc cmd_run.cc cmd_figure.cc cmd_reproduce.cc cmd_sweep.cc
+add_library(cipg_cli STATIC app.cc cmd_envs.cc cmd_algorithms.cc cmd_rollout.cc cmd_run.cc cmd_figure.cc cmd_reproduce.cc cmd_sweep.cc
                             cmd_render.cc)
 add_library(cipg::cli ALIAS cipg_cli)
 set_target_properties(cipg_cli PROPERTIES EXPORT_NAME cli)

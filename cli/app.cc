@@ -128,6 +128,13 @@ void add_envs(CLI::App& app, cipg::cli::EnvsOptions& o) {
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_envs(o)}; });
 }
 
+void add_algorithms(CLI::App& app, cipg::cli::AlgorithmsOptions& o) {
+  auto* cmd = app.add_subcommand("algorithms", "List algorithms and their own parameters with defaults");
+  cmd->add_option("--algorithm", o.algorithm, "Only this algorithm");
+  cmd->add_flag("--markdown", o.markdown, "Print Markdown tables");
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_algorithms(o)}; });
+}
+
 void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
   auto* cmd = app.add_subcommand("rollout", "Run one episode and write its trajectory as CSV");
   cmd->add_option("--env", o.env, "Environment id (see `cipg envs`)")->required();
@@ -253,6 +260,8 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
 int cipg::cli::main(int argc, char** argv) {
   cipg::register_bullet_environments();  // idempotent: a program may have registered them already
   cipg::register_box2d_environments();
+  std::string command_line;  // as typed (REPORT.md records it)
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   cipg::use_checked_standard_output();  // write errors on stdout keep their reason (checked at the end)
   CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)", "cipg"};
   app.formatter(std::make_shared<HelpFormatter>());
@@ -261,7 +270,7 @@ int cipg::cli::main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("cipg ") + cipg::version() + " (" + cipg::git_commit() + ")");
   // listed in --help in this order: the main job first
   cipg::cli::ReproduceCliOptions reproduce;
-  for (int i = 0; i < argc; ++i) reproduce.command_line += (i ? " " : "") + std::string(argv[i]);
+  reproduce.command_line = command_line;
   add_reproduce(app, reproduce);
   cipg::cli::RunOptions run;
   add_run(app, run);
@@ -276,6 +285,8 @@ int cipg::cli::main(int argc, char** argv) {
   add_rollout(app, rollout);
   cipg::cli::EnvsOptions envs;
   add_envs(app, envs);
+  cipg::cli::AlgorithmsOptions algorithms;
+  add_algorithms(app, algorithms);
   check_option_values(app);
   if (argc > 1 && argv[1][0] != '-') {
     std::string valid;

@@ -47,7 +47,7 @@ std::vector<std::pair<std::string, std::string>> render_final_policies(const fs:
     const Clip& c = *present[k];
     const fs::path policy_path = policy_file_path(out / c.experiment, 0);
     const PolicyFile policy = read_policy_file(policy_path);
-    auto env = make_environment(policy.spec.env, policy.spec.backend, policy.spec.env_params);
+    auto env = make_training_environment(policy.spec);
     const bool greedy = policy.spec.evaluation.greedy;
     EpisodeRenderOptions options;
     options.max_steps = c.max_steps;

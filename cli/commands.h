@@ -28,6 +28,14 @@ struct EnvsOptions {
 };
 int run_envs(const EnvsOptions& o);
 
+/// `cipg algorithms`: lists algorithms and their own parameters with defaults, and the task
+/// protocol's parameters every algorithm receives.
+struct AlgorithmsOptions {
+  std::string algorithm;  ///< only this algorithm, if set
+  bool markdown = false;
+};
+int run_algorithms(const AlgorithmsOptions& o);
+
 /// `cipg rollout`: one episode to a CSV trajectory.
 struct RolloutOptions {
   std::string env;

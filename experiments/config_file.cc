@@ -47,7 +47,7 @@ std::string experiment_config_toml(const ExperimentSpec& spec) {
   size_t i = 0;
   for (const auto& [name, value] : list.ordered_values()) out << name << " = " << toml_param_value(value, specs[i++]) << '\n';
   out << "\n[env_params]\n";
-  const EnvironmentEntry& entry = find_environment(spec.env, spec.backend);
+  const EnvironmentEntry& entry = spec.environment();
   const auto env_specs = entry.params();
   for (const auto& [name, value] : entry.resolve(spec.env_params)) {
     ParamSpec ps;  // a real unless the environment says otherwise
@@ -74,10 +74,10 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
   if (algorithm.empty())
     throw InputError(origin + ": key 'algorithm' is required (one of: " + join_names(algorithm_names()) + ")");
 
-  // parameter kinds for type checking
-  const auto env_specs = find_environment(env, backend).params();
-  ExperimentSpec probe;
-  probe.features = find_task(env).features;
+  // parameter kinds for type checking: the names are resolved here, once
+  const ExperimentEntries entries = resolve_experiment(env, backend, algorithm);
+  const auto env_specs = entries.environment->params();
+  ExperimentSpec probe = default_experiment(entries);
   ParamList probe_list;
   probe.bind(probe_list);
   const auto param_specs = probe_list.specs();
@@ -104,7 +104,7 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
         }
         env_params[ekey] = scalar_text(enode, "env_params." + ekey, s, origin);
         try {
-          (void)find_environment(env, backend).resolve({{ekey, env_params[ekey]}});
+          (void)entries.environment->resolve({{ekey, env_params[ekey]}});
         } catch (const InputError& e) {
           throw InputError(origin + ": env_params." + ekey + ": " + e.what());
         }
@@ -113,8 +113,8 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
     }
     const ParamSpec* s = find_spec(param_specs, key);
     if (!s)
-      throw InputError(origin + ": unknown key '" + key + "'; valid keys: env, backend, algorithm, [env_params], " +
-                       probe_list.names());
+      throw InputError(origin + ": unknown key '" + key + "'; valid keys (algorithm " + algorithm +
+                       "): env, backend, algorithm, [env_params], " + probe_list.names());
     params[key] = scalar_text(node, key, s, origin);
     probe_list.set(key, params[key], origin);  // a bad value names the file
   }
@@ -122,7 +122,7 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
   for (const auto& [k, v] : env_overrides) env_params[k] = v;
   for (const auto& [k, v] : overrides) params[k] = v;
   try {
-    return make_experiment(env, backend, algorithm, env_params, params);
+    return make_experiment(entries, env_params, params);
   } catch (const InputError& e) {
     // what the file alone says wrong (a combination of values) names the file
     const std::string msg = e.what();

@@ -38,6 +38,7 @@ void ExperimentSpec::bind(ParamList& p) {
   p.integer("runs", runs, "", "independent runs", {1, 1e6});
   p.integer("iterations", iterations, "", "policy iterations per run", {0, 1e6});
   p.unsigned64("seed", seed, "master seed");
+  protocol.bind(p);
   algorithm_params.bind(p);
   features.bind(p);
   evaluation.bind(p);
@@ -45,39 +46,79 @@ void ExperimentSpec::bind(ParamList& p) {
 
 std::string ExperimentSpec::name() const { return env + "-" + backend + "-" + algorithm; }
 
-ExperimentSpec make_experiment(const std::string& env, const std::string& backend, const std::string& algorithm,
-                               const ParamMap& env_params, const ParamMap& overrides) {
+namespace {
+
+template <class Entry>
+const Entry& resolved(const Entry* entry, const char* what) {
+  if (!entry) throw std::logic_error(std::string("ExperimentSpec: the ") + what + " was not resolved (use make_experiment)");
+  return *entry;
+}
+
+}  // namespace
+
+const Task& ExperimentSpec::task() const { return resolved(entries.task, "task"); }
+const EnvironmentEntry& ExperimentSpec::environment() const { return resolved(entries.environment, "environment"); }
+const AlgorithmEntry& ExperimentSpec::algorithm_entry() const { return resolved(entries.algorithm, "algorithm"); }
+
+ExperimentEntries resolve_experiment(std::string_view env, std::string_view backend, std::string_view algorithm) {
+  ExperimentEntries e;
+  e.environment = &find_environment(env, backend);
+  e.task = &find_task(env);
+  e.algorithm = &find_algorithm(algorithm);
+  return e;
+}
+
+ExperimentSpec default_experiment(const ExperimentEntries& entries) {
   ExperimentSpec spec;
-  spec.env = env;
-  spec.backend = backend;
-  spec.algorithm = algorithm;
-  const AlgorithmEntry& entry = find_algorithm(algorithm);
-  find_environment(env, backend);  // validates id and backend
-  const Task& task = find_task(env);
-  spec.env_params = env_params;
+  spec.entries = entries;
+  const Task& task = spec.task();
+  spec.env = spec.environment().id;
+  spec.backend = spec.environment().backend;
+  spec.algorithm = spec.algorithm_entry().name;
   spec.iterations = task.protocol.iterations;
-  spec.algorithm_params = task.algorithm_params(entry);
+  spec.protocol = task.protocol_params();
+  spec.algorithm_params = task.algorithm_options(spec.algorithm_entry());
   spec.evaluation.episodes = task.protocol.eval_episodes;
   spec.evaluation.max_steps = task.protocol.eval_max_steps;
   spec.features = task.features;
+  return spec;
+}
+
+ExperimentSpec make_experiment(const ExperimentEntries& entries, const ParamMap& env_params, const ParamMap& overrides) {
+  ExperimentSpec spec = default_experiment(entries);
+  spec.env_params = env_params;
   ParamList list;
   spec.bind(list);
   list.apply(overrides, "experiment " + spec.name());
+  const Task& task = spec.task();
   if (task.check_params) {
-    const std::string error = task.check_params(spec.algorithm_params);
+    const std::string error = task.check_params(spec.protocol);
     require_input(error.empty(), "experiment " + spec.name() + ": " + error);
   }
   // validate the environment, evaluation and feature parameters now, not in a worker thread
-  const auto train_env = make_environment(env, backend, env_params);
-  make_environment(env, backend, evaluation_env_params(spec));
+  const auto train_env = make_training_environment(spec);
+  make_evaluation_environment(spec);
   make_feature_map(spec.features, train_env->spec());
   return spec;
+}
+
+ExperimentSpec make_experiment(const std::string& env, const std::string& backend, const std::string& algorithm,
+                               const ParamMap& env_params, const ParamMap& overrides) {
+  return make_experiment(resolve_experiment(env, backend, algorithm), env_params, overrides);
 }
 
 ParamMap evaluation_env_params(const ExperimentSpec& spec) {
   ParamMap params = spec.env_params;
   if (spec.evaluation.max_steps > 0) params["max_episode_steps"] = std::to_string(spec.evaluation.max_steps);
   return params;
+}
+
+std::unique_ptr<Environment> make_training_environment(const ExperimentSpec& spec) {
+  return spec.environment().make(spec.env_params);
+}
+
+std::unique_ptr<Environment> make_evaluation_environment(const ExperimentSpec& spec) {
+  return spec.environment().make(evaluation_env_params(spec));
 }
 
 unsigned long long run_seed(const ExperimentSpec& spec, int run) {
@@ -89,21 +130,23 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   RunResult result;
   result.run = run;
   result.seed = run_seed(spec, run);
-  auto train_env = make_environment(spec.env, spec.backend, spec.env_params);
-  const auto eval_env = make_environment(spec.env, spec.backend, evaluation_env_params(spec));
-  const auto features = make_feature_map(spec.features, train_env->spec());
-  const Task& task = find_task(spec.env);
-  const EnvSpec& env_spec = train_env->spec();
-  const auto algorithm = find_algorithm(spec.algorithm).make(spec.algorithm_params, algorithm_shape(env_spec, *features));
+  auto train_env = make_training_environment(spec);
+  const auto eval_env = make_evaluation_environment(spec);
+  const std::shared_ptr<const FeatureMap> features = make_feature_map(spec.features, train_env->spec());
+  const Task& task = spec.task();
+  AlgorithmSetup setup;
+  setup.protocol = spec.protocol;
+  setup.options = spec.algorithm_params;
+  setup.shape = algorithm_shape(train_env->spec(), *features);
+  setup.features = features;
+  const auto algorithm = spec.algorithm_entry().make(setup);
   Rng train_rng = training_streams(result.seed, *train_env);
   const bool episodic = eval_env->spec().goal != EnvSpec::Goal::kNone;
   EvaluationOptions eval_options;
   eval_options.batched = spec.evaluation.batched;
   eval_options.threads = std::max(1, evaluation_threads);
-  eval_options.make_environment = [&spec] {
-    return make_environment(spec.env, spec.backend, evaluation_env_params(spec));
-  };
-  PolicyEvaluator evaluator(*eval_env, *features, eval_options);
+  eval_options.make_environment = [&spec] { return make_evaluation_environment(spec); };
+  PolicyEvaluator evaluator(*eval_env, eval_options);
 
   bool interrupted = false;  // an evaluation or training iteration stopped by an interrupt
   auto evaluate = [&](int iteration) {
@@ -113,7 +156,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
     m.samples = algorithm->total_samples();
     const Critic* critic = algorithm->critic();
     m.theta_norm = critic ? critic->theta().norm() : kNaN;
-    m.u_norm = algorithm->policy().parameters().norm();
+    m.u_norm = algorithm->policy().parameter_norm();
     m.train_cpu_seconds = result.train_cpu_seconds;
     m.mean_steps = m.success_rate = m.mse_vstar = m.mse_vpi = kNaN;
     if (episodic && spec.evaluation.episodes > 0) {
@@ -128,7 +171,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       m.success_rate = st.success_rate;
     }
     if (task.value_errors && critic) {
-      ValueErrors e = task.value_errors(*train_env, *features, *critic, algorithm->policy(), spec.algorithm_params.gamma);
+      ValueErrors e = task.value_errors(*train_env, *features, *critic, algorithm->policy(), spec.protocol.gamma);
       m.mse_vstar = e.mse_vstar;
       m.mse_vpi = e.mse_vpi;
       m.left_probability = std::move(e.action0_probability);
@@ -139,7 +182,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
 
   evaluate(0);
   if (!interrupted && on_iteration) on_iteration(result.iterations.back());
-  Eigen::MatrixXd last_completed_policy = algorithm->policy().parameters();
+  PolicyData last_completed_policy = algorithm->policy().data();
   bool finished = !interrupted;
   for (int it = 1; it <= spec.iterations && finished; ++it) {
     if (keep_going && !keep_going()) {
@@ -159,7 +202,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       result.fault_text = algorithm->fault().describe();
       break;
     }
-    last_completed_policy = algorithm->policy().parameters();
+    last_completed_policy = algorithm->policy().data();
     evaluate(it);
     if (interrupted) {  // the evaluation was cut short: its metrics are not recorded
       finished = false;
@@ -167,7 +210,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
     }
     if (on_iteration) on_iteration(result.iterations.back());
   }
-  result.final_policy = std::move(last_completed_policy);  // a diverged iteration's U may be non-finite
+  result.final_policy = std::move(last_completed_policy);  // a diverged iteration's parameters may be non-finite
   if (complete) *complete = finished;
   return result;
 }

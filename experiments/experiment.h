@@ -11,12 +11,14 @@
 #include "algorithms/algorithm.h"
 #include "algorithms/features.h"
 #include "core/params.h"
+#include "envs/registry.h"
+#include "tasks/task.h"
 
 namespace cipg {
 
 /// The evaluation protocol's parameters.
 struct EvaluationParams {
-  int episodes = 100;   ///< episodes per evaluation (task protocol)
+  int episodes = 0;     ///< episodes per evaluation (make_experiment: the task protocol's)
   bool greedy = false;  ///< OPEN (evaluation policy): stochastic Gibbs (default) or greedy
   int max_steps = 0;    ///< episode step limit; 0 = the environment's (task protocol)
   bool batched = true;  ///< run the episodes as one SIMD batch where the environment has one (docs/determinism.md)
@@ -25,30 +27,58 @@ struct EvaluationParams {
   void bind(ParamList& p);
 };
 
+/// The registry entries an experiment's ids name: looked up once, by resolve_experiment, and
+/// carried by the ExperimentSpec to every layer below (runner, budget, records, tables, sweeps).
+/// They point into the registries, whose entries stay put once registration is over.
+struct ExperimentEntries {
+  const EnvironmentEntry* environment = nullptr;  ///< the (environment, backend) pair
+  const Task* task = nullptr;                     ///< the environment id's task
+  const AlgorithmEntry* algorithm = nullptr;
+};
+
+/// The entries of (env, backend) and `algorithm`; an unknown name is an InputError listing the valid ones.
+ExperimentEntries resolve_experiment(std::string_view env, std::string_view backend, std::string_view algorithm);
+
 /// Everything that defines an experiment; make_experiment fills in the task's protocol.
 struct ExperimentSpec {
   std::string env;  ///< the environment id (a task of tasks/task.h)
   std::string backend = "analytic";
   std::string algorithm = "cipg-rrc";
+  ExperimentEntries entries;  ///< what env, backend and algorithm name (set by make_experiment)
   ParamMap env_params;      ///< environment parameters (validated by the registry)
   int runs = 20;            ///< independent runs [paper]
-  int iterations = 20;      ///< policy iterations per run (task protocol)
+  int iterations = 0;       ///< policy iterations per run (make_experiment: the task protocol's)
   unsigned long long seed = 1;  ///< master seed; run r uses derive_seed(seed, env, r)
-  AlgorithmParams algorithm_params;
+  ProtocolParams protocol;  ///< samples and gamma (the task protocol's unless overridden)
+  AlgorithmOptions algorithm_params;  ///< the algorithm's own parameters (its entry's struct)
   FeatureLayout features;   ///< the task's layout; its named width and scales are parameters
   EvaluationParams evaluation;
 
-  /// Registers runs, iterations, seed and every algorithm, critic, feature and evaluation parameter.
+  /// Registers runs, iterations, seed, the protocol's parameters, the algorithm's own, and every
+  /// feature and evaluation parameter.
   void bind(ParamList& p);
   /// A short name "<env>-<backend>-<algorithm>".
   std::string name() const;
+  /// The task (entries.task; throws std::logic_error when the spec was not made by make_experiment).
+  const Task& task() const;
+  /// The (environment, backend) entry (likewise).
+  const EnvironmentEntry& environment() const;
+  /// The algorithm's entry (likewise).
+  const AlgorithmEntry& algorithm_entry() const;
 };
 
-/// The experiment of `algorithm` on `env` under the task's protocol (iterations, m, gamma, beta_c,
-/// xi, evaluation); `overrides` (parameter name -> text) are applied on top. Throws InputError on
-/// unknown names or bad values.
+/// The experiment of `entries` under the task's protocol (iterations, m, gamma, beta_c, xi,
+/// evaluation) with the algorithm's own defaults; `overrides` (parameter name -> text) are applied
+/// on top. Throws InputError on unknown names (listing the valid ones) or bad values.
+ExperimentSpec make_experiment(const ExperimentEntries& entries, const ParamMap& env_params = {},
+                               const ParamMap& overrides = {});
+/// The same for the ids `env`, `backend` and `algorithm` (resolve_experiment).
 ExperimentSpec make_experiment(const std::string& env, const std::string& backend, const std::string& algorithm,
                                const ParamMap& env_params = {}, const ParamMap& overrides = {});
+/// The experiment of `entries` with every parameter at its default (the task protocol's, the
+/// algorithm's own): what its parameters are called and which values they take, before any
+/// override is checked (config files, sweeps, --list-params).
+ExperimentSpec default_experiment(const ExperimentEntries& entries);
 
 /// The environment parameters of the evaluation episodes: env_params with eval_max_steps, if set,
 /// as max_episode_steps.
@@ -64,7 +94,7 @@ struct IterationMetrics {
   double mse_vstar = 0;         ///< exact-model tasks: mean over states of (V_hat - V*)^2
   double mse_vpi = 0;           ///< exact-model tasks: mean over states of (V_hat - V^{pi_u})^2
   double theta_norm = 0;        ///< ||theta|| of the critic
-  double u_norm = 0;            ///< ||u|| of the actor
+  double u_norm = 0;            ///< ||u|| of the actor (Policy::parameter_norm)
   double train_cpu_seconds = 0; ///< cumulative training CPU time of this run
   std::vector<double> left_probability;  ///< exact-model tasks: P(action 0 | s) per state (chain: left)
 };
@@ -79,7 +109,7 @@ struct RunResult {
   std::string fault_text;          ///< fault.describe(), kept for reading results back
   double train_cpu_seconds = 0;
   double eval_cpu_seconds = 0;
-  Eigen::MatrixXd final_policy;    ///< U (n x m) after the last completed iteration
+  PolicyData final_policy;         ///< the policy after the last completed iteration (its kind and parameters)
 };
 
 /// Seed of run `run` of an experiment: shared by every algorithm (common random numbers).
@@ -88,6 +118,11 @@ unsigned long long run_seed(const ExperimentSpec& spec, int run);
 /// Called with the metrics of each evaluated iteration (0, the initial policy, first) as soon as
 /// they are known; for progress displays and live logs (they change nothing of the run).
 using IterationObserver = std::function<void(const IterationMetrics&)>;
+
+/// The environment `spec` trains on (its backend, env_params).
+std::unique_ptr<Environment> make_training_environment(const ExperimentSpec& spec);
+/// The environment `spec` evaluates on (evaluation_env_params).
+std::unique_ptr<Environment> make_evaluation_environment(const ExperimentSpec& spec);
 
 /// Runs run `run` of `spec`; `keep_going` is polled between iterations, and the interrupt flag
 /// (core/interrupt.h) inside training and evaluation every 1024 samples or steps; either abandons

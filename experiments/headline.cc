@@ -49,7 +49,7 @@ std::string experiment_headline(const std::filesystem::path& dir) {
   if (cell("runs_excluded") != "0") text += ", " + cell("runs_excluded") + " diverged and left out";
   text += "):";
   const char* separator = " ";
-  for (const MetricInfo& m : task_metrics(find_task(spec.env), false)) {
+  for (const MetricInfo& m : task_metrics(spec.task(), false)) {
     const std::string name = m.name;
     if (name == "theta_norm") continue;  // a critic statistic, not a result
     text += separator + name + " " + short_number(cell(name + "_mean")) + " [" + short_number(cell(name + "_lo")) +

@@ -50,7 +50,7 @@ bool policy_matches_record(const ExperimentJob& job, const std::string& config, 
     const PolicyFile p = read_policy_file(policy_file_path(job.dir, rec.run));
     const int iterations = rec.iterations.empty() ? 0 : rec.iterations.back().iteration;
     return p.run == rec.run && p.iterations == iterations && experiment_config_toml(p.spec) == config &&
-           p.u.rows() == rec.final_policy.rows() && p.u.cols() == rec.final_policy.cols() && p.u == rec.final_policy;
+           p.policy == rec.final_policy;
   } catch (const std::exception&) {
     return false;
   }
@@ -70,7 +70,7 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
                                                   const std::vector<std::vector<IterationMetrics>>& per_iteration) {
   std::vector<std::string> warnings;
-  for (const MetricInfo& m : task_metrics(find_task(job.spec.env), false)) {
+  for (const MetricInfo& m : task_metrics(job.spec.task(), false)) {
     Series s;
     s.title = job.spec.algorithm;
     for (int it = 0; it <= job.spec.iterations && it < static_cast<int>(per_iteration.size()); ++it) {

@@ -2,14 +2,12 @@
 
 #include <memory>
 #include <stdexcept>
-#include <tuple>
 
 #include <nlohmann/json.hpp>
 
+#include "algorithms/gibbs_kind.h"
 #include "core/error.h"
 #include "core/io.h"
-#include "envs/registry.h"
-#include "tasks/task.h"
 #include "experiments/config_file.h"
 #include "experiments/result_json.h"
 
@@ -21,11 +19,11 @@ fs::path policy_file_path(const fs::path& dir, int run) { return dir / "policies
 
 void write_policy_file(const fs::path& path, const ExperimentSpec& spec, const RunResult& r) {
   json j;
-  j["format"] = "cipg-policy-1";
+  j["format"] = "cipg-policy-2";
   j["config"] = experiment_config_toml(spec);
   j["run"] = r.run;
   j["iterations"] = r.iterations.empty() ? 0 : r.iterations.back().iteration;
-  j["u"] = result_json::matrix_json(r.final_policy);
+  j["policy"] = result_json::policy_json(r.final_policy);
   write_file_atomic(path, j.dump(1) + "\n");
 }
 
@@ -42,43 +40,48 @@ PolicyFile parse_policy_text(const std::string& text, const std::string& origin)
   PolicyFile p;
   try {
     const json j = json::parse(text);
-    if (j.value("format", "") != "cipg-policy-1")
-      throw InputError("policy file '" + path.string() + "' is not a cipg policy (format cipg-policy-1)");
+    const std::string format = j.value("format", "");
+    if (format != "cipg-policy-2" && format != "cipg-policy-1")
+      throw InputError("policy file '" + path.string() + "' is not a cipg policy (format cipg-policy-2)");
     p.spec = parse_experiment_config(j.at("config").get<std::string>(), path.string() + " (embedded config)");
     p.run = j.at("run").get<int>();
     p.iterations = j.at("iterations").get<int>();
-    p.u = result_json::matrix_from(j.at("u"));
-    if (p.u.rows() == 0 || p.u.cols() == 0) throw std::runtime_error("empty parameter matrix");
+    if (format == "cipg-policy-1") {  // before policy kinds: the Gibbs policy's U
+      p.policy.kind = kGibbsPolicyKind;
+      p.policy.arrays.emplace_back("u", result_json::matrix_from(j.at("u")));
+    } else {
+      p.policy = result_json::policy_from(j.at("policy"));
+    }
+    for (const auto& [name, a] : p.policy.arrays)
+      if (a.rows() == 0 || a.cols() == 0) throw std::runtime_error("empty parameter array '" + name + "'");
   } catch (const json::exception& e) {
     throw InputError("policy file '" + path.string() + "' is malformed: " + e.what());
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
     throw InputError("policy file '" + path.string() + "' is malformed: " + e.what());
   }
-  auto env = make_environment(p.spec.env, p.spec.backend, p.spec.env_params);
-  const auto features = make_feature_map(p.spec.features, env->spec());
-  if (p.u.rows() != features->dim() || p.u.cols() != env->spec().num_actions())
-    throw InputError("policy file '" + path.string() + "' has a " + std::to_string(p.u.rows()) + " x " +
-                     std::to_string(p.u.cols()) + " parameter matrix; " + p.spec.env + " needs " +
-                     std::to_string(features->dim()) + " x " + std::to_string(env->spec().num_actions()));
+  try {  // the kind rebuilds it: an unknown kind or a size that does not fit is refused now
+    const auto env = make_training_environment(p.spec);
+    make_file_policy(p, env->spec());
+  } catch (const InputError& e) {
+    throw InputError("policy file '" + path.string() + "': " + e.what());
+  }
   return p;
 }
 
-ActionSource policy_actions(const PolicyFile& file, const EnvSpec& env, bool greedy, uint64_t seed) {
+std::unique_ptr<Policy> make_file_policy(const PolicyFile& file, const EnvSpec& env) {
   if (env.id != file.spec.env)
     throw InputError("the policy was learned on '" + file.spec.env + "' and cannot drive '" + env.id + "'");
-  std::shared_ptr<FeatureMap> features = make_feature_map(file.spec.features, env);
-  GibbsPolicy policy(features->dim(), env.num_actions());
-  policy.parameters() = file.u;
-  auto state = std::make_shared<std::tuple<GibbsPolicy, Eigen::VectorXd, Eigen::VectorXd, Rng>>(
-      policy, Eigen::VectorXd(features->dim()), Eigen::VectorXd(env.num_actions()), Rng(seed));
-  return [features, state, greedy](std::span<const double> obs, int) {
-    auto& [pi, phi, probs, rng] = *state;
-    features->compute(obs, phi);
-    if (greedy) return pi.greedy(phi);
-    pi.probabilities(phi, probs);
-    return GibbsPolicy::sample(probs, rng);
-  };
+  PolicyContext context;
+  context.env = &env;
+  context.features = make_feature_map(file.spec.features, env);
+  return make_policy(file.policy, context);
+}
+
+ActionSource policy_actions(const PolicyFile& file, const EnvSpec& env, bool greedy, uint64_t seed) {
+  std::shared_ptr<const Policy> policy = make_file_policy(file, env);
+  auto actor = std::make_shared<PolicyActor>(*policy, greedy, seed);
+  return [policy, actor](std::span<const double> obs, int) { return (*actor)(obs); };
 }
 
 }  // namespace cipg

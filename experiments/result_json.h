@@ -1,6 +1,7 @@
 #pragma once
 // Internal to experiments/ (run_records.cc, policy_file.cc): the JSON form of a parameter matrix
-// and the file name of run N, shared by the per-run records and the policy files.
+// and of a policy's data, and the file name of run N, shared by the per-run records and the
+// policy files.
 
 #include <cmath>
 #include <iomanip>
@@ -10,6 +11,8 @@
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
+
+#include "algorithms/policy_kind.h"
 
 namespace cipg::result_json {
 
@@ -67,6 +70,30 @@ inline Eigen::MatrixXd matrix_from(const nlohmann::json& j) {
     if (!std::isfinite(m(i % rows, i / rows))) throw std::runtime_error("matrix has a non-finite entry");
   }
   return m;
+}
+
+/// A policy's data as {"kind", "settings": {name: text}, "arrays": [{"name", "rows", "cols",
+/// "column_major"}]} (arrays in the kind's order).
+inline nlohmann::json policy_json(const PolicyData& p) {
+  nlohmann::json arrays = nlohmann::json::array();
+  for (const auto& [name, a] : p.arrays) {
+    nlohmann::json j = matrix_json(a);
+    j["name"] = name;
+    arrays.push_back(std::move(j));
+  }
+  return {{"kind", p.kind}, {"settings", p.settings}, {"arrays", arrays}};
+}
+
+/// The data of policy_json; throws std::runtime_error (or a json exception) if it is malformed.
+inline PolicyData policy_from(const nlohmann::json& j) {
+  PolicyData p;
+  p.kind = j.at("kind").get<std::string>();
+  if (p.kind.empty()) throw std::runtime_error("policy has an empty kind");
+  for (const auto& [k, v] : j.at("settings").items()) p.settings[k] = v.get<std::string>();
+  const auto& arrays = j.at("arrays");
+  if (!arrays.is_array() || arrays.size() > 64) throw std::runtime_error("policy arrays must be a list of at most 64");
+  for (const auto& a : arrays) p.arrays.emplace_back(a.at("name").get<std::string>(), matrix_from(a));
+  return p;
 }
 
 }  // namespace cipg::result_json

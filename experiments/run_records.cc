@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "algorithms/gibbs_kind.h"
 #include "core/version.h"
 #include "experiments/config_file.h"
 #include "experiments/result_json.h"
@@ -40,7 +41,7 @@ fs::path run_record_path(const fs::path& dir, int run) { return dir / "runs" / r
 
 std::string run_record_json(const ExperimentSpec& spec, const RunResult& r) {
   json j;
-  j["format"] = "cipg-run-1";
+  j["format"] = "cipg-run-2";
   j["cipg_version"] = version();  // the code that computed the run (not read back: a run's identity is its config)
   j["git_commit"] = git_commit();
   j["config"] = experiment_config_toml(spec);
@@ -67,7 +68,7 @@ std::string run_record_json(const ExperimentSpec& spec, const RunResult& r) {
                    {"left_probability", m.left_probability}});
   }
   j["iterations"] = its;
-  j["final_policy"] = result_json::matrix_json(r.final_policy);
+  j["final_policy"] = result_json::policy_json(r.final_policy);
   return j.dump(1) + "\n";
 }
 
@@ -110,7 +111,9 @@ RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, 
   } catch (const json::exception& e) {
     throw InputError(origin + " is not valid JSON (" + e.what() + "); delete it to recompute that run");
   }
-  if (!j.is_object() || j.value("format", "") != "cipg-run-1" || j.value("config", "") != config)
+  // cipg-run-1 (before policy kinds) held the Gibbs policy's U as final_policy
+  const std::string format = j.is_object() ? j.value("format", "") : "";
+  if ((format != "cipg-run-2" && format != "cipg-run-1") || j.value("config", "") != config)
     throw InputError(origin +
                      " belongs to a different configuration; resume into the folder it came from, or use a new --out");
   RunResult r;
@@ -140,7 +143,12 @@ RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, 
       for (const auto& x : left) it.left_probability.push_back(number(x));  // null: not finite
       r.iterations.push_back(std::move(it));
     }
-    r.final_policy = result_json::matrix_from(j.at("final_policy"));
+    if (format == "cipg-run-1") {
+      r.final_policy.kind = kGibbsPolicyKind;
+      r.final_policy.arrays.emplace_back("u", result_json::matrix_from(j.at("final_policy")));
+    } else {
+      r.final_policy = result_json::policy_from(j.at("final_policy"));
+    }
   } catch (const json::exception& e) {
     throw InputError(origin + " is malformed (" + e.what() + "); delete it to recompute that run");
   } catch (const std::runtime_error& e) {

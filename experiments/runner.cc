@@ -9,8 +9,6 @@
 
 #include "core/progress.h"
 #include "core/thread_pool.h"
-#include "envs/registry.h"
-#include "tasks/task.h"
 
 namespace cipg {
 
@@ -21,13 +19,13 @@ int resolve_threads(int requested) {
 }
 
 double estimated_cost(const ExperimentSpec& spec) {
-  const Task& task = find_task(spec.env);
-  const double engine = find_environment(spec.env, spec.backend).sample_cost;
-  const double per_sample = 1.0 + find_algorithm(spec.algorithm).cost_per_feature * task.cost.features + engine;
+  const Task& task = spec.task();
+  const double engine = spec.environment().sample_cost;
+  const double per_sample = 1.0 + spec.algorithm_entry().cost_per_feature * task.cost.features + engine;
   // an evaluation step (features, policy, step) costs about 0.2 analytic training samples plus the engine's step
   const double eval_steps = spec.evaluation.max_steps > 0 ? std::min<double>(spec.evaluation.max_steps, task.cost.eval_steps)
                                                           : task.cost.eval_steps;
-  return spec.iterations * (spec.algorithm_params.samples_per_iteration * per_sample +
+  return spec.iterations * (spec.protocol.samples_per_iteration * per_sample +
                             spec.evaluation.episodes * eval_steps * (0.2 + engine));
 }
 

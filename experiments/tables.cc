@@ -65,7 +65,7 @@ void ResultTables::commit() {
     std::vector<std::vector<double>> values(6);
     std::vector<std::vector<double>> left(n_states_);
     // a row for every iteration, even when every run diverged (the counts say so)
-    const long long samples = static_cast<long long>(it) * spec_.algorithm_params.samples_per_iteration;
+    const long long samples = static_cast<long long>(it) * spec_.protocol.samples_per_iteration;
     for (const IterationMetrics& m : per_iteration_[static_cast<size_t>(it)]) {
       const double v[] = {m.mean_steps, m.success_rate, m.mse_vstar, m.mse_vpi, m.theta_norm, m.u_norm};
       for (int k = 0; k < 6; ++k) values[static_cast<size_t>(k)].push_back(v[k]);

@@ -97,7 +97,7 @@ std::vector<double> optimal_action_probability(const ReportJob* job, int iterati
 
 double episode_step_cap(const ReportJob* job) {
   for (const auto& [key, value] :
-       find_environment(job->spec.env, job->spec.backend).resolve(evaluation_env_params(job->spec)))
+       job->spec.environment().resolve(evaluation_env_params(job->spec)))
     if (key == "max_episode_steps") return std::stod(value);
   return std::numeric_limits<double>::infinity();
 }

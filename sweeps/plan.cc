@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <deque>
 #include <iomanip>
 #include <map>
 #include <optional>
@@ -113,7 +114,7 @@ std::string resolved_value(const ExperimentSpec& spec, const std::string& name) 
   if (name == "algorithm") return spec.algorithm;
   if (name.rfind(kEnvPrefix, 0) == 0) {
     const std::string key = name.substr(kEnvPrefix.size());
-    for (const auto& [k, v] : find_environment(spec.env, spec.backend).resolve(spec.env_params))
+    for (const auto& [k, v] : spec.environment().resolve(spec.env_params))
       if (k == key) return v;
     throw std::logic_error("sweep: environment parameter '" + key + "' vanished after resolution");
   }
@@ -247,17 +248,49 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
   };
   const std::string context_env = base_text("env");
   const std::string context_backend = base_text("backend").empty() ? "analytic" : base_text("backend");
+  // the experiment parameters of the base experiment and of every algorithm the grid names: each
+  // algorithm brings its own (a key that only some of them have is checked again per cell)
+  std::vector<std::string> context_algorithms = {base_text("algorithm")};
+  for (const auto& a : grid_raw)
+    if (a.name == "algorithm")
+      if (const toml::array* arr = a.node->as_array())
+        for (const auto& v : *arr)
+          if (auto s = v.as_string()) context_algorithms.push_back(s->get());
   std::optional<std::vector<ParamSpec>> env_specs;
+  std::deque<ExperimentSpec> probes;  // (stable: the lists bind their fields)
   try {
-    env_specs = find_environment(context_env, context_backend).params();
+    const EnvironmentEntry& env_entry = find_environment(context_env, context_backend);
+    env_specs = env_entry.params();
+    for (const std::string& name : context_algorithms) {
+      try {
+        probes.push_back(default_experiment(resolve_experiment(context_env, context_backend, name)));
+      } catch (const InputError&) {
+        // an unknown algorithm is reported with its axis value, or when the cells are resolved
+      }
+    }
   } catch (const InputError&) {
     // an unknown environment is reported when the cells are resolved
   }
-  ExperimentSpec probe;
-  if (env_specs) probe.features = find_task(context_env).features;  // the feature parameters of the base task
-  ParamList probe_list;
-  probe.bind(probe_list);
-  const std::vector<ParamSpec> param_specs = probe_list.specs();
+  if (probes.empty()) probes.emplace_back();  // the run parameters (runs, seed, ...) without a task
+  std::deque<ParamList> probe_lists(probes.size());
+  for (size_t i = 0; i < probes.size(); ++i) probes[i].bind(probe_lists[i]);
+  std::vector<ParamSpec> param_specs;  // every name once, from the first probe that has it
+  std::vector<std::string> param_names;
+  for (const ParamList& l : probe_lists)
+    for (const ParamSpec& s : l.specs())
+      if (std::find(param_names.begin(), param_names.end(), s.name) == param_names.end()) {
+        param_specs.push_back(s);
+        param_names.push_back(s.name);
+      }
+  // checks a value of experiment parameter `name` and returns it as canonical text
+  auto canonical_param = [&](const std::string& name, const std::string& value, const std::string& context) {
+    for (ParamList& l : probe_lists)
+      if (l.has(name)) {
+        l.set(name, value, context);
+        return l.get(name);
+      }
+    throw std::logic_error("sweep: parameter '" + name + "' vanished");
+  };
   auto valid_axes = [&] {
     std::string env_list;
     if (env_specs) {
@@ -267,7 +300,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
     } else {
       env_list = "env_params.<name>";
     }
-    return "env, backend, algorithm, " + env_list + ", " + probe_list.names();
+    return "env, backend, algorithm, " + env_list + ", " + join_names(param_names);
   };
   auto target_of = [&](const RawAxis& a) {
     AxisTarget t;
@@ -323,8 +356,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
         const std::string where = a.key + "[" + std::to_string(i) + "]";
         std::string value = scalar_text(*arr->get(i), target, where, origin);
         if (target.experiment_param) {
-          probe_list.set(a.name, value, origin + ": " + where);
-          value = probe_list.get(a.name);
+          value = canonical_param(a.name, value, origin + ": " + where);
         } else if (a.name == "algorithm") {
           try {
             find_algorithm(value);
@@ -370,8 +402,8 @@ SweepPlan parse_sweep(const std::string& text, const std::string& origin) {
           (axis.low != std::floor(axis.low) || axis.high != std::floor(axis.high)))
         throw InputError(origin + ": " + a.key + ": '" + a.name + "' is an integer parameter; give integer bounds");
       if (target.experiment_param) {
-        probe_list.set(a.name, format_double(axis.low), origin + ": " + a.key + " (low)");
-        probe_list.set(a.name, format_double(axis.high), origin + ": " + a.key + " (high)");
+        canonical_param(a.name, format_double(axis.low), origin + ": " + a.key + " (low)");
+        canonical_param(a.name, format_double(axis.high), origin + ": " + a.key + " (high)");
       }
     }
     plan.axes.push_back(std::move(axis));

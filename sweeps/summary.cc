@@ -26,7 +26,7 @@ namespace {
 constexpr size_t kMaxGroups = 8;  // series per sweep figure before falling back to one scatter
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<MetricInfo> sweep_metrics(const std::string& env) { return task_metrics(find_task(env), true); }
+std::vector<MetricInfo> sweep_metrics(const ExperimentSpec& spec) { return task_metrics(spec.task(), true); }
 
 // One cell's statistics of one metric over its non-diverged runs.
 using CellMetric = SweepCellStats::Metric;
@@ -46,7 +46,7 @@ const SweepCellStats::Metric* SweepCellStats::find(const std::string& name) cons
 }
 
 SweepCellAccumulator::SweepCellAccumulator(const ExperimentSpec& spec) : spec_(spec) {
-  for (const MetricInfo& m : sweep_metrics(spec.env)) metrics_.push_back({m.name, m.field, 0, 0, {}, {}});
+  for (const MetricInfo& m : sweep_metrics(spec)) metrics_.push_back({m.name, m.field, 0, 0, {}, {}});
 }
 
 void SweepCellAccumulator::add(const RunResult& r) {
@@ -127,7 +127,7 @@ std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const fs::pa
   for (const MetricInfo& m : metric_catalogue()) {
     bool used = false;
     for (const auto& cell : plan.cells)
-      for (const MetricInfo& cm : sweep_metrics(cell.spec.env)) used = used || std::string(cm.name) == m.name;
+      for (const MetricInfo& cm : sweep_metrics(cell.spec)) used = used || std::string(cm.name) == m.name;
     if (used) metrics.push_back(m);
   }
   bool same_iterations = true;
@@ -136,7 +136,7 @@ std::vector<std::string> write_sweep_figures(const SweepPlan& plan, const fs::pa
     std::vector<std::optional<CellMetric>> stats(plan.cells.size());
     for (size_t c = 0; c < plan.cells.size(); ++c) {
       bool applies = false;
-      for (const MetricInfo& cm : sweep_metrics(plan.cells[c].spec.env)) applies = applies || std::string(cm.name) == metric.name;
+      for (const MetricInfo& cm : sweep_metrics(plan.cells[c].spec)) applies = applies || std::string(cm.name) == metric.name;
       if (applies && cells[c].find(metric.name)) stats[c] = *cells[c].find(metric.name);
     }
     for (size_t a = 0; a < plan.axes.size(); ++a) {

@@ -21,20 +21,25 @@ std::deque<Task>& registry() {
 
 }  // namespace
 
-AlgorithmParams Task::algorithm_params(const AlgorithmEntry& algorithm) const {
-  AlgorithmParams p;
+ProtocolParams Task::protocol_params() const {
+  ProtocolParams p;
   p.samples_per_iteration = protocol.samples_per_iteration;
   p.gamma = protocol.gamma;
-  p.beta_c = protocol.beta_c;
-  if (!algorithm_settings.empty()) {
-    ParamList list;
-    p.bind(list);
-    list.apply(algorithm_settings, "the protocol of task " + id);
-  }
-  p.critic.xi = algorithm.default_xi;
-  for (const auto& [name, xi] : protocol.xi)
-    if (name == algorithm.name) p.critic.xi = xi;
   return p;
+}
+
+AlgorithmOptions Task::algorithm_options(const AlgorithmEntry& algorithm) const {
+  AlgorithmOptions options = algorithm.defaults ? algorithm.defaults() : AlgorithmOptions();
+  ParamList list;
+  options.bind(list);
+  const std::string context = "the protocol of task " + id;
+  if (list.has("beta_c")) list.set("beta_c", format_double(protocol.beta_c), context);
+  for (const auto& [name, value] : algorithm_settings)
+    if (list.has(name)) list.set(name, value, context);
+  if (list.has("critic_xi"))
+    for (const auto& [name, xi] : protocol.xi)
+      if (name == algorithm.name) list.set("critic_xi", format_double(xi), context);
+  return options;
 }
 
 std::vector<std::string> Task::backends() const { return environment_backends(id); }
@@ -64,13 +69,14 @@ std::unique_ptr<FeatureMap> make_task_features(const EnvSpec& spec) {
   return make_feature_map(find_task(spec.id).features, spec);
 }
 
-AlgorithmParams task_algorithm_params(std::string_view algorithm, std::string_view env) {
-  return find_task(env).algorithm_params(find_algorithm(algorithm));
-}
-
-std::unique_ptr<Algorithm> make_algorithm(std::string_view algorithm, const AlgorithmParams& params, const EnvSpec& spec,
-                                          const FeatureMap& features) {
-  return find_algorithm(algorithm).make(params, algorithm_shape(spec, features));
+AlgorithmSetup task_algorithm_setup(const AlgorithmEntry& algorithm, const Task& task, const EnvSpec& spec,
+                                    std::shared_ptr<const FeatureMap> features) {
+  AlgorithmSetup setup;
+  setup.protocol = task.protocol_params();
+  setup.options = task.algorithm_options(algorithm);
+  setup.shape = algorithm_shape(spec, *features);
+  setup.features = std::move(features);
+  return setup;
 }
 
 std::vector<std::string> paper_task_ids() {

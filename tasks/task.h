@@ -22,15 +22,17 @@
 
 namespace cipg {
 
-/// The experimental protocol of a task: the paper's where the paper gives one.
+/// The experimental protocol of a task: the paper's where the paper gives one. samples and gamma
+/// reach every algorithm (ProtocolParams); beta_c and xi are set on the algorithms whose own
+/// parameters have those names (`beta_c`, `critic_xi`: the actor-critics).
 struct TaskProtocol {
   int samples_per_iteration = 1000;  ///< m: i.i.d. training samples per iteration
   int iterations = 20;               ///< policy iterations per run
   double gamma = 0.9;                ///< discount
-  double beta_c = 100;               ///< actor step-size constant (samples)
-  /// critic_xi per algorithm name; an algorithm not listed uses its registry default.
+  double beta_c = 100;               ///< actor step-size constant (samples), for algorithms with `beta_c`
+  /// critic_xi per algorithm name; an algorithm not listed keeps its own default.
   std::vector<std::pair<std::string, double>> xi;
-  int eval_episodes = 100;           ///< evaluation episodes per iteration
+  int eval_episodes = 100;           ///< evaluation episodes per iteration (the one default)
   int eval_max_steps = 0;            ///< evaluation episode limit; 0 = the environment's
 };
 
@@ -53,8 +55,9 @@ struct Task {
   std::string title;                  ///< one line for listings and reports
   TaskProtocol protocol;
   /// Further algorithm parameters of the protocol by their `-s` names (e.g. {"sampling",
-  /// "trajectory"}), applied before xi; `-s` on the command line still overrides them. Empty for
-  /// the paper's tasks. (Not in TaskProtocol, whose aggregate initialisers list every field.)
+  /// "trajectory"}), applied before xi to every algorithm that has a parameter of that name;
+  /// `-s` on the command line still overrides them. Empty for the paper's tasks. (Not in
+  /// TaskProtocol, whose aggregate initialisers list every field.)
   ParamMap algorithm_settings;
   FeatureLayout features;
   /// What it reports per iteration (names from experiments/metrics.h: mean_steps, success_rate,
@@ -64,14 +67,18 @@ struct Task {
   bool paper = false;                 ///< part of the paper's experiments (cipg reproduce runs it)
   std::string physics_backend;        ///< the backend `reproduce --backend physics` adds ("" = none)
   /// Exact value errors of `critic` and `policy` on `env` (empty where no exact model exists).
+  /// (`policy` is the learner's; mse_vpi and action0_probability need its probabilities().)
   std::function<ValueErrors(const Environment& env, const FeatureMap& features, const Critic& critic,
-                            const GibbsPolicy& policy, double gamma)>
+                            const Policy& policy, double gamma)>
       value_errors;
-  /// A rule on the algorithm parameters beyond their ranges; returns an error text or "".
-  std::function<std::string(const AlgorithmParams& params)> check_params;
+  /// A rule on the protocol's parameters beyond their ranges; returns an error text or "".
+  std::function<std::string(const ProtocolParams& protocol)> check_params;
 
-  /// The algorithm parameters of `algorithm` under this protocol (samples, gamma, beta_c, xi).
-  AlgorithmParams algorithm_params(const AlgorithmEntry& algorithm) const;
+  /// The protocol's samples and gamma.
+  ProtocolParams protocol_params() const;
+  /// The own parameters of `algorithm` under this protocol: its defaults, then beta_c, the
+  /// algorithm settings and xi wherever it has parameters of those names.
+  AlgorithmOptions algorithm_options(const AlgorithmEntry& algorithm) const;
   /// The registered backends of this task's environment.
   std::vector<std::string> backends() const;
   /// True if the task reports metric `name`.
@@ -87,11 +94,10 @@ void register_task(Task task);
 const Task& find_task(std::string_view id);
 /// The feature map of the task of `spec.id` with the task's default layout.
 std::unique_ptr<FeatureMap> make_task_features(const EnvSpec& spec);
-/// The parameters of algorithm `algorithm` under the protocol of task `env`.
-AlgorithmParams task_algorithm_params(std::string_view algorithm, std::string_view env);
-/// Algorithm `algorithm` for an environment of `spec` with `features`, with `params`.
-std::unique_ptr<Algorithm> make_algorithm(std::string_view algorithm, const AlgorithmParams& params, const EnvSpec& spec,
-                                          const FeatureMap& features);
+/// The setup of `algorithm` under the protocol of `task` for an environment of `spec` with the
+/// task's `features`; change its fields, then build the learner with algorithm.make(setup).
+AlgorithmSetup task_algorithm_setup(const AlgorithmEntry& algorithm, const Task& task, const EnvSpec& spec,
+                                    std::shared_ptr<const FeatureMap> features);
 
 /// Ids of the tasks that are part of the paper's experiments, in listing order.
 std::vector<std::string> paper_task_ids();

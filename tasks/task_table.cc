@@ -46,7 +46,7 @@ Task chain() {
   t.cost = {12, 0};
   t.paper = true;
   t.value_errors = chain_value_errors;
-  t.check_params = [](const AlgorithmParams& p) -> std::string {
+  t.check_params = [](const ProtocolParams& p) -> std::string {
     if (p.gamma < 1) return "";
     return "gamma = 1 is invalid on the chain (it never terminates, so V* and V^pi are undefined); expected gamma in "
            "[0, 1)";

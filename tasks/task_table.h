@@ -13,6 +13,6 @@ std::vector<Task> builtin_tasks();
 
 /// Exact value errors on the chain walk (V* and V^pi by solving its Bellman equations).
 ValueErrors chain_value_errors(const Environment& env, const FeatureMap& features, const Critic& critic,
-                               const GibbsPolicy& policy, double gamma);
+                               const Policy& policy, double gamma);
 
 }  // namespace cipg

@@ -42,6 +42,8 @@ if(CIPG_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 # The user's view: a toy environment, task and algorithm registered from outside the library.
 cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments)
+# Policy kinds beyond the Gibbs policy: rebuilt from data, policy files, evaluation lane by lane.
+cipg_test(test_policy_kinds SOURCES test_policy_kinds.cc cli_harness.cc LIBS cipg_experiments)
 cipg_test(test_budget SOURCES test_budget.cc cli_harness.cc LIBS cipg_experiments)
 add_dependencies(test_budget cipg)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)

@@ -149,11 +149,11 @@ TEST(Cipg, LearnsTheChainsOptimalPolicyAwayFromTheMiddle) {
 
 TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
   auto env = make_environment("chain");
-  auto features = make_task_features(env->spec());
+  const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
   for (const std::string name : {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    AlgorithmParams p = task_algorithm_params(name, "chain");
-    p.samples_per_iteration = 100;
-    const auto ac = make_algorithm(name, p, env->spec(), *features);
+    AlgorithmSetup setup = task_algorithm_setup(find_algorithm(name), find_task("chain"), env->spec(), features);
+    setup.protocol.samples_per_iteration = 100;
+    const auto ac = find_algorithm(name).make(setup);
     Rng rng = training_streams(3, *env);
     ASSERT_TRUE(ac->train_iteration(*env, *features, rng));
     ASSERT_TRUE(ac->train_iteration(*env, *features, rng));
@@ -167,22 +167,23 @@ TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
 // 1 + v^T P u below 1; a TD(0) step size of 1e6 makes the c-PG critic blow up to infinity.
 TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
   auto env = make_environment("chain");
-  auto features = make_task_features(env->spec());
-  AlgorithmParams p = task_algorithm_params("cipg-rrc", "chain");
+  const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
+  const ProtocolParams protocol = find_task("chain").protocol_params();
+  ActorCriticParams p = find_task("chain").algorithm_options(find_algorithm("cipg-rrc")).as<ActorCriticParams>();
   p.critic.min_denominator = 1;
-  ActorCritic critic_fault(ActorCriticVariant::kCipgRrc, p, algorithm_shape(env->spec(), *features));
+  ActorCritic critic_fault(ActorCriticVariant::kCipgRrc, protocol, p, algorithm_shape(env->spec(), *features), features);
   Rng rng = training_streams(1, *env);
   EXPECT_FALSE(critic_fault.train_iteration(*env, *features, rng));
   EXPECT_EQ(critic_fault.fault().iteration, 1);
   EXPECT_EQ(critic_fault.fault().source, "critic");
   EXPECT_EQ(critic_fault.fault().fault.kind, NumericalFault::Kind::kSmallDenominator);
   EXPECT_GE(critic_fault.fault().fault.sample, 0);
-  EXPECT_LT(critic_fault.fault().fault.sample, p.samples_per_iteration);  // counted within the iteration
+  EXPECT_LT(critic_fault.fault().fault.sample, protocol.samples_per_iteration);  // counted within the iteration
   EXPECT_FALSE(critic_fault.train_iteration(*env, *features, rng));  // a faulted learner stays stopped
 
-  p = task_algorithm_params("c-pg", "chain");
+  p = find_task("chain").algorithm_options(find_algorithm("c-pg")).as<ActorCriticParams>();
   p.critic.td_alpha0 = 1e6;
-  ActorCritic blow_up(ActorCriticVariant::kCpg, p, algorithm_shape(env->spec(), *features));
+  ActorCritic blow_up(ActorCriticVariant::kCpg, protocol, p, algorithm_shape(env->spec(), *features), features);
   rng = training_streams(1, *env);
   EXPECT_FALSE(blow_up.train_iteration(*env, *features, rng));
   EXPECT_EQ(blow_up.fault().source, "critic");
@@ -228,11 +229,14 @@ class Walker final : public Environment {
 };
 
 // The recorded pre-step states of `iterations` iterations of c-pg with m samples each.
-std::vector<double> walker_samples(AlgorithmParams p, int max_steps, int m, int iterations) {
+std::vector<double> walker_samples(const ActorCriticParams& p, int max_steps, int m, int iterations) {
   Walker env(max_steps);
-  RbfFeatures features({{0.0, 0.5}}, Eigen::VectorXd::Constant(1, 100.0), 1.0, true);
-  p.samples_per_iteration = m;
-  ActorCritic ac(ActorCriticVariant::kCpg, p, algorithm_shape(env.spec(), features));
+  const auto rbf = std::make_shared<RbfFeatures>(std::vector<std::vector<double>>{{0.0, 0.5}},
+                                                 Eigen::VectorXd::Constant(1, 100.0), 1.0, true);
+  const RbfFeatures& features = *rbf;
+  ProtocolParams protocol;
+  protocol.samples_per_iteration = m;
+  ActorCritic ac(ActorCriticVariant::kCpg, protocol, p, algorithm_shape(env.spec(), features), rbf);
   Rng rng = training_streams(7, env);
   for (int i = 0; i < iterations; ++i) EXPECT_TRUE(ac.train_iteration(env, features, rng));
   EXPECT_EQ(env.before.size(), static_cast<size_t>(m * iterations));
@@ -246,11 +250,11 @@ bool is_start(double x) { return x >= 0 && x < 1; }
 // starts from the start distribution, and every iteration starts a new one. The default, i.i.d.,
 // draws every state from the training distribution.
 TEST(ActorCritic, TrajectorySamplingChainsStatesAndResetsFromTheStartDistribution) {
-  AlgorithmParams p;
+  ActorCriticParams p;
   std::vector<double> iid = walker_samples(p, 100, 20, 1);
   for (double x : iid) EXPECT_TRUE(x >= 500 && x <= 600) << x;
 
-  p.sampling = AlgorithmParams::Sampling::kTrajectory;
+  p.sampling = ActorCriticParams::Sampling::kTrajectory;
   // termination after 5 steps: starts at samples 0, 5, 10, ...; within an episode s_k = s_{k-1} + 10
   std::vector<double> term = walker_samples(p, 100, 12, 1);
   for (size_t k = 0; k < term.size(); ++k) {
@@ -284,21 +288,22 @@ TEST(ActorCritic, TrajectorySamplingChainsStatesAndResetsFromTheStartDistributio
 // overrides it; the paper's tasks and the cart-pole keep i.i.d. samples and psi at u.
 TEST(ActorCritic, TheAcrobotProtocolSamplesAlongTrajectories) {
   for (const std::string name : {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    const AlgorithmParams p = task_algorithm_params(name, "acrobot");
-    EXPECT_EQ(p.sampling, AlgorithmParams::Sampling::kTrajectory) << name;
+    const ActorCriticParams p = find_task("acrobot").algorithm_options(find_algorithm(name)).as<ActorCriticParams>();
+    EXPECT_EQ(p.sampling, ActorCriticParams::Sampling::kTrajectory) << name;
     EXPECT_EQ(p.trajectory_length, 0) << name;
-    EXPECT_EQ(p.gamma, 0.99);
+    EXPECT_EQ(find_task("acrobot").protocol_params().gamma, 0.99);
     EXPECT_EQ(p.beta0, 0.1);
-    EXPECT_EQ(p.psi_policy, AlgorithmParams::PsiPolicy::kBehaviour);
+    EXPECT_EQ(p.beta_c, 1000);
+    EXPECT_EQ(p.psi_policy, ActorCriticParams::PsiPolicy::kBehaviour);
     EXPECT_EQ(p.critic.xi, name == "rlstd-pg" ? 100.0 : name == "c-pg" ? 1e-4 : 0.1) << name;
     for (const std::string other : {"chain", "pendulum", "mountain_car", "cartpole"}) {
-      const AlgorithmParams q = task_algorithm_params(name, other);
-      EXPECT_EQ(q.sampling, AlgorithmParams::Sampling::kIid) << other;
-      EXPECT_EQ(q.psi_policy, AlgorithmParams::PsiPolicy::kCurrent) << other;
+      const ActorCriticParams q = find_task(other).algorithm_options(find_algorithm(name)).as<ActorCriticParams>();
+      EXPECT_EQ(q.sampling, ActorCriticParams::Sampling::kIid) << other;
+      EXPECT_EQ(q.psi_policy, ActorCriticParams::PsiPolicy::kCurrent) << other;
     }
   }
   const ExperimentSpec iid = make_experiment("acrobot", "analytic", "c-pg", {}, {{"sampling", "iid"}});
-  EXPECT_EQ(iid.algorithm_params.sampling, AlgorithmParams::Sampling::kIid);
+  EXPECT_EQ(iid.algorithm_params.as<ActorCriticParams>().sampling, ActorCriticParams::Sampling::kIid);
 }
 
 TEST(Evaluation, CountsStepsAndSuccessesOfTheEpisodes) {

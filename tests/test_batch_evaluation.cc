@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "algorithms/evaluation.h"
+#include "algorithms/gibbs_kind.h"
 #include "tests/alloc_counter.h"
 #include "core/interrupt.h"
 #include "envs/registry.h"
@@ -153,8 +154,9 @@ TEST(BatchEvaluation, PhysicsEpisodesInParallelDoNotDependOnTheThreadCount) {
   for (const auto& [id, backend] : {std::pair{"mountain_car", "box2d"}, std::pair{"pendulum", "bullet"}}) {
     const ParamMap params{{"max_episode_steps", "40"}};
     auto env = make_environment(id, backend, params);
-    auto features = make_task_features(env->spec());
+    const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
     const GibbsPolicy pi = leaning_policy(*features, env->spec().num_actions(), {{1, 3}});
+    const FeatureGibbsPolicy kind(features, pi.parameters());
     EvaluationOptions options;
     options.make_environment = [&] { return make_environment(id, backend, params); };
     const EpisodeStats one = evaluate_policy(*env, *features, pi, 7, 13, false, options);
@@ -162,9 +164,9 @@ TEST(BatchEvaluation, PhysicsEpisodesInParallelDoNotDependOnTheThreadCount) {
     EXPECT_GT(one.mean_steps, 0);
     for (int threads : {2, 3}) {
       options.threads = threads;
-      PolicyEvaluator evaluator(*env, *features, options);
-      EXPECT_TRUE(same_bits(evaluator.evaluate(pi, 7, 13, false), one)) << id << " " << threads;
-      EXPECT_TRUE(same_bits(evaluator.evaluate(pi, 7, 13, false), one)) << id << " reused " << threads;
+      PolicyEvaluator evaluator(*env, options);
+      EXPECT_TRUE(same_bits(evaluator.evaluate(kind, 7, 13, false), one)) << id << " " << threads;
+      EXPECT_TRUE(same_bits(evaluator.evaluate(kind, 7, 13, false), one)) << id << " reused " << threads;
     }
   }
 }
@@ -196,9 +198,9 @@ TEST(BatchEvaluation, ARepeatedBatchedEvaluationAllocatesNothing) {
   if (!testing::allocation_counting_available()) GTEST_SKIP() << "allocation counting needs the plain allocator";
   for (const char* id : {"mountain_car", "pendulum", "cartpole"}) {
     auto env = make_environment(id, "analytic", {{"max_episode_steps", "300"}});
-    auto features = make_task_features(env->spec());
-    const GibbsPolicy pi = leaning_policy(*features, env->spec().num_actions(), {{1, 3}});
-    PolicyEvaluator evaluator(*env, *features);
+    const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
+    const FeatureGibbsPolicy pi(features, leaning_policy(*features, env->spec().num_actions(), {{1, 3}}).parameters());
+    PolicyEvaluator evaluator(*env);
     evaluator.evaluate(pi, 100, 1, false);  // builds the batch and its blocks
     const long before = testing::allocation_count();
     evaluator.evaluate(pi, 100, 2, false);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "algorithms/actor_critic.h"
 #include "core/error.h"
 #include "core/version.h"
 #include "paper/fig2.h"
@@ -59,8 +60,8 @@ TEST(Config, ResolvedConfigurationReadsBackToTheSameExperiment) {
   const ExperimentSpec back = parse_experiment_config(text, "test");
   EXPECT_EQ(experiment_config_toml(back), text);
   EXPECT_EQ(back.runs, 3);
-  EXPECT_EQ(back.algorithm_params.critic.xi, 0.001);
-  EXPECT_EQ(back.algorithm_params.samples_per_iteration, 3000);
+  EXPECT_EQ(back.algorithm_params.as<ActorCriticParams>().critic.xi, 0.001);
+  EXPECT_EQ(back.protocol.samples_per_iteration, 3000);
   EXPECT_EQ(back.iterations, 30);
   EXPECT_NE(text.find("noise_amplitude = 5"), std::string::npos);
 }
@@ -180,8 +181,10 @@ TEST(Run, ConfigFileAndPolicyFileRoundTrip) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(testing::parse_csv(r.out).size(), 7u);
   const PolicyFile pf = read_policy_file(dir + "/a/policies/run_000.json");
-  EXPECT_EQ(pf.u.rows(), 12);
-  EXPECT_EQ(pf.u.cols(), 2);
+  EXPECT_EQ(pf.policy.kind, "gibbs");
+  ASSERT_NE(pf.policy.array("u"), nullptr);
+  EXPECT_EQ(pf.policy.array("u")->rows(), 12);
+  EXPECT_EQ(pf.policy.array("u")->cols(), 2);
   EXPECT_EQ(pf.iterations, 2);
   // a policy cannot drive another environment
   r = run_cipg({"rollout", "--env", "pendulum", "--policy", dir + "/a/policies/run_000.json", "--max-steps", "5"});

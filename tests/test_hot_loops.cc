@@ -32,11 +32,11 @@ TEST(HotLoops, TrainingIterationsDoNotAllocate) {
   if (!testing::allocation_counting_available()) GTEST_SKIP() << "allocation counting needs the plain allocator";
   for (const char* id : {"chain", "pendulum", "mountain_car"}) {
     auto env = make_environment(id);
-    auto features = make_task_features(env->spec());
+    const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
     for (const auto& entry : algorithm_registry()) {
-      AlgorithmParams p = task_algorithm_params(entry.name, id);
-      p.samples_per_iteration = 200;
-      const auto ac = make_algorithm(entry.name, p, env->spec(), *features);
+      AlgorithmSetup setup = task_algorithm_setup(entry, find_task(id), env->spec(), features);
+      setup.protocol.samples_per_iteration = 200;
+      const auto ac = entry.make(setup);
       Rng rng = training_streams(5, *env);
       ASSERT_TRUE(ac->train_iteration(*env, *features, rng));  // warm
       const long before = testing::allocation_count();

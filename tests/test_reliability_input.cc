@@ -207,7 +207,8 @@ TEST(RoundTrip, PolicyFilesOverTheFullRange) {
     r.seed = run_seed(spec, 7);
     r.iterations.resize(1);
     r.iterations[0].iteration = INT_MAX;
-    r.final_policy = boundary_matrix(features->dim(), env->spec().num_actions());
+    const Eigen::MatrixXd u = boundary_matrix(features->dim(), env->spec().num_actions());
+    r.final_policy = PolicyData{"gibbs", {}, {{"u", u}}};
     const fs::path path = policy_file_path(dir, 7);
     fs::create_directories(path.parent_path());
     write_policy_file(path, spec, r);
@@ -217,11 +218,13 @@ TEST(RoundTrip, PolicyFilesOverTheFullRange) {
     EXPECT_EQ(resolved(back.spec), resolved(spec)) << seed;
     EXPECT_EQ(back.run, 7);
     EXPECT_EQ(back.iterations, INT_MAX);
-    ASSERT_EQ(back.u.rows(), r.final_policy.rows());
-    ASSERT_EQ(back.u.cols(), r.final_policy.cols());
-    for (Eigen::Index i = 0; i < back.u.size(); ++i)
-      expect_same_bits(back.u(i % back.u.rows(), i / back.u.rows()),
-                       r.final_policy(i % back.u.rows(), i / back.u.rows()), "u[" + std::to_string(i) + "]");
+    ASSERT_NE(back.policy.array("u"), nullptr);
+    const Eigen::MatrixXd& read_u = *back.policy.array("u");
+    ASSERT_EQ(read_u.rows(), u.rows());
+    ASSERT_EQ(read_u.cols(), u.cols());
+    for (Eigen::Index i = 0; i < read_u.size(); ++i)
+      expect_same_bits(read_u(i % read_u.rows(), i / read_u.rows()), u(i % read_u.rows(), i / read_u.rows()),
+                       "u[" + std::to_string(i) + "]");
   }
   fs::remove_all(dir);
 }
@@ -255,7 +258,8 @@ TEST(RoundTrip, RunRecordsOverTheFullRange) {
       m.left_probability = kReals;
       r.iterations.push_back(m);
     }
-    r.final_policy = boundary_matrix(5, 2);
+    const Eigen::MatrixXd u = boundary_matrix(5, 2);
+    r.final_policy = PolicyData{"gibbs", {}, {{"u", u}}};
     const std::string text = run_record_json(spec, r);
     RunResult back;
     ASSERT_NO_THROW(back = parse_run_record(text, spec, "record")) << seed;
@@ -281,8 +285,9 @@ TEST(RoundTrip, RunRecordsOverTheFullRange) {
       for (size_t i = 0; i < a.left_probability.size(); ++i)
         expect_same_bits(a.left_probability[i], b.left_probability[i], "left_probability");
     }
-    for (Eigen::Index i = 0; i < back.final_policy.size(); ++i)
-      expect_same_bits(back.final_policy(i % 5, i / 5), r.final_policy(i % 5, i / 5), "final_policy");
+    ASSERT_NE(back.final_policy.array("u"), nullptr);
+    for (Eigen::Index i = 0; i < u.size(); ++i)
+      expect_same_bits((*back.final_policy.array("u"))(i % 5, i / 5), u(i % 5, i / 5), "final_policy");
   }
 }
 

@@ -45,7 +45,7 @@ Parity learn_and_swap(const std::string& env, const std::string& learn_backend, 
     auto e = make_environment(env, side == 0 ? learn_backend : other_backend);
     auto features = make_task_features(e->spec());
     GibbsPolicy pi(features->dim(), e->spec().num_actions());
-    pi.parameters() = r.final_policy;
+    pi.parameters() = *r.final_policy.array("u");
     (side == 0 ? p.home : p.away) = evaluate_policy(*e, *features, pi, episodes, 99, greedy);
   }
   return p;

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "algorithms/actor_critic.h"
 #include "core/error.h"
 #include "experiments/results_io.h"
 #include "experiments/stats.h"
@@ -219,11 +220,12 @@ TEST(SweepPlan, GridTimesRandomSamplesInTheFilesOrderWithDerivedSeeds) {
     EXPECT_EQ(c.values[2], plan.cells[i % 2].values[2]) << "sample k draws the same beta0 in every grid cell";
     EXPECT_EQ(c.spec.algorithm, c.values[0]);
     EXPECT_EQ(c.spec.env_params.at("thrust_gain"), c.values[1]);
-    EXPECT_EQ(format_double(c.spec.algorithm_params.beta0), c.values[2]);
-    EXPECT_GE(c.spec.algorithm_params.beta0, 0.05);
-    EXPECT_LE(c.spec.algorithm_params.beta0, 0.5);
+    const double beta0 = c.spec.algorithm_params.as<ActorCriticParams>().beta0;
+    EXPECT_EQ(format_double(beta0), c.values[2]);
+    EXPECT_GE(beta0, 0.05);
+    EXPECT_LE(beta0, 0.5);
     EXPECT_EQ(c.spec.runs, 2);
-    EXPECT_EQ(c.spec.algorithm_params.samples_per_iteration, 200);
+    EXPECT_EQ(c.spec.protocol.samples_per_iteration, 200);
     EXPECT_EQ(c.identity, "algorithm=" + c.values[0] + ";beta0=" + c.values[2] + ";env_params.thrust_gain=" + c.values[1]);
     EXPECT_EQ(c.spec.seed, sweep_cell_seed(11, c.identity));
     seeds.insert(c.spec.seed);
@@ -302,7 +304,7 @@ TEST(SweepPlan, RandomDrawsAreSeededInRangeAndLogUniform) {
   int below_geometric_mean = 0, differ = 0;
   double gamma_sum = 0;
   for (size_t i = 0; i < a.cells.size(); ++i) {
-    const auto& p = a.cells[i].spec.algorithm_params;
+    const auto& p = a.cells[i].spec.protocol;
     EXPECT_GE(p.samples_per_iteration, 100);
     EXPECT_LE(p.samples_per_iteration, 10000);
     EXPECT_GE(p.gamma, 0.5);
@@ -310,7 +312,7 @@ TEST(SweepPlan, RandomDrawsAreSeededInRangeAndLogUniform) {
     EXPECT_EQ(experiment_config_toml(a.cells[i].spec), experiment_config_toml(b.cells[i].spec));
     below_geometric_mean += p.samples_per_iteration < 1000;
     gamma_sum += p.gamma;
-    differ += p.gamma != c.cells[i].spec.algorithm_params.gamma;
+    differ += p.gamma != c.cells[i].spec.protocol.gamma;
   }
   // log-uniform on [100, 10000]: half the mass below 1000 (binomial sd 7 of 200)
   EXPECT_NEAR(below_geometric_mean, 100, 30);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "algorithms/algorithm.h"
+#include "algorithms/gibbs_kind.h"
 #include "envs/registry.h"
 #include "experiments/jobs.h"
 #include "tasks/task.h"
@@ -64,34 +65,42 @@ class Corridor final : public Environment {
   int cell_ = 0;
 };
 
+// The toy learner's own parameter (beside the protocol's m and gamma).
+struct ChaserParams {
+  double step = 0.1;
+  void bind(ParamList& p) { p.real("chaser_step", step, "", "logit step per unit of reward", {0, 10}); }
+};
+
 // A one-line REINFORCE-flavoured learner without a critic: after every sampled transition it
 // raises the logit of the action taken by `step` times the reward (the policy gradient of a bandit).
 class RewardChaser final : public Algorithm {
  public:
-  RewardChaser(const AlgorithmParams& p, const AlgorithmShape& shape)
-      : params_(p), policy_(shape.num_features, shape.num_actions), phi_(shape.num_features),
-        probs_(shape.num_actions), state_(shape.state_dim), obs_(shape.observation_dim) {}
+  RewardChaser(const AlgorithmSetup& setup, const ChaserParams& p)
+      : protocol_(setup.protocol), params_(p), policy_(setup.features, setup.shape.num_actions),
+        phi_(setup.shape.num_features), probs_(setup.shape.num_actions), state_(setup.shape.state_dim),
+        obs_(setup.shape.observation_dim) {}
   bool train_iteration(Environment& env, const FeatureMap& features, Rng& rng) override {
-    for (int k = 0; k < params_.samples_per_iteration; ++k) {
+    for (int k = 0; k < protocol_.samples_per_iteration; ++k) {
       env.sample_state(rng, state_);
       env.set_state(state_);
       env.observe(obs_);
       features.compute(obs_, phi_);
-      policy_.probabilities(phi_, probs_);
+      policy_.gibbs().probabilities(phi_, probs_);
       const int a = GibbsPolicy::sample(probs_, rng);
       const StepResult r = env.step(a, obs_);
       // reward is rare, so credit the move toward the goal a little on every right step too
-      policy_.ascend(phi_, a, probs_, params_.beta0 * (r.reward + (a == 1 ? 0.1 : 0.0)));
+      policy_.gibbs().ascend(phi_, a, probs_, params_.step * (r.reward + (a == 1 ? 0.1 : 0.0)));
       ++samples_;
     }
     return true;
   }
-  const GibbsPolicy& policy() const override { return policy_; }
+  const Policy& policy() const override { return policy_; }
   long long total_samples() const override { return samples_; }
 
  private:
-  AlgorithmParams params_;
-  GibbsPolicy policy_;
+  ProtocolParams protocol_;
+  ChaserParams params_;
+  FeatureGibbsPolicy policy_;
   Eigen::VectorXd phi_, probs_;
   std::vector<double> state_, obs_;
   long long samples_ = 0;
@@ -111,13 +120,9 @@ void register_toys() {
     task.metrics = {"mean_steps", "success_rate"};
     task.cost = {7, 10};
     register_task(task);
-    AlgorithmEntry algorithm;
-    algorithm.name = "reward-chaser";
-    algorithm.summary = "toy policy gradient without a critic";
-    algorithm.make = [](const AlgorithmParams& p, const AlgorithmShape& s) -> std::unique_ptr<Algorithm> {
-      return std::make_unique<RewardChaser>(p, s);
-    };
-    register_algorithm(algorithm);
+    register_algorithm(algorithm_entry<ChaserParams>(
+        "reward-chaser", "toy policy gradient without a critic",
+        [](const AlgorithmSetup& setup, const ChaserParams& p) { return std::make_unique<RewardChaser>(setup, p); }));
     return true;
   }();
   (void)once;
@@ -127,7 +132,7 @@ TEST(UserView, RegisteredToysRunThroughTheRunnerIntoRecordsAndTables) {
   register_toys();
   const ExperimentSpec spec = make_experiment("corridor", "analytic", "reward-chaser", {}, {{"runs", "3"}});
   EXPECT_EQ(spec.iterations, 5);  // the toy task's protocol
-  EXPECT_EQ(spec.algorithm_params.samples_per_iteration, 200);
+  EXPECT_EQ(spec.protocol.samples_per_iteration, 200);
   const std::string dir = cipg::testing::make_temp_dir("user_view");
   RunnerOptions options;
   options.threads = 2;
@@ -140,7 +145,8 @@ TEST(UserView, RegisteredToysRunThroughTheRunnerIntoRecordsAndTables) {
     EXPECT_TRUE(std::isnan(r.iterations[0].theta_norm));  // no critic: recorded as missing, not 0
     EXPECT_LT(r.iterations.back().mean_steps, r.iterations.front().mean_steps);  // it learns to walk right
     EXPECT_EQ(r.iterations.back().success_rate, 1.0);
-    EXPECT_EQ(r.final_policy.rows(), 7);
+    ASSERT_NE(r.final_policy.array("u"), nullptr);
+    EXPECT_EQ(r.final_policy.array("u")->rows(), 7);
   }
   for (const char* file : {"config.toml", "raw.csv", "runs.csv", "summary.csv", "runs/run_000.json",
                            "policies/run_002.json", "STATUS"})
@@ -150,6 +156,9 @@ TEST(UserView, RegisteredToysRunThroughTheRunnerIntoRecordsAndTables) {
   const std::string config = cipg::testing::read_text(dir + "/corridor/config.toml");
   EXPECT_NE(config.find("algorithm = \"reward-chaser\""), std::string::npos) << config;
   EXPECT_NE(config.find("length = 5"), std::string::npos) << config;
+  // the algorithm's own parameter, and none of the actor-critics'
+  EXPECT_NE(config.find("chaser_step = 0.1"), std::string::npos) << config;
+  EXPECT_EQ(config.find("beta0"), std::string::npos) << config;
   // resuming reads the records back through the same registries
   const JobsOutcome again = execute_jobs({{spec, dir + "/corridor"}}, options, true, false);
   EXPECT_EQ(again.reused, 3u);

@@ -31,9 +31,9 @@ void BM_EvalRollout(benchmark::State& state, std::string id, std::string backend
 // One training iteration of the paper (m i.i.d. samples: sample, set, act, step, critic, actor).
 void BM_TrainingIteration(benchmark::State& state, std::string id, std::string backend, std::string algorithm) {
   auto env = make_environment(id, backend);
-  auto features = make_task_features(env->spec());
-  const AlgorithmParams params = task_algorithm_params(algorithm, id);
-  const auto learner = make_algorithm(algorithm, params, env->spec(), *features);
+  const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
+  const AlgorithmEntry& entry = find_algorithm(algorithm);
+  const auto learner = entry.make(task_algorithm_setup(entry, find_task(id), env->spec(), features));
   Rng rng = training_streams(1, *env);
   for (auto _ : state) {
     if (!learner->train_iteration(*env, *features, rng)) {
@@ -42,7 +42,7 @@ void BM_TrainingIteration(benchmark::State& state, std::string id, std::string b
     }
   }
   state.counters["samples/s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * params.samples_per_iteration, benchmark::Counter::kIsRate);
+      static_cast<double>(state.iterations()) * find_task(id).protocol.samples_per_iteration, benchmark::Counter::kIsRate);
 }
 
 const bool registered = [] {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "algorithms/evaluation.h"
+#include "algorithms/gibbs_kind.h"
 #include "envs/batch_env.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
@@ -116,11 +117,11 @@ void BM_Batch_ScalarEvalRollout(benchmark::State& state, std::string id) {
 // A whole evaluation of the task protocol's 100 episodes, batched (arg 1) or one at a time (arg 0).
 void BM_Batch_Evaluate(benchmark::State& state, std::string id) {
   auto env = make_environment(id, "analytic");
-  auto features = make_task_features(env->spec());
-  const GibbsPolicy pi = random_policy(features->dim(), env->spec().num_actions());
+  const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
+  const FeatureGibbsPolicy pi(features, random_policy(features->dim(), env->spec().num_actions()).parameters());
   EvaluationOptions options;
   options.batched = state.range(0) != 0;
-  PolicyEvaluator evaluator(*env, *features, options);
+  PolicyEvaluator evaluator(*env, options);
   double steps = 0;
   uint64_t seed = 1;
   for (auto _ : state) {

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const cipg::PolicyFile p = cipg::parse_policy_text(text, "fuzz.json");
-    if (p.u.rows() <= 0 || p.u.cols() <= 0) __builtin_trap();
+    for (const auto& [name, a] : p.policy.arrays)
+      if (a.rows() <= 0 || a.cols() <= 0) __builtin_trap();
   } catch (const cipg::InputError&) {
   }
   return 0;
