@@ -124,6 +124,7 @@ struct AlgorithmSetup {
   AlgorithmOptions options;  ///< the algorithm's own parameters (its entry's struct)
   AlgorithmShape shape;
   std::shared_ptr<const FeatureMap> features;  ///< the task's features (shape.num_features of them)
+  const EnvSpec* env = nullptr;  ///< the training environment's description (valid while the learner lives)
 };
 
 /// Seeds `env` from a run seed and returns the run's training RNG: the two streams the run

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/hash.h"
 #include "envs/registry.h"
+#include "experiments/metrics.h"
 #include "tasks/task.h"
 
 namespace cipg {
@@ -74,10 +75,12 @@ ExperimentSpec default_experiment(const ExperimentEntries& entries) {
   const Task& task = spec.task();
   spec.env = spec.environment().id;
   spec.backend = spec.environment().backend;
-  spec.algorithm = spec.algorithm_entry().name;
   spec.iterations = task.protocol.iterations;
   spec.protocol = task.protocol_params();
-  spec.algorithm_params = task.algorithm_options(spec.algorithm_entry());
+  if (entries.algorithm) {  // (a results reader may not know the algorithm: load_experiment_protocol)
+    spec.algorithm = spec.algorithm_entry().name;
+    spec.algorithm_params = task.algorithm_options(spec.algorithm_entry());
+  }
   spec.evaluation.episodes = task.protocol.eval_episodes;
   spec.evaluation.max_steps = task.protocol.eval_max_steps;
   spec.features = task.features;
@@ -97,6 +100,15 @@ ExperimentSpec make_experiment(const ExperimentEntries& entries, const ParamMap&
   }
   // validate the environment, evaluation and feature parameters now, not in a worker thread
   const auto train_env = make_training_environment(spec);
+  for (const std::string& metric : task.metrics) {  // a task names known metrics only
+    std::vector<std::string> known;
+    for (const MetricInfo& m : metric_catalogue()) known.push_back(m.name);
+    require_input(std::find(known.begin(), known.end(), metric) != known.end(),
+                  "task " + task.id + " reports the unknown metric '" + metric + "'; known metrics: " + join_names(known));
+  }
+  require_input(!task.reports("success_rate") || train_env->spec().goal != EnvSpec::Goal::kNone,
+                "task " + task.id + " reports success_rate, but its environment has no goal (EnvSpec::goal); report "
+                "mean_return or mean_steps instead");
   make_evaluation_environment(spec);
   make_feature_map(spec.features, train_env->spec());
   return spec;
@@ -139,9 +151,10 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   setup.options = spec.algorithm_params;
   setup.shape = algorithm_shape(train_env->spec(), *features);
   setup.features = features;
+  setup.env = &train_env->spec();
   const auto algorithm = spec.algorithm_entry().make(setup);
   Rng train_rng = training_streams(result.seed, *train_env);
-  const bool episodic = eval_env->spec().goal != EnvSpec::Goal::kNone;
+  const bool episodic = reports_episodes(task);  // the task says which metrics it reports
   EvaluationOptions eval_options;
   eval_options.batched = spec.evaluation.batched;
   eval_options.threads = std::max(1, evaluation_threads);
@@ -158,7 +171,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
     m.theta_norm = critic ? critic->theta().norm() : kNaN;
     m.u_norm = algorithm->policy().parameter_norm();
     m.train_cpu_seconds = result.train_cpu_seconds;
-    m.mean_steps = m.success_rate = m.mse_vstar = m.mse_vpi = kNaN;
+    m.mean_steps = m.success_rate = m.mean_return = m.mse_vstar = m.mse_vpi = kNaN;
     if (episodic && spec.evaluation.episodes > 0) {
       const EpisodeStats st = evaluator.evaluate(algorithm->policy(), spec.evaluation.episodes,
                                                  derive_seed(result.seed, kEvalStream, static_cast<uint64_t>(iteration)),
@@ -167,8 +180,9 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
         interrupted = true;
         return;
       }
-      m.mean_steps = st.mean_steps;
-      m.success_rate = st.success_rate;
+      if (task.reports("mean_steps")) m.mean_steps = st.mean_steps;
+      if (task.reports("success_rate")) m.success_rate = st.success_rate;
+      if (task.reports("mean_return")) m.mean_return = st.mean_return;
     }
     if (task.value_errors && critic) {
       ValueErrors e = task.value_errors(*train_env, *features, *critic, algorithm->policy(), spec.protocol.gamma);

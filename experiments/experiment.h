@@ -77,20 +77,22 @@ ExperimentSpec make_experiment(const std::string& env, const std::string& backen
                                const ParamMap& env_params = {}, const ParamMap& overrides = {});
 /// The experiment of `entries` with every parameter at its default (the task protocol's, the
 /// algorithm's own): what its parameters are called and which values they take, before any
-/// override is checked (config files, sweeps, --list-params).
+/// override is checked (config files, sweeps, --list-params). Without an algorithm entry it has
+/// no algorithm parameters (a results reader that does not know the algorithm).
 ExperimentSpec default_experiment(const ExperimentEntries& entries);
 
 /// The environment parameters of the evaluation episodes: env_params with eval_max_steps, if set,
 /// as max_episode_steps.
 ParamMap evaluation_env_params(const ExperimentSpec& spec);
 
-/// Metrics after one iteration (iteration 0 = the initial policy). Fields that do not apply to an
-/// environment are NaN (episode metrics on the chain, value errors elsewhere).
+/// Metrics after one iteration (iteration 0 = the initial policy). Fields the task does not report
+/// are NaN (episode metrics on the chain, success without a goal, value errors elsewhere).
 struct IterationMetrics {
   int iteration = 0;
   long long samples = 0;        ///< training samples consumed so far
   double mean_steps = 0;        ///< evaluation: mean episode length
-  double success_rate = 0;      ///< evaluation: fraction of successful episodes
+  double success_rate = 0;      ///< evaluation: fraction of successful episodes (tasks with a goal)
+  double mean_return = 0;       ///< evaluation: mean undiscounted return of the episodes
   double mse_vstar = 0;         ///< exact-model tasks: mean over states of (V_hat - V*)^2
   double mse_vpi = 0;           ///< exact-model tasks: mean over states of (V_hat - V^{pi_u})^2
   double theta_norm = 0;        ///< ||theta|| of the critic

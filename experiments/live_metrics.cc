@@ -40,6 +40,7 @@ std::string live_metrics_line(const ExperimentSpec& spec, int run, const Iterati
   j["u_norm"] = number_or_null(m.u_norm);
   j["mean_steps"] = number_or_null(m.mean_steps);
   j["success_rate"] = number_or_null(m.success_rate);
+  j["mean_return"] = number_or_null(m.mean_return);
   j["mse_vstar"] = number_or_null(m.mse_vstar);
   j["mse_vpi"] = number_or_null(m.mse_vpi);
   return j.dump();

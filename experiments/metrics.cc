@@ -15,6 +15,7 @@ const std::vector<MetricInfo>& metric_catalogue() {
       {"u_norm", "||u||", &IterationMetrics::u_norm, 0, kInf},
       {"mean_steps", "mean steps per episode", &IterationMetrics::mean_steps, 0, kInf},
       {"success_rate", "success rate", &IterationMetrics::success_rate, 0, 1},
+      {"mean_return", "mean return per episode", &IterationMetrics::mean_return, -kInf, kInf},
   };
   return metrics;
 }
@@ -23,6 +24,10 @@ const MetricInfo& metric_info(std::string_view name) {
   for (const auto& m : metric_catalogue())
     if (name == m.name) return m;
   throw std::invalid_argument("unknown metric '" + std::string(name) + "'");
+}
+
+bool reports_episodes(const Task& task) {
+  return task.reports("mean_steps") || task.reports("success_rate") || task.reports("mean_return");
 }
 
 std::vector<MetricInfo> task_metrics(const Task& task, bool with_u_norm) {

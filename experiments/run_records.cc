@@ -60,6 +60,7 @@ std::string run_record_json(const ExperimentSpec& spec, const RunResult& r) {
                    {"samples", m.samples},
                    {"mean_steps", number(m.mean_steps)},
                    {"success_rate", number(m.success_rate)},
+                   {"mean_return", number(m.mean_return)},
                    {"mse_vstar", number(m.mse_vstar)},
                    {"mse_vpi", number(m.mse_vpi)},
                    {"theta_norm", number(m.theta_norm)},
@@ -133,6 +134,7 @@ RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, 
       it.samples = m.at("samples").get<long long>();
       it.mean_steps = number(m.at("mean_steps"));
       it.success_rate = number(m.at("success_rate"));
+      it.mean_return = m.contains("mean_return") ? number(m.at("mean_return")) : kNaN;  // absent before the metric
       it.mse_vstar = number(m.at("mse_vstar"));
       it.mse_vpi = number(m.at("mse_vpi"));
       it.theta_norm = number(m.at("theta_norm"));

@@ -1,6 +1,7 @@
 #include "experiments/tables.h"
 
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 #include "core/io.h"
@@ -27,7 +28,7 @@ void ResultTables::start(size_t n_states) {
   started_ = true;
   n_states_ = n_states;
   std::ostream& raw = raw_->stream();
-  raw << "run,seed,iteration,samples,status,mean_steps,success_rate,mse_vstar,mse_vpi,theta_norm,u_norm";
+  raw << "run,seed,iteration,samples,status,mean_steps,success_rate,mse_vstar,mse_vpi,theta_norm,u_norm,mean_return";
   for (size_t s = 1; s <= n_states_; ++s) raw << ",p_left_" << s;
   raw << '\n';
 }
@@ -38,7 +39,8 @@ void ResultTables::add(const RunResult& r) {
   for (const auto& m : r.iterations) {
     raw << r.run << ',' << r.seed << ',' << m.iteration << ',' << m.samples << ',' << (r.diverged ? "diverged" : "ok")
         << ',' << csv_number(m.mean_steps) << ',' << csv_number(m.success_rate) << ',' << csv_number(m.mse_vstar)
-        << ',' << csv_number(m.mse_vpi) << ',' << csv_number(m.theta_norm) << ',' << csv_number(m.u_norm);
+        << ',' << csv_number(m.mse_vpi) << ',' << csv_number(m.theta_norm) << ',' << csv_number(m.u_norm) << ','
+        << csv_number(m.mean_return);
     for (double p : m.left_probability) raw << ',' << csv_number(p);
     raw << '\n';
   }
@@ -55,20 +57,20 @@ void ResultTables::add(const RunResult& r) {
 
 void ResultTables::commit() {
   if (!started_) start(0);
-  const char* metrics[] = {"mean_steps", "success_rate", "mse_vstar", "mse_vpi", "theta_norm", "u_norm"};
+  const char* metrics[] = {"mean_steps", "success_rate", "mse_vstar", "mse_vpi", "theta_norm", "u_norm", "mean_return"};
   std::ostringstream s;  // one row per iteration: small, whatever the number of runs
   s << "iteration,samples,runs_used,runs_excluded";
   for (const char* m : metrics) s << ',' << m << "_mean," << m << "_lo," << m << "_hi";
   for (size_t st = 1; st <= n_states_; ++st) s << ",p_left_" << st << "_mean";
   s << '\n';
   for (int it = 0; it <= spec_.iterations; ++it) {
-    std::vector<std::vector<double>> values(6);
+    std::vector<std::vector<double>> values(std::size(metrics));
     std::vector<std::vector<double>> left(n_states_);
     // a row for every iteration, even when every run diverged (the counts say so)
     const long long samples = static_cast<long long>(it) * spec_.protocol.samples_per_iteration;
     for (const IterationMetrics& m : per_iteration_[static_cast<size_t>(it)]) {
-      const double v[] = {m.mean_steps, m.success_rate, m.mse_vstar, m.mse_vpi, m.theta_norm, m.u_norm};
-      for (int k = 0; k < 6; ++k) values[static_cast<size_t>(k)].push_back(v[k]);
+      const double v[] = {m.mean_steps, m.success_rate, m.mse_vstar, m.mse_vpi, m.theta_norm, m.u_norm, m.mean_return};
+      for (size_t k = 0; k < std::size(v); ++k) values[k].push_back(v[k]);
       for (size_t st = 0; st < n_states_ && st < m.left_probability.size(); ++st) left[st].push_back(m.left_probability[st]);
     }
     s << it << ',' << samples << ',' << used_ << ',' << excluded_;

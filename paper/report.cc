@@ -251,6 +251,36 @@ void write_table1(std::ostream& md, const Table1& table1) {
      << table1.markdown << "\n";
 }
 
+// The episode return (the standard metric beside the paper's steps and success) at each paper
+// task's last iteration, per backend and algorithm, over the runs of the main reading.
+void write_returns(std::ostream& md, const ReportContext& ctx) {
+  md << "## Episode return at the last iteration
+
+Mean undiscounted return of the evaluation episodes "
+        "(mean [95% interval] over the runs; `mean_return` in raw.csv and summary.csv). The paper reports steps and "
+        "success only.
+
+| task | backend | iteration";
+  for (const char* a : kAlgorithms) md << " | " << a;
+  md << " |
+|---|---|---|---|---|---|---|
+";
+  for (const auto& id : paper_task_ids()) {
+    if (!find_task(id).reports("mean_return")) continue;
+    const int it = task_iterations(ctx, id);
+    for (const char* backend : kBackends) {
+      if (!find_job(ctx, "", id, backend, kAlgorithms[0])) continue;
+      md << "| " << id << " | " << backend << " | " << it;
+      for (const char* a : kAlgorithms)
+        md << " | " << fmt_mi(metric_at(find_job(ctx, "", id, backend, a), it, &IterationMetrics::mean_return));
+      md << " |
+";
+    }
+  }
+  md << "
+";
+}
+
 void write_costs(std::ostream& md, const ReportContext& ctx) {
   md << "## Cost of each experiment\n\nCPU seconds summed over runs (training, evaluation); with T worker threads "
         "the wall time is about their sum divided by T.\n\n| experiment | runs | training CPU s | evaluation CPU s |\n"
@@ -360,6 +390,7 @@ void write_report(const ReportContext& ctx) {
   write_verdicts(md, claims, ctx);
   write_evaluation_policy(md, ctx);
   write_table1(md, table1);
+  write_returns(md, ctx);
   write_figures(md, ctx);
   write_profile_section(md, ctx);
   write_costs(md, ctx);

@@ -76,6 +76,7 @@ AlgorithmSetup task_algorithm_setup(const AlgorithmEntry& algorithm, const Task&
   setup.options = task.algorithm_options(algorithm);
   setup.shape = algorithm_shape(spec, *features);
   setup.features = std::move(features);
+  setup.env = &spec;
   return setup;
 }
 

@@ -61,7 +61,8 @@ struct Task {
   ParamMap algorithm_settings;
   FeatureLayout features;
   /// What it reports per iteration (names from experiments/metrics.h: mean_steps, success_rate,
-  /// mse_vstar, mse_vpi).
+  /// mean_return, mse_vstar, mse_vpi). Evaluation episodes run only for a task that reports one of
+  /// the first three; success_rate only for an environment with a goal (EnvSpec::goal).
   std::vector<std::string> metrics;
   TaskCost cost;
   bool paper = false;                 ///< part of the paper's experiments (cipg reproduce runs it)

@@ -63,7 +63,7 @@ Task pendulum() {
   t.features = rbf({axis(0, {-0.5, 0.0, 0.5}, std::numbers::pi / 2, "pendulum_theta_scale", "rad", "theta normalisation"),
                     axis(1, {-0.5, 0.0, 0.5}, 2.0, "pendulum_rate_scale", "rad/s", "theta_dot normalisation")},
                    0.5, "pendulum_sigma", "RBF width of the pendulum features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {10, 300};
   t.paper = true;
   t.physics_backend = "bullet";
@@ -79,7 +79,7 @@ Task mountain_car() {
   t.features = rbf({axis(0, {-1.1, -0.6, -0.1, 0.4}, 1.0, "car_position_scale", "unit", "x normalisation"),
                     axis(1, {-0.7, 0.0, 0.7}, 0.07, "car_velocity_scale", "unit/step", "v normalisation")},
                    0.5, "car_sigma", "RBF width of the mountain-car features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {13, 600};
   t.paper = true;
   t.physics_backend = "box2d";
@@ -99,7 +99,7 @@ Task cartpole() {
                     axis(2, c, 12 * 2 * std::numbers::pi / 360, "cartpole_theta_scale", "rad", "theta normalisation"),
                     axis(3, c, 3.0, "cartpole_rate_scale", "rad/s", "theta_dot normalisation")},
                    0.5, "cartpole_sigma", "RBF width of the cart-pole features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {82, 200};
   return t;
 }
@@ -123,7 +123,7 @@ Task acrobot() {
                     axis(4, c, std::numbers::pi, "acrobot_rate1_scale", "rad/s", "dtheta1 normalisation"),
                     axis(5, c, 2 * std::numbers::pi, "acrobot_rate2_scale", "rad/s", "dtheta2 normalisation")},
                    0.75, "acrobot_sigma", "RBF width of the acrobot features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {37, 300};
   return t;
 }
