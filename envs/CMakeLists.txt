@@ -1,28 +1,24 @@
-# Environments: the interface, the analytic reference models and the registry (cipg_envs, Eigen
-# only), and the physics backends, one library per engine. No algorithm, no GL.
+# Environments: the interface, the registry, the batch engine and one folder per problem
+# (envs/<problem>/: its analytic reference model) in cipg_envs (Eigen only); the physics backends,
+# one library per engine, in envs/bullet/ and envs/box2d/. No algorithm, no GL.
 #
 # Each physics backend library links its engine PRIVATE: the engine's include paths and
 # definitions (BT_USE_DOUBLE_PRECISION) reach only its .cc files, and the engine libraries reach
 # its consumers as link-only dependencies. Imported targets' include directories are SYSTEM
 # includes, so engine headers do not trip -Werror. A backend library adds its environments to the
-# registry when its register_*_environments() is called (envs/bullet_registry.h,
-# envs/box2d_registry.h): a static library's self-registering object would be dropped by the linker.
-add_library(cipg_envs STATIC scene.cc environment.cc chain_walk.cc pendulum.cc mountain_car.cc cartpole.cc acrobot.cc
-                             registry.cc env_text.cc batch_env.cc batch_analytic.cc)
-cipg_library(cipg_envs envs HEADERS environment.h scene.h chain_walk.h pendulum.h mountain_car.h cartpole.h acrobot.h
-                                    registry.h env_text.h batch_env.h)
+# registry when its register_*_environments() is called (envs/bullet/registry.h,
+# envs/box2d/registry.h): a static library's self-registering object would be dropped by the linker.
+add_library(cipg_envs STATIC scene.cc environment.cc registry.cc env_text.cc batch_env.cc batch_analytic.cc
+                             chain_walk/chain_walk.cc pendulum/pendulum.cc mountain_car/mountain_car.cc
+                             cartpole/cartpole.cc acrobot/acrobot.cc)
+cipg_library(cipg_envs envs HEADERS environment.h scene.h registry.h env_text.h batch_env.h
+                                    chain_walk/chain_walk.h pendulum/pendulum.h mountain_car/mountain_car.h
+                                    cartpole/cartpole.h acrobot/acrobot.h)
 # Highway stays inside batch_analytic.cc (no installed header includes it)
 target_link_libraries(cipg_envs PUBLIC cipg_core Eigen3::Eigen PRIVATE hwy::hwy)
 
-# Not installed: bullet_engines.h (the Bullet worlds behind the three backends).
-add_library(cipg_envs_bullet STATIC bullet_engines.cc bullet_pendulum.cc bullet_cartpole.cc bullet_acrobot.cc
-                                    bullet_registry.cc)
-cipg_library(cipg_envs_bullet envs_bullet HEADERS bullet_pendulum.h bullet_cartpole.h bullet_acrobot.h bullet_registry.h)
-target_link_libraries(cipg_envs_bullet PUBLIC cipg_envs PRIVATE PkgConfig::BULLET)
-
-add_library(cipg_envs_box2d STATIC box2d_mountain_car.cc box2d_registry.cc)
-cipg_library(cipg_envs_box2d envs_box2d HEADERS box2d_mountain_car.h box2d_registry.h)
-target_link_libraries(cipg_envs_box2d PUBLIC cipg_envs PRIVATE box2d::box2d)
+add_subdirectory(bullet)
+add_subdirectory(box2d)
 
 # cipg's own executables, tests and benchmarks link this object (not exported): it registers both
 # physics backends before main, so they see every (environment, backend) pair as before the split.

@@ -16,9 +16,9 @@
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
-#include "envs/cartpole.h"
-#include "envs/mountain_car.h"
-#include "envs/pendulum.h"
+#include "envs/cartpole/cartpole.h"
+#include "envs/mountain_car/mountain_car.h"
+#include "envs/pendulum/pendulum.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace cipg {
@@ -48,7 +48,7 @@ void CarStep(const MountainCarParams& p, double* x, double* v, const double* thr
   }
 }
 
-// The pendulum's RK4 (envs/pendulum.cc) on the state rows (theta, theta_dot, x, x_dot) under the
+// The pendulum's RK4 (envs/pendulum/pendulum.cc) on the state rows (theta, theta_dot, x, x_dot) under the
 // held forces; done = 1 where |theta| > failure_angle afterwards.
 void PendulumStep(const PendulumParams& p, double* theta, double* rate, double* x, double* x_dot,
                   const double* force, double* done, int count) {
@@ -106,7 +106,7 @@ void PendulumStep(const PendulumParams& p, double* theta, double* rate, double* 
   }
 }
 
-// One Gymnasium cart-pole step (envs/cartpole.cc) on the rows (x, x_dot, theta, theta_dot); done = 1
+// One Gymnasium cart-pole step (envs/cartpole/cartpole.cc) on the rows (x, x_dot, theta, theta_dot); done = 1
 // beyond the position or angle threshold.
 void CartPoleStep(const CartPoleParams& p, double* x, double* x_dot, double* theta, double* rate,
                   const double* force, double* done, int count) {

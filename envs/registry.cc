@@ -4,11 +4,11 @@
 #include <stdexcept>
 
 #include "core/error.h"
-#include "envs/acrobot.h"
-#include "envs/cartpole.h"
-#include "envs/chain_walk.h"
-#include "envs/mountain_car.h"
-#include "envs/pendulum.h"
+#include "envs/acrobot/acrobot.h"
+#include "envs/cartpole/cartpole.h"
+#include "envs/chain_walk/chain_walk.h"
+#include "envs/mountain_car/mountain_car.h"
+#include "envs/pendulum/pendulum.h"
 
 namespace cipg {
 namespace {

@@ -35,7 +35,7 @@ const std::deque<EnvironmentEntry>& environment_registry();
 void register_environment(EnvironmentEntry entry);
 /// Like register_environment, but the entry is listed right after the other backends of its id, so
 /// the listing order does not depend on the order in which backend libraries register (the physics
-/// backends use it: envs/bullet_registry.h, envs/box2d_registry.h). Call it before holding
+/// backends use it: envs/bullet/registry.h, envs/box2d/registry.h). Call it before holding
 /// references into environment_registry(): moving an entry within the deque invalidates them.
 void register_environment_beside_its_id(EnvironmentEntry entry);
 

@@ -4,7 +4,7 @@
 // that uses the environment's set_state to try each action. Components: envs_bullet, algorithms.
 #include <cipg/algorithms/critic.h>
 #include <cipg/algorithms/features.h>
-#include <cipg/envs/bullet_registry.h>
+#include <cipg/envs/bullet/registry.h>
 #include <cipg/envs/registry.h>
 
 #include <Eigen/Dense>

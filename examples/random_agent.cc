@@ -1,7 +1,7 @@
 // A random agent on every registered environment and backend: one episode each, uniformly random
 // actions, printing the episode's length and return. Components: envs, envs_bullet, envs_box2d.
-#include <cipg/envs/box2d_registry.h>
-#include <cipg/envs/bullet_registry.h>
+#include <cipg/envs/box2d/registry.h>
+#include <cipg/envs/bullet/registry.h>
 #include <cipg/envs/registry.h>
 
 #include <cstdio>

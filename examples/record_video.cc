@@ -1,7 +1,7 @@
 // Records one episode of the Bullet pendulum (a cart-pole) as an H.264 MP4 (or a GIF, or PNG
 // frames: the output's extension decides), off-screen with OSMesa. Components: envs_bullet, render.
 //   record_video [out.mp4]
-#include <cipg/envs/bullet_registry.h>
+#include <cipg/envs/bullet/registry.h>
 #include <cipg/envs/registry.h>
 #include <cipg/render/episodes.h>
 #include <cipg/render/output.h>

@@ -12,7 +12,7 @@
 #include "core/io.h"
 #include "core/output_folder.h"
 #include "core/thread_pool.h"
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 #include "envs/registry.h"
 #include "experiments/plot.h"
 #include "experiments/runner.h"

@@ -1,6 +1,6 @@
 #include <stdexcept>
 
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 #include "tasks/task_table.h"
 
 namespace cipg {

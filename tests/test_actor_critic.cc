@@ -7,7 +7,7 @@
 #include "algorithms/evaluation.h"
 #include "algorithms/features.h"
 #include "algorithms/policy.h"
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
 #include "experiments/experiment.h"

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 
 namespace cipg {
 namespace {

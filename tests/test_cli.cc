@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "core/params.h"
-#include "envs/pendulum.h"
+#include "envs/pendulum/pendulum.h"
 #include "tests/cli_harness.h"
 
 namespace cipg {

@@ -1,4 +1,4 @@
-// Gymnasium's CartPole-v1 and Acrobot-v1 (envs/cartpole.h, envs/acrobot.h): trajectories against
+// Gymnasium's CartPole-v1 and Acrobot-v1 (envs/cartpole/cartpole.h, envs/acrobot/acrobot.h): trajectories against
 // an independent Python reference written from the published equations
 // (tests/reference/gym_classic_reference.py), against Gymnasium itself when `python3 -c 'import
 // gymnasium'` works (a Gymnasium checkout on PYTHONPATH plus numpy suffices), and the invariants of
@@ -19,8 +19,8 @@
 
 #include "core/error.h"
 #include "core/params.h"
-#include "envs/acrobot.h"
-#include "envs/cartpole.h"
+#include "envs/acrobot/acrobot.h"
+#include "envs/cartpole/cartpole.h"
 
 namespace cipg {
 namespace {

@@ -1,5 +1,5 @@
 // Parity of the Bullet backends of Gymnasium's classic-control tasks with the physics they
-// simulate: the Bullet cart-pole (envs/bullet_cartpole.h) and acrobot (envs/bullet_acrobot.h)
+// simulate: the Bullet cart-pole (envs/bullet/cartpole.h) and acrobot (envs/bullet/acrobot.h)
 // against converged integrations of the analytic models' equations of motion (classical RK4 with
 // fine steps), next to the error the Gymnasium definitions themselves carry (CartPole-v1's explicit
 // Euler step of tau = 0.02 s, Acrobot-v1's single RK4 step of dt = 0.2 s).
@@ -25,11 +25,11 @@
 #include <vector>
 
 #include "core/error.h"
-#include "envs/acrobot.h"
-#include "envs/bullet_acrobot.h"
-#include "envs/bullet_cartpole.h"
-#include "envs/cartpole.h"
-#include "envs/pendulum.h"
+#include "envs/acrobot/acrobot.h"
+#include "envs/bullet/acrobot.h"
+#include "envs/bullet/cartpole.h"
+#include "envs/cartpole/cartpole.h"
+#include "envs/pendulum/pendulum.h"
 
 namespace cipg {
 namespace {
@@ -101,7 +101,7 @@ void track(const ReferenceStep& ref, Environment& sim, const State& start, const
 // ------------------------------------------------------------------------------------------------
 
 /// The paper pendulum's parameters with Gymnasium's constants: the same equations of motion
-/// (envs/cartpole.h), so pendulum.h's RK4 integrates the Gymnasium cart-pole's exact motion.
+/// (envs/cartpole/cartpole.h), so pendulum.h's RK4 integrates the Gymnasium cart-pole's exact motion.
 PendulumParams as_pendulum(const CartPoleParams& c) {
   PendulumParams p;
   p.gravity = c.gravity;

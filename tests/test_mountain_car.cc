@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "envs/mountain_car.h"
+#include "envs/mountain_car/mountain_car.h"
 
 namespace cipg {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "envs/pendulum.h"
+#include "envs/pendulum/pendulum.h"
 
 namespace cipg {
 namespace {

@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "core/error.h"
-#include "envs/box2d_mountain_car.h"
-#include "envs/bullet_pendulum.h"
-#include "envs/mountain_car.h"
-#include "envs/pendulum.h"
+#include "envs/box2d/mountain_car.h"
+#include "envs/bullet/pendulum.h"
+#include "envs/mountain_car/mountain_car.h"
+#include "envs/pendulum/pendulum.h"
 #include "envs/registry.h"
 #include "tests/alloc_counter.h"
 

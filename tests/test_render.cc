@@ -17,8 +17,8 @@ extern "C" {
 #include <tuple>
 
 #include "core/error.h"
-#include "envs/mountain_car.h"
-#include "envs/pendulum.h"
+#include "envs/mountain_car/mountain_car.h"
+#include "envs/pendulum/pendulum.h"
 #include "envs/registry.h"
 #include "render/font.h"
 #include "render/output.h"
@@ -88,7 +88,7 @@ Scene env_scene(const std::string& id, std::vector<double> state) {
   return scene;
 }
 
-// Colours of the describe functions (envs/pendulum.cc, mountain_car.cc, chain_walk.cc).
+// Colours of the describe functions (envs/pendulum/pendulum.cc, mountain_car.cc, chain_walk.cc).
 const Rgb kPole = rgb8({0.85f, 0.55f, 0.2f, 1});
 const Rgb kCart = rgb8({0.2f, 0.35f, 0.65f, 1});
 const Rgb kCarBody = rgb8({0.8f, 0.15f, 0.15f, 1});

@@ -3,8 +3,8 @@
 
 #include "core/error.h"
 #include "core/version.h"
-#include "envs/box2d_registry.h"
-#include "envs/bullet_registry.h"
+#include "envs/box2d/registry.h"
+#include "envs/bullet/registry.h"
 #include "python/src/bindings.h"
 
 PYBIND11_MODULE(_core, m) {

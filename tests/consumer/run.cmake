@@ -38,7 +38,7 @@ set(prefix "${WORK_DIR}/prefix")
 
 # 1. install
 step("install" COMMAND "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}")
-foreach(internal core/toml_text.h experiments/result_json.h envs/bullet_engines.h)
+foreach(internal core/toml_text.h experiments/result_json.h envs/bullet/engines.h)
   if(EXISTS "${prefix}/include/cipg/${internal}")
     message(FATAL_ERROR "consumer test: the internal header ${internal} is installed")
   endif()

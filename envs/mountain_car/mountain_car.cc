@@ -1,4 +1,4 @@
-#include "envs/mountain_car.h"
+#include "envs/mountain_car/mountain_car.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
-#include "envs/bullet_registry.h"
+#include "envs/bullet/registry.h"
 
 #include <utility>
 
-#include "envs/bullet_acrobot.h"
-#include "envs/bullet_cartpole.h"
-#include "envs/bullet_pendulum.h"
+#include "envs/bullet/acrobot.h"
+#include "envs/bullet/cartpole.h"
+#include "envs/bullet/pendulum.h"
 #include "envs/registry.h"
 
 namespace cipg {

@@ -1,4 +1,4 @@
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "envs/bullet_engines.h"
+#include "envs/bullet/engines.h"
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
-#include "envs/bullet_cartpole.h"
+#include "envs/bullet/cartpole.h"
 
 #include "core/error.h"
-#include "envs/bullet_engines.h"
+#include "envs/bullet/engines.h"
 
 namespace cipg {
 

@@ -1,9 +1,9 @@
-#include "envs/bullet_pendulum.h"
+#include "envs/bullet/pendulum.h"
 
 #include <cmath>
 
 #include "core/error.h"
-#include "envs/bullet_engines.h"
+#include "envs/bullet/engines.h"
 
 namespace cipg {
 

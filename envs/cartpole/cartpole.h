@@ -12,7 +12,7 @@
 // with the new rates), in Gymnasium's floating-point operation order so that the two agree to the
 // last bit. Terminal when |x| > x_threshold or |theta| > theta_threshold after a step; reward 1 on
 // every step, the terminating one included. These are the equations of motion of the paper's
-// pendulum (envs/pendulum.h; theta from upright, positive leaning toward +x) with other constants,
+// pendulum (envs/pendulum/pendulum.h; theta from upright, positive leaning toward +x) with other constants,
 // two actions and Euler steps; the state and observation order is Gymnasium's (x, x_dot, theta,
 // theta_dot), not the pendulum's.
 
@@ -21,7 +21,7 @@
 
 #include "core/params.h"
 #include "envs/environment.h"
-#include "envs/pendulum.h"
+#include "envs/pendulum/pendulum.h"
 
 namespace cipg {
 

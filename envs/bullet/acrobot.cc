@@ -1,7 +1,7 @@
-#include "envs/bullet_acrobot.h"
+#include "envs/bullet/acrobot.h"
 
 #include "core/error.h"
-#include "envs/bullet_engines.h"
+#include "envs/bullet/engines.h"
 
 namespace cipg {
 

@@ -2,7 +2,7 @@
 // Gymnasium's Acrobot-v1 simulated by Bullet Physics 3.24 in double precision.
 //
 // The physical system whose exact equations of motion are Gymnasium's "book" dynamics
-// (envs/acrobot.h): a btMultiBody with a fixed base and two links on revolute joints about the same
+// (envs/acrobot/acrobot.h): a btMultiBody with a fixed base and two links on revolute joints about the same
 // axis (z), the first hanging from the pivot; link masses m1, m2, the first link's length l1,
 // centres of mass lc1, lc2 from the joints, moments of inertia I1, I2 about the centres of mass
 // (about the joint axis), gravity g along -y, no damping, no sleeping, no collision between the
@@ -15,12 +15,12 @@
 // After each control step the joint positions and velocities are read back, the angles wrapped
 // into [-pi, pi] and the rates clipped to +-max_vel as Gymnasium does, and written back to Bullet.
 // State, observation, terminal test, rewards (-1 per step, 0 on the terminal one), start and
-// training distributions are those of the analytic model (shared helpers of envs/acrobot.h).
-// Engine types stay inside envs/bullet_engines.cc.
+// training distributions are those of the analytic model (shared helpers of envs/acrobot/acrobot.h).
+// Engine types stay inside envs/bullet/engines.cc.
 
 #include <memory>
 
-#include "envs/acrobot.h"
+#include "envs/acrobot/acrobot.h"
 
 namespace cipg {
 

@@ -1,11 +1,11 @@
 #pragma once
 // Gymnasium's CartPole-v1 simulated by Bullet Physics 3.24 in double precision.
 //
-// The physical system is the one Gymnasium's equations describe exactly (envs/cartpole.h): a cart
+// The physical system is the one Gymnasium's equations describe exactly (envs/cartpole/cartpole.h): a cart
 // of mass M on a frictionless prismatic joint along x, a uniform rod of mass m and length 2l
 // (inertia m (2l)^2 / 12 about its centre) on a frictionless revolute joint at the cart, gravity g
-// along -y, no damping, no sleeping. It is the paper pendulum's Bullet world (envs/bullet_pendulum.h,
-// the btMultiBody formulation, shared through envs/bullet_engines.h) with Gymnasium's constants.
+// along -y, no damping, no sleeping. It is the paper pendulum's Bullet world (envs/bullet/pendulum.h,
+// the btMultiBody formulation, shared through envs/bullet/engines.h) with Gymnasium's constants.
 // Action 0 pushes the cart with -F, action 1 with +F for the whole control step tau; positive
 // theta leans the pole toward +x, and a positive force tips the upright pole toward -theta.
 // Bullet advances `substeps` fixed steps of tau / substeps per control step with its semi-implicit
@@ -14,11 +14,11 @@
 // Gymnasium's optional semi-implicit Euler (to rounding); parity in tests/test_gym_parity.cc.
 // State and observation (x, x_dot, theta, theta_dot), termination (|x| > 2.4 m or |theta| > 12 deg
 // after a step), reward 1 per step, start and training distributions are those of the analytic
-// model (shared helpers of envs/cartpole.h). Engine types stay inside envs/bullet_engines.cc.
+// model (shared helpers of envs/cartpole/cartpole.h). Engine types stay inside envs/bullet/engines.cc.
 
 #include <memory>
 
-#include "envs/cartpole.h"
+#include "envs/cartpole/cartpole.h"
 
 namespace cipg {
 

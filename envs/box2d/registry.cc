@@ -1,8 +1,8 @@
-#include "envs/box2d_registry.h"
+#include "envs/box2d/registry.h"
 
 #include <utility>
 
-#include "envs/box2d_mountain_car.h"
+#include "envs/box2d/mountain_car.h"
 #include "envs/registry.h"
 
 namespace cipg {

@@ -1,8 +1,8 @@
 #pragma once
-// Private to the Bullet backends (envs/bullet_pendulum.cc, envs/bullet_cartpole.cc,
-// envs/bullet_acrobot.cc): their Bullet worlds behind interfaces with no Bullet type in them.
+// Private to the Bullet backends (envs/bullet/pendulum.cc, envs/bullet/cartpole.cc,
+// envs/bullet/acrobot.cc): their Bullet worlds behind interfaces with no Bullet type in them.
 // Bullet Physics 3.24 in double precision; the engine headers are included by
-// envs/bullet_engines.cc only. No damping, no sleeping, nothing collides.
+// envs/bullet/engines.cc only. No damping, no sleeping, nothing collides.
 //
 // Cart-pole (the paper's pendulum and Gymnasium's CartPole-v1 are the same physical system with
 // other constants): a cart of mass M on a frictionless prismatic joint along x, a uniform rod of
@@ -17,8 +17,8 @@
 
 #include <memory>
 
-#include "envs/acrobot.h"
-#include "envs/pendulum.h"
+#include "envs/acrobot/acrobot.h"
+#include "envs/pendulum/pendulum.h"
 
 namespace cipg::bullet {
 

@@ -1,4 +1,4 @@
-#include "envs/acrobot.h"
+#include "envs/acrobot/acrobot.h"
 
 #include <algorithm>
 #include <cmath>

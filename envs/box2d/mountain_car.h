@@ -26,13 +26,13 @@
 // limit |v| <= max_speed of eq. 33 is a governor that scales the car's velocity down when its
 // horizontal speed exceeds max_speed per step; reported v is clipped to it as in eq. 33.
 // Goal (x >= goal_position: terminal, reward 1), bounds, observation, start and training
-// distributions are those of the analytic car (shared helpers of envs/mountain_car.h).
-// Engine types stay inside box2d_mountain_car.cc.
+// distributions are those of the analytic car (shared helpers of envs/mountain_car/mountain_car.h).
+// Engine types stay inside envs/box2d/mountain_car.cc.
 
 #include <memory>
 #include <string>
 
-#include "envs/mountain_car.h"
+#include "envs/mountain_car/mountain_car.h"
 
 namespace cipg {
 

@@ -1,4 +1,4 @@
-#include "envs/box2d_mountain_car.h"
+#include "envs/box2d/mountain_car.h"
 
 #include <algorithm>
 #include <cmath>

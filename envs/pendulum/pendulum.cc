@@ -1,4 +1,4 @@
-#include "envs/pendulum.h"
+#include "envs/pendulum/pendulum.h"
 
 #include <cmath>
 #include <cstdio>

@@ -20,13 +20,13 @@
 //              on the track) and a btHingeConstraint (pole on the cart), solved by sequential impulses.
 // State (theta, theta_dot, x, x_dot), observation (theta, theta_dot), rewards, failure (|theta| > pi/2
 // after a step: terminal, reward -1), start and training distributions are those of the analytic
-// pendulum (shared helpers of envs/pendulum.h). The Bullet worlds are those of envs/bullet_engines.h
-// (shared with Gymnasium's cart-pole, envs/bullet_cartpole.h); engine types stay inside envs/bullet_engines.cc.
+// pendulum (shared helpers of envs/pendulum/pendulum.h). The Bullet worlds are those of envs/bullet/engines.h
+// (shared with Gymnasium's cart-pole, envs/bullet/cartpole.h); engine types stay inside envs/bullet/engines.cc.
 
 #include <memory>
 #include <string>
 
-#include "envs/pendulum.h"
+#include "envs/pendulum/pendulum.h"
 
 namespace cipg {
 
@@ -68,7 +68,7 @@ class BulletPendulum final : public Environment {
   /// The parameters this instance was built with.
   const BulletPendulumParams& params() const { return params_; }
 
-  /// The engine behind a formulation (forward-declared so that no Bullet type leaves envs/bullet_engines.cc).
+  /// The engine behind a formulation (forward-declared so that no Bullet type leaves envs/bullet/engines.cc).
   using Engine = bullet::CartPoleEngine;
 
  protected:

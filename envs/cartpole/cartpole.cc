@@ -1,4 +1,4 @@
-#include "envs/cartpole.h"
+#include "envs/cartpole/cartpole.h"
 
 #include <cmath>
 #include <limits>
