@@ -287,7 +287,20 @@ namespace {
 io_detail::FdBuffer* checked_cout = nullptr;  // never destroyed: std::cout is flushed at exit
 }
 
+void reserve_standard_descriptors() noexcept {
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    // the opposite direction: reading a closed stdin or writing a closed stdout still fails (EBADF)
+    const int got = ::open("/dev/null", fd == 0 ? O_WRONLY : O_RDONLY);
+    if (got >= 0 && got != fd) {
+      ::dup2(got, fd);
+      ::close(got);
+    }
+  }
+}
+
 void use_checked_standard_output() {
+  reserve_standard_descriptors();
   if (checked_cout) return;
   std::cout.flush();
   checked_cout = new io_detail::FdBuffer(STDOUT_FILENO, false);
@@ -310,10 +323,12 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
 }
 
 bool overwrite_in_place(const fs::path& path, const std::string& content) noexcept {
-  struct stat st {};
-  if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
-  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-  if (fd < 0) return false;
+  int fd = -1;
+  try {
+    fd = open_regular_file(path, O_WRONLY | O_TRUNC, "status file");
+  } catch (const std::exception&) {
+    return false;
+  }
   io_detail::FdBuffer buf(fd, true);
   buf.sputn(content.data(), static_cast<std::streamsize>(content.size()));
   return buf.close() == 0;
@@ -345,6 +360,45 @@ size_t remove_stale_temporaries(const fs::path& dir) {
   return removed;
 }
 
+int open_regular_file(const fs::path& path, int flags, const std::string& what, mode_t mode) {
+  const std::string name = what + " '" + path.string() + "'";
+  const auto refuse = [&](mode_t m) {
+    const std::string kind = S_ISLNK(m)    ? "a symbolic link"
+                             : S_ISFIFO(m) ? "a FIFO"
+                             : S_ISCHR(m)  ? "a character device"
+                                           : kind_name(m);
+    throw InputError(name + " is " + kind + ", not a regular file; cipg " +
+                     (S_ISLNK(m) ? "follows no link there" : "reads and writes only regular files there") +
+                     " (remove it or choose another path)");
+  };
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) refuse(st.st_mode);
+  int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC, mode);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ELOOP || e == ENXIO) {  // replaced by a link, or a FIFO without reader, since the lstat
+      if (::lstat(path.c_str(), &st) == 0) refuse(st.st_mode);
+    }
+    if (e == ENOENT || e == EACCES || e == EPERM || e == EROFS || e == ENOTDIR || e == EISDIR || e == ELOOP)
+      throw InputError(name + " cannot be opened: " + error_reason(e));
+    throw OutputError(name + " cannot be opened: " + error_reason(e));
+  }
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const mode_t m = st.st_mode;
+    ::close(fd);
+    refuse(m);
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  if (fd <= 2) {  // a standard stream was closed: keep it free, so it cannot alias this file
+    const int moved = ::fcntl(fd, F_DUPFD_CLOEXEC, 3);
+    const int e = errno;
+    ::close(fd);
+    if (moved < 0) throw OutputError(name + " cannot be opened: " + error_reason(e));
+    fd = moved;
+  }
+  return fd;
+}
+
 std::string read_file(const fs::path& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path.string() + "' cannot be read (missing or not permitted)");
@@ -366,8 +420,14 @@ bool folder_is_empty(const fs::path& dir, std::initializer_list<std::string_view
   std::error_code ec;
   if (!fs::exists(dir, ec)) return true;
   if (!fs::is_directory(dir, ec)) return false;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (std::find(ignored.begin(), ignored.end(), e.path().filename().string()) == ignored.end()) return false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    // an ignored name counts only as the regular file cipg writes there: a link or FIFO named
+    // .lock is not cipg's, so the folder is not empty
+    std::error_code type_ec;
+    if (std::find(ignored.begin(), ignored.end(), e.path().filename().string()) == ignored.end() ||
+        e.symlink_status(type_ec).type() != fs::file_type::regular)
+      return false;
+  }
   return true;
 }
 

@@ -129,6 +129,18 @@ size_t remove_stale_temporaries(const std::filesystem::path& dir);
 /// The system's reason for `errnum`, in the lower case of cipg's messages ("no space left on device").
 std::string error_reason(int errnum);
 
+/// Opens `path` for `flags` (O_RDONLY, O_RDWR | O_CREAT, ...) only as a regular file, the rule for
+/// every file cipg needs to be one (folder locks, logs, files read): a symbolic link is never
+/// followed (O_NOFOLLOW), and a FIFO, device, folder or socket is refused before anything is read
+/// or written (lstat, then an O_NONBLOCK open checked with fstat, so a FIFO cannot block). The
+/// descriptor is close-on-exec and never 0, 1 or 2 (so a closed standard stream cannot alias it).
+/// Throws InputError naming `what`, the path and what sits there; OutputError on other failures.
+int open_regular_file(const std::filesystem::path& path, int flags, const std::string& what, mode_t mode = 0644);
+/// Makes file descriptors 0, 1 and 2 valid if the process was started with any of them closed:
+/// each missing one is taken by /dev/null opened in the direction that makes its use fail (EBADF),
+/// so nothing cipg opens later lands on a standard stream and a closed stdout is still an error.
+void reserve_standard_descriptors() noexcept;
+
 /// Reads a whole file; throws InputError naming `what` if it cannot be read.
 std::string read_file(const std::filesystem::path& path, const std::string& what);
 /// Creates `dir` (and parents) if needed and checks it is writable; throws InputError naming `what`.

@@ -65,8 +65,8 @@ void require_folder_kind(const fs::path& dir, FolderKind expected, const std::st
 
 FolderLock::FolderLock(const fs::path& dir) {
   const fs::path path = dir / ".lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError("output folder '" + dir.string() + "': cannot create its lock file " + path.string());
+  // never a link's target, never a FIFO
+  fd_ = open_regular_file(path, O_RDWR | O_CREAT, "output folder '" + dir.string() + "': its lock file");
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     char pid[32] = {};
     const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);

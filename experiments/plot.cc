@@ -9,8 +9,10 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/io.h"
 #include "core/params.h"
@@ -28,32 +30,75 @@ const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
 const int kMarkers[] = {7, 5, 9, 11, 13, 6, 4, 8};
 constexpr size_t kDashTypes = 5;  // solid, dashed, dotted, dash-dot, dash-dot-dot
 
+// Text for gnuplot, as a single-quoted string: gnuplot substitutes nothing inside one (no
+// `command`, no @macro; only '' stands for '), so user-named text reaches it as plain text. A
+// control character cannot sit inside a line of the script: in a label it becomes a space.
 std::string quote(const std::string& s) {
-  std::string out = "\"";
+  std::string out = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'') out += "''";
+    else out += u < 0x20 || u == 0x7f ? ' ' : c;
   }
-  return out + "\"";
+  return out + "'";
+}
+
+// A file name for gnuplot, as a string expression that spells it exactly: single-quoted pieces,
+// with a control character (a newline in a name) as a double-quoted octal escape between them
+// ('a' . "\012" . 'b'); a double-quoted escape holds no backtick, so nothing is substituted.
+std::string quote_name(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'') {
+      out += "''";
+    } else if (u < 0x20 || u == 0x7f) {
+      char esc[16];
+      std::snprintf(esc, sizeof esc, "' . \"\\%03o\" . '", static_cast<unsigned>(u));
+      out += esc;
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+// A legend position, checked to be gnuplot's words for one ("top left", "bottom center"): it is
+// written into the script as keywords, so nothing else may pass.
+const std::string& key_position(const std::string& key) {
+  std::istringstream words(key);
+  bool any = false;
+  for (std::string w; words >> w; any = true)
+    if (w != "top" && w != "bottom" && w != "left" && w != "right" && w != "center")
+      throw std::invalid_argument("figure legend position '" + key + "' is invalid; expected words of top, bottom, left, right, center");
+  if (!any) throw std::invalid_argument("figure legend position is empty");
+  return key;
 }
 
 std::string num(double x) { return std::isfinite(x) ? format_double(x) : "NaN"; }
 
-// Runs `gnuplot -e defines script`; returns its exit status, or -1 if it could not be started.
-int run_gnuplot(const std::string& defines, const fs::path& script, const fs::path& log) {
-  const std::string path = script.string();
+// Runs `gnuplot -e defines ./script` inside `folder` (so the script and every file it names are
+// relative to it: no path of the user's reaches gnuplot's command line); gnuplot's standard error
+// goes to `log` (a regular file of the folder, never a link's target). Returns gnuplot's exit
+// status, or -1 if it could not be started.
+int run_gnuplot(const std::string& defines, const fs::path& folder, const std::string& script, const fs::path& log) {
+  const int log_fd = open_regular_file(log, O_WRONLY | O_CREAT | O_TRUNC, "gnuplot log");
+  const std::string script_arg = "./" + script;  // "./": a name starting with '-' is no option
   std::vector<char> arg0 = {'g', 'n', 'u', 'p', 'l', 'o', 't', '\0'}, arg1 = {'-', 'e', '\0'};
-  std::vector<char> arg2(defines.begin(), defines.end()), arg3(path.begin(), path.end());
+  std::vector<char> arg2(defines.begin(), defines.end()), arg3(script_arg.begin(), script_arg.end());
   arg2.push_back('\0');
   arg3.push_back('\0');
   char* argv[] = {arg0.data(), arg1.data(), arg2.data(), arg3.data(), nullptr};
   pid_t pid = 0;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, log_fd, STDERR_FILENO);
   const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
+  ::close(log_fd);
   if (rc != 0) return -1;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -70,12 +115,23 @@ struct DrawnImages {
       fs::remove(t, ec);
     }
   }
-  // a temporary named like core/io.h's (".NAME.tmp.PID.N"), so remove_stale_temporaries takes it after kill -9
+  // a temporary named like core/io.h's (".NAME.tmp.PID.N"), so remove_stale_temporaries takes it
+  // after kill -9; created here (O_EXCL: never an existing file or a link's target), so gnuplot
+  // writes into a regular file of ours
   void add(const fs::path& final_path) {
     static std::atomic<unsigned> counter{0};
-    finals.push_back(final_path);
-    temps.push_back(final_path.parent_path() / ("." + final_path.filename().string() + ".tmp." +
-                                                std::to_string(::getpid()) + "." + std::to_string(1000000000u + counter++)));
+    for (;;) {
+      const fs::path temp = final_path.parent_path() / ("." + final_path.filename().string() + ".tmp." +
+                                                        std::to_string(::getpid()) + "." +
+                                                        std::to_string(1000000000u + counter++));
+      const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+      if (fd < 0 && errno == EEXIST) continue;
+      if (fd < 0) throw OutputError("cannot write '" + temp.string() + "': " + error_reason(errno));
+      ::close(fd);
+      finals.push_back(final_path);
+      temps.push_back(temp);
+      return;
+    }
   }
 };
 
@@ -177,7 +233,9 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
   const std::vector<Series> drawn = drawn_series(figure);
   std::ostringstream data;
   for (const Series& ser : drawn) {
-    data << "# " << ser.title << "\n# x y lo hi\n";
+    std::string title = ser.title;  // a comment line: a newline in a title would start a data line
+    for (char& c : title) c = static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? ' ' : c;
+    data << "# " << title << "\n# x y lo hi\n";
     for (size_t i = 0; i < ser.x.size(); ++i) {
       const double lo = i < ser.lo.size() ? ser.lo[i] : ser.y[i];
       const double hi = i < ser.hi.size() ? ser.hi[i] : ser.y[i];
@@ -209,7 +267,7 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
   }
   if (figure.y_range) body << "set yrange [" << num(figure.y_range->first) << ":" << num(figure.y_range->second) << "]\n";
   std::vector<std::string> items;
-  const std::string datq = quote(dat.filename().string());
+  const std::string datq = "datafile";  // set at the top of the script
   const auto color = [](size_t s) { return std::string(kPalette[s % (sizeof kPalette / sizeof kPalette[0])]); };
   for (size_t s = 0; s < drawn.size(); ++s)  // every band under every curve
     if (drawn[s].style == Series::Style::kBand && !drawn[s].lo.empty())
@@ -240,24 +298,26 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
   const std::vector<std::string> kinds = figure.paper_style ? std::vector<std::string>{"png", "svg", "pdf"}
                                                              : std::vector<std::string>{"png", "svg"};
   std::ostringstream script, defines;
-  script << "# gnuplot script written by cipg; run `gnuplot " << gp.filename().string()
-         << "` in this folder to redraw\ncd " << quote(fs::absolute(stem).parent_path().string()) << "\n";
+  // every name in the script is relative to its folder, where gnuplot runs (run_gnuplot)
+  script << "# gnuplot script written by cipg; run it in this folder to redraw: gnuplot " << quote(gp.filename().string())
+         << "\ndatafile = " << quote_name(dat.filename().string()) << "\n";
   for (const std::string& kind : kinds) {
     images.add(fs::path(stem.string() + "." + kind));
-    script << "if (!exists(\"out_" << kind << "\")) out_" << kind << " = " << quote(name + "." + kind) << "\n";
-    defines << "out_" << kind << " = " << quote(images.temps.back().filename().string()) << "; ";
+    script << "if (!exists(\"out_" << kind << "\")) out_" << kind << " = " << quote_name(name + "." + kind) << "\n";
+    defines << "out_" << kind << " = " << quote_name(images.temps.back().filename().string()) << "; ";
   }
   script << "set terminal pngcairo size 900,560 font 'Sans,11'\nset output out_png\n" << body.str()
          << "set terminal svg size 900,560 font 'Sans,11' dynamic\nset output out_svg\nreplot\n";
   if (figure.paper_style)
     script << "# paper style: no title, the legend inside the plot\n"
            << "set terminal pdfcairo size 5in,3.2in font 'Sans,9'\nset output out_pdf\nunset title\n"
-           << "set key inside " << (figure.paper_key.empty() ? emptiest_corner(figure, drawn) : figure.paper_key)
+           << "set key inside " << (figure.paper_key.empty() ? emptiest_corner(figure, drawn) : key_position(figure.paper_key))
            << " opaque box noenhanced\nreplot\n";
   script << "unset output\n";
   write_file_atomic(gp, script.str());
   const fs::path log = fs::path(stem.string() + ".log");
-  const int rc = run_gnuplot(defines.str(), gp, log);
+  const fs::path folder = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
+  const int rc = run_gnuplot(defines.str(), folder, gp.filename().string(), log);
   std::string empty;
   for (const fs::path& t : images.temps) {
     std::error_code ec;

@@ -303,11 +303,14 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
                 name + ": crf " + std::to_string(options.crf) + " is invalid; expected 0 to 51");
   // the write rule (symbolic links followed, devices and FIFOs written through, others refused)
   m.file.emplace(m.path);
-  const fs::path& write_path = m.file->write_path();
+  // an output is a file, nothing else: FFmpeg gets it as a "file:" URL and may open no other
+  // protocol, so "pipe:v.gif" or "http://host/v.gif" name files, never standard output or a socket
+  const std::string write_url = "file:" + m.file->write_path().string();
 
   // muxer named explicitly: the temporary name's extension must not choose it
-  check_av(avformat_alloc_output_context2(&m.muxer, nullptr, gif ? "gif" : "mp4", write_path.c_str()),
+  check_av(avformat_alloc_output_context2(&m.muxer, nullptr, gif ? "gif" : "mp4", write_url.c_str()),
            "creating the muxer");
+  check_av(av_opt_set(m.muxer, "protocol_whitelist", "file", 0), "restricting the muxer to files");  // its own opens (faststart)
   const AVCodec* codec = gif ? avcodec_find_encoder(AV_CODEC_ID_GIF) : avcodec_find_encoder_by_name("libx264");
   if (!codec)
     throw std::runtime_error(std::string("video: this FFmpeg has no ") + (gif ? "GIF" : "libx264") + " encoder");
@@ -357,7 +360,10 @@ VideoWriter::VideoWriter(fs::path path, int width, int height, const VideoOption
   if (!m.packet) throw std::bad_alloc();
   if (gif) m.gif = std::make_unique<GifPalette>();
 
-  const int io = avio_open(&m.muxer->pb, write_path.c_str(), AVIO_FLAG_WRITE);
+  AVDictionary* io_options = nullptr;
+  av_dict_set(&io_options, "protocol_whitelist", "file", 0);
+  const int io = avio_open2(&m.muxer->pb, write_url.c_str(), AVIO_FLAG_WRITE, nullptr, &io_options);
+  av_dict_free(&io_options);
   if (io < 0) throw InputError("output '" + m.path.string() + "' cannot be opened for writing: " + av_error_text(io));
   AVDictionary* mux_options = nullptr;
   // index first, so it plays while loading; written in place (a FIFO, /dev/null) the file cannot be

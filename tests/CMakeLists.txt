@@ -52,6 +52,8 @@ cipg_test(test_reliability_signals SOURCES test_reliability_signals.cc cli_harne
 add_dependencies(test_reliability_signals cipg)
 cipg_test(test_reliability_io SOURCES test_reliability_io.cc cli_harness.cc LIBS cipg_core)
 add_dependencies(test_reliability_io cipg)
+cipg_test(test_reliability_security SOURCES test_reliability_security.cc cli_harness.cc LIBS cipg_core)
+add_dependencies(test_reliability_security cipg)
 cipg_test(test_sweep SOURCES test_sweep.cc cli_harness.cc LIBS cipg_sweep)
 add_dependencies(test_sweep cipg)
 cipg_test(test_render SOURCES test_render.cc test_cli_render.cc cli_harness.cc LIBS cipg_render PkgConfig::FFMPEG)

@@ -135,7 +135,7 @@ TEST(Plot, WritesCompleteImagesClippedToTheFeasibleRange) {
   // three curves, three dash types and three markers
   for (const char* style : {"dt 1 pt 7", "dt 2 pt 5", "dt 3 pt 9"}) EXPECT_NE(gp.find(style), std::string::npos) << style;
   // the kept script redraws the final images by hand
-  EXPECT_NE(gp.find("out_png = \"fig7.png\""), std::string::npos);
+  EXPECT_NE(gp.find("out_png = 'fig7.png'"), std::string::npos);
   fs::remove_all(dir);
 }
 
