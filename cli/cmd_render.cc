@@ -145,6 +145,9 @@ int run_render(const RenderOptions& o) {
             << (o.episodes == 1 ? " episode" : " episodes") << " of up to " << step_limit << " steps, " << o.width
             << "x" << o.height << ") to " << o.out << '\n';
 
+  // SIGINT/SIGTERM are polled before every frame (core/interrupt.h); installed before any file
+  // exists, so a signal that arrives while the output is being opened is seen and cleaned up too
+  install_interrupt_handlers();
   Renderer renderer(o.width, o.height);  // before any file exists: a context failure leaves nothing
   VideoOptions video;
   video.fps = o.fps;
@@ -153,7 +156,6 @@ int run_render(const RenderOptions& o) {
   PatternFolder folder(o.out);
   std::unique_ptr<FrameSink> sink = open_frame_sink(o.out, o.width, o.height, video);
 
-  install_interrupt_handlers();  // SIGINT/SIGTERM: polled before every frame (core/interrupt.h)
   bool capped = false;           // --max-frames reached: a complete output, not an interruption
   Progress progress("render", bound, "frames", progress_options(o.progress));
   const bool complete = render_episodes(*env, source, options, renderer, *sink, [&] {
