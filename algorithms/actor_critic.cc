@@ -103,8 +103,9 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
       return false;
     }
     const double delta = r.reward + discount * critic_->value(phi_next_) - critic_->value(phi_);
-    const double clock = params_.beta_clock == AlgorithmParams::BetaClock::kSample ? static_cast<double>(t_)
-                                                                                   : static_cast<double>(iterations_);
+    const double clock = params_.beta_clock == AlgorithmParams::BetaClock::kSample    ? static_cast<double>(t_)
+                         : params_.beta_clock == AlgorithmParams::BetaClock::kIteration ? static_cast<double>(iterations_)
+                                                                                        : static_cast<double>(k);
     const double beta = params_.beta0 * params_.beta_c / (params_.beta_c + clock);
     if (!std::isfinite(delta)) {
       NumericalFault f;

@@ -10,7 +10,8 @@
 //   c-PG: TD(0) critic, actions from the live policy u.
 // Actor (all four): delta = r + g theta^T phi' - theta^T phi with the critic just updated on the
 // sample, u += beta_t delta psi(s, a), beta_t = beta0 beta_c / (beta_c + t), t a global sample count
-// (or, with beta_clock = iteration, the number of completed iterations).
+// (or, with beta_clock = iteration, the number of completed iterations; with beta_clock = restart,
+// the samples since the iteration began).
 
 #include <memory>
 #include <string>

@@ -15,8 +15,9 @@ void AlgorithmParams::bind(ParamList& p) {
   p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
   p.enumeration("psi_policy", psi_policy, {"current", "behaviour"},
                 "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
-  p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
-                "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
+  p.enumeration("beta_clock", beta_clock, {"sample", "iteration", "restart"},
+                "t of beta_t counts samples (never reset), completed iterations, or samples since the iteration "
+                "began (restart; eq. 30 is garbled, OPEN)");
   p.enumeration("sampling", sampling, {"iid", "trajectory"},
                 "sample states i.i.d. from the training distribution (the paper's) or along episodes from the start "
                 "distribution");

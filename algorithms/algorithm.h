@@ -31,15 +31,16 @@ namespace cipg {
 /// protocol supplies samples_per_iteration, gamma, beta_c and xi.
 struct AlgorithmParams {
   enum class PsiPolicy { kCurrent, kBehaviour };
-  enum class BetaClock { kSample, kIteration };
+  enum class BetaClock { kSample, kIteration, kRestart };
   enum class Sampling { kIid, kTrajectory };
   int samples_per_iteration = 1000;  ///< m: samples (transitions) per iteration (task protocol)
   double gamma = 0.9;                ///< discount (task protocol)
   double beta0 = 0.1;                ///< actor step-size scale [paper]
   double beta_c = 100;               ///< actor step-size constant (task protocol)
   PsiPolicy psi_policy = PsiPolicy::kCurrent;  ///< OPEN (psi policy): psi at u (Alg. 1) or at u_b
-  /// What t counts in beta_t: samples (the default, never reset) or completed iterations (the step
-  /// size is then constant within an iteration). Eq. 30 is garbled; see docs/reproduction.md.
+  /// What t counts in beta_t: samples (the default, never reset), completed iterations (the step
+  /// size is then constant within an iteration) or samples since the iteration began (restarted
+  /// with the critic at every iteration). Eq. 30 is garbled; OPEN (docs/reading.md).
   BetaClock beta_clock = BetaClock::kSample;
   /// Where the samples' states come from: i.i.d. draws from the environment's training
   /// distribution (the paper's, default: sample_state, set_state, one step), or consecutive steps

@@ -142,8 +142,10 @@ void RbfFeatures::compute_batch(std::span<const double* const> obs, int count, i
 
 void FeatureLayout::bind(ParamList& p) {
   if (!sigma_param.empty()) p.real(sigma_param, sigma, sigma_unit, sigma_doc, {1e-3, 1e3});
-  for (RbfAxis& axis : axes)
+  for (RbfAxis& axis : axes) {
     if (!axis.scale_param.empty()) p.real(axis.scale_param, axis.scale, axis.scale_unit, axis.scale_doc, {1e-9, 1e3});
+    if (!axis.offset_param.empty()) p.real(axis.offset_param, axis.offset, axis.scale_unit, axis.offset_doc, {-1e3, 1e3});
+  }
 }
 
 std::unique_ptr<FeatureMap> make_feature_map(const FeatureLayout& layout, const EnvSpec& spec) {
@@ -182,6 +184,9 @@ std::unique_ptr<FeatureMap> make_feature_map(const FeatureLayout& layout, const 
     require_input(!c.empty() && c.size() <= RbfFeatures::kMaxCentersPerAxis,
                   spec.id + " features: axis " + std::to_string(i) + " has " + std::to_string(c.size()) +
                       " centres; expected 1 to " + std::to_string(RbfFeatures::kMaxCentersPerAxis));
+    // ||(obs - offset) / scale - c|| = ||obs / scale - (c + offset / scale)||: the offset moves the
+    // centres (exactly nothing when it is 0), so the kernels stay z = obs / scale
+    for (double& x : c) x += axis.offset / axis.scale;
     centers.push_back(std::move(c));
     components.push_back(axis.component);
     scale(static_cast<Eigen::Index>(i)) = axis.scale;

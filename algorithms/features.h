@@ -71,8 +71,8 @@ class RbfFeatures final : public FeatureMap {
 };
 
 /// One observation axis of an RBF grid: which observation component, its normalisation and centres.
-///   z = obs[component] / scale; centres are `centers`, or, when `grid_step` > 0, every `grid_step`
-///   from the observation box's low bound through its high bound plus `grid_beyond_high`.
+///   z = (obs[component] - offset) / scale; centres are `centers`, or, when `grid_step` > 0, every
+///   `grid_step` from the observation box's low bound through its high bound plus `grid_beyond_high`.
 struct RbfAxis {
   int component = 0;               ///< index into the observation
   std::vector<double> centers;     ///< centres in scaled coordinates (unless grid_step > 0)
@@ -81,6 +81,9 @@ struct RbfAxis {
   std::string grid_bound_param;    ///< the environment parameter that sets the high bound (for messages)
   double scale = 1;                ///< normalisation of the component
   std::string scale_param;         ///< parameter name of `scale` ("" = fixed)
+  double offset = 0;               ///< subtracted before scaling (same unit as `scale`)
+  std::string offset_param;        ///< parameter name of `offset` ("" = fixed)
+  std::string offset_doc;          ///< one line for listings
   std::string scale_unit;          ///< unit of `scale`
   std::string scale_doc;           ///< one line for listings
 };

@@ -79,6 +79,10 @@ Task mountain_car() {
   t.features = rbf({axis(0, {-1.1, -0.6, -0.1, 0.4}, 1.0, "car_position_scale", "unit", "x normalisation"),
                     axis(1, {-0.7, 0.0, 0.7}, 0.07, "car_velocity_scale", "unit/step", "v normalisation")},
                    0.5, "car_sigma", "RBF width of the mountain-car features");
+  // the paper says it normalises x to [-1, 1] (offset -0.35, scale 0.85); the default keeps raw x,
+  // on which the paper's centres span the track (OPEN, docs/reading.md)
+  t.features.axes[0].offset_param = "car_position_offset";
+  t.features.axes[0].offset_doc = "x normalisation offset: z = (x - offset) / scale (OPEN)";
   t.metrics = {"mean_steps", "success_rate"};
   t.cost = {13, 600};
   t.paper = true;

@@ -163,6 +163,42 @@ TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
   }
 }
 
+// The three step-size clocks against each other, bit for bit. With one sample per iteration the
+// sample clock and the iteration clock count the same t; the restart clock counts 0 at every sample,
+// i.e. beta_t = beta0 throughout, which the sample clock gives when beta_c is so large that
+// beta_c + t rounds to beta_c. With 100 samples per iteration the restart clock equals the sample
+// clock in the first iteration and not after it.
+TEST(ActorCritic, TheStepSizeClocksCountSamplesIterationsOrSamplesSinceTheIterationBegan) {
+  auto env = make_environment("chain");
+  auto features = make_task_features(env->spec());
+  using Clock = AlgorithmParams::BetaClock;
+  auto policy_after = [&](const std::string& name, Clock clock, int m, int iterations, double beta_c) {
+    AlgorithmParams p = task_algorithm_params(name, "chain");
+    p.samples_per_iteration = m;
+    p.beta_clock = clock;
+    p.beta_c = beta_c;
+    const auto ac = make_algorithm(name, p, env->spec(), *features);
+    Rng rng = training_streams(5, *env);
+    std::vector<Eigen::MatrixXd> u;
+    for (int i = 0; i < iterations; ++i) {
+      EXPECT_TRUE(ac->train_iteration(*env, *features, rng));
+      u.push_back(ac->policy().parameters());
+    }
+    return u;
+  };
+  for (const std::string name : {"c-pg", "cipg-rrc"}) {
+    const auto sample = policy_after(name, Clock::kSample, 1, 30, 100);
+    EXPECT_EQ(policy_after(name, Clock::kIteration, 1, 30, 100), sample) << name;
+    EXPECT_EQ(policy_after(name, Clock::kRestart, 1, 30, 100), policy_after(name, Clock::kSample, 1, 30, 1e300))
+        << name;
+    EXPECT_NE(policy_after(name, Clock::kRestart, 1, 30, 100), sample) << name;
+    const auto restart = policy_after(name, Clock::kRestart, 100, 2, 100);
+    const auto by_sample = policy_after(name, Clock::kSample, 100, 2, 100);
+    EXPECT_EQ(restart[0], by_sample[0]) << name;
+    EXPECT_NE(restart[1], by_sample[1]) << name;
+  }
+}
+
 // Absurd settings force both fault kinds: a denominator threshold of 1 flags the first
 // 1 + v^T P u below 1; a TD(0) step size of 1e6 makes the c-PG critic blow up to infinity.
 TEST(ActorCritic, AbsurdSettingsAreRecordedAsFaults) {
