@@ -44,8 +44,9 @@ void ActorCriticParams::bind(ParamList& p) {
   p.real("beta_c", beta_c, "samples", "actor step-size constant", {1e-9, 1e12});
   p.enumeration("psi_policy", psi_policy, {"current", "behaviour"},
                 "compatible features at the actor's u (Alg. 1) or at the behaviour u_b (OPEN)");
-  p.enumeration("beta_clock", beta_clock, {"sample", "iteration"},
-                "t of beta_t counts samples (never reset) or completed iterations (eq. 30 is garbled)");
+  p.enumeration("beta_clock", beta_clock, {"sample", "iteration", "restart"},
+                "t of beta_t counts samples (never reset), completed iterations, or samples since the iteration "
+                "began (restart; eq. 30 is garbled, OPEN)");
   p.enumeration("sampling", sampling, {"iid", "trajectory"},
                 "sample states i.i.d. from the training distribution (the paper's) or along episodes from the start "
                 "distribution");
@@ -122,8 +123,9 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
       return false;
     }
     const double delta = r.reward + discount * critic_->value(phi_next_) - critic_->value(phi_);
-    const double clock = params_.beta_clock == ActorCriticParams::BetaClock::kSample ? static_cast<double>(t_)
-                                                                                   : static_cast<double>(iterations_);
+    const double clock = params_.beta_clock == ActorCriticParams::BetaClock::kSample    ? static_cast<double>(t_)
+                         : params_.beta_clock == ActorCriticParams::BetaClock::kIteration ? static_cast<double>(iterations_)
+                                                                                        : static_cast<double>(k);
     const double beta = params_.beta0 * params_.beta_c / (params_.beta_c + clock);
     if (!std::isfinite(delta)) {
       NumericalFault f;

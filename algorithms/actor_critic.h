@@ -10,7 +10,8 @@
 //   c-PG: TD(0) critic, actions from the live policy u.
 // Actor (all four): delta = r + g theta^T phi' - theta^T phi with the critic just updated on the
 // sample, u += beta_t delta psi(s, a), beta_t = beta0 beta_c / (beta_c + t), t a global sample count
-// (or, with beta_clock = iteration, the number of completed iterations).
+// (or, with beta_clock = iteration, the number of completed iterations; with beta_clock = restart,
+// the samples since the iteration began).
 
 #include <memory>
 #include <string>
@@ -30,13 +31,14 @@ enum class ActorCriticVariant { kCipgRrc, kCipgFrrc, kRlstdPg, kCpg };
 /// supplies beta_c and critic_xi (tasks/task.h).
 struct ActorCriticParams {
   enum class PsiPolicy { kCurrent, kBehaviour };
-  enum class BetaClock { kSample, kIteration };
+  enum class BetaClock { kSample, kIteration, kRestart };
   enum class Sampling { kIid, kTrajectory };
   double beta0 = 0.1;                ///< actor step-size scale [paper]
   double beta_c = 100;               ///< actor step-size constant (task protocol)
   PsiPolicy psi_policy = PsiPolicy::kCurrent;  ///< OPEN (psi policy): psi at u (Alg. 1) or at u_b
-  /// What t counts in beta_t: samples (the default, never reset) or completed iterations (the step
-  /// size is then constant within an iteration). Eq. 30 is garbled; see docs/reproduction.md.
+  /// What t counts in beta_t: samples (the default, never reset), completed iterations (the step
+  /// size is then constant within an iteration) or samples since the iteration began (restarted
+  /// with the critic at every iteration). Eq. 30 is garbled; OPEN (docs/reading.md).
   BetaClock beta_clock = BetaClock::kSample;
   /// Where the samples' states come from: i.i.d. draws from the environment's training
   /// distribution (the paper's, default: sample_state, set_state, one step), or consecutive steps

@@ -13,8 +13,8 @@
 #include "core/io.h"
 #include "core/progress.h"
 #include "core/version.h"
-#include "envs/box2d_registry.h"
-#include "envs/bullet_registry.h"
+#include "envs/box2d/registry.h"
+#include "envs/bullet/registry.h"
 #include "envs/registry.h"
 #include "algorithms/algorithm.h"
 

@@ -6,8 +6,9 @@
 #include "algorithms/actor_critic.h"
 #include "algorithms/evaluation.h"
 #include "algorithms/features.h"
+#include "algorithms/gibbs_kind.h"
 #include "algorithms/policy.h"
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 #include "envs/registry.h"
 #include "tasks/task.h"
 #include "experiments/experiment.h"
@@ -160,6 +161,43 @@ TEST(ActorCritic, CipgResetsItsCriticEachIterationAndRlstdPgDoesNot) {
     const bool cipg = name == "cipg-rrc" || name == "cipg-frrc";
     EXPECT_EQ(ac->critic()->samples(), cipg ? 100 : 200) << name;
     EXPECT_EQ(ac->total_samples(), 200);
+  }
+}
+
+// The three step-size clocks against each other, bit for bit. With one sample per iteration the
+// sample clock and the iteration clock count the same t; the restart clock counts 0 at every sample,
+// i.e. beta_t = beta0 throughout, which the sample clock gives when beta_c is so large that
+// beta_c + t rounds to beta_c. With 100 samples per iteration the restart clock equals the sample
+// clock in the first iteration and not after it.
+TEST(ActorCritic, TheStepSizeClocksCountSamplesIterationsOrSamplesSinceTheIterationBegan) {
+  auto env = make_environment("chain");
+  const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
+  using Clock = ActorCriticParams::BetaClock;
+  auto policy_after = [&](const std::string& name, Clock clock, int m, int iterations, double beta_c) {
+    AlgorithmSetup setup = task_algorithm_setup(find_algorithm(name), find_task("chain"), env->spec(), features);
+    setup.protocol.samples_per_iteration = m;
+    auto& p = setup.options.as<ActorCriticParams>();
+    p.beta_clock = clock;
+    p.beta_c = beta_c;
+    const auto ac = find_algorithm(name).make(setup);
+    Rng rng = training_streams(5, *env);
+    std::vector<Eigen::MatrixXd> u;
+    for (int i = 0; i < iterations; ++i) {
+      EXPECT_TRUE(ac->train_iteration(*env, *features, rng));
+      u.push_back(dynamic_cast<const FeatureGibbsPolicy&>(ac->policy()).gibbs().parameters());
+    }
+    return u;
+  };
+  for (const std::string name : {"c-pg", "cipg-rrc"}) {
+    const auto sample = policy_after(name, Clock::kSample, 1, 30, 100);
+    EXPECT_EQ(policy_after(name, Clock::kIteration, 1, 30, 100), sample) << name;
+    EXPECT_EQ(policy_after(name, Clock::kRestart, 1, 30, 100), policy_after(name, Clock::kSample, 1, 30, 1e300))
+        << name;
+    EXPECT_NE(policy_after(name, Clock::kRestart, 1, 30, 100), sample) << name;
+    const auto restart = policy_after(name, Clock::kRestart, 100, 2, 100);
+    const auto by_sample = policy_after(name, Clock::kSample, 100, 2, 100);
+    EXPECT_EQ(restart[0], by_sample[0]) << name;
+    EXPECT_NE(restart[1], by_sample[1]) << name;
   }
 }
 
