@@ -186,7 +186,7 @@ TEST(CliProgress, FigureRenderAndSweepReportOffATerminal) {
 
 const std::vector<std::string> kLiveKeys = {"experiment", "run",       "iteration",  "iterations", "time",
                                             "elapsed_seconds", "samples", "train_cpu_seconds", "theta_norm", "u_norm",
-                                            "mean_steps", "success_rate", "mse_vstar", "mse_vpi"};
+                                            "mean_steps", "success_rate", "mean_return", "mse_vstar", "mse_vpi"};
 
 // metrics.jsonl has lines while the run is still running (its tables are not there yet) and
 // more later; at the end one line per run and iteration, each with the documented keys and the

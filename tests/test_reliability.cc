@@ -82,7 +82,8 @@ uint64_t fnv1a(const std::string& text, uint64_t h = 1469598103934665603ULL) {
 // instruction set (docs/determinism.md): the pin is checked for x86-64-v3 builds (the release preset
 // on an AVX2/FMA machine); other builds only check that the runs at 1, 2 and 4 threads agree.
 // Issue 18 moved it from 571ebc2e0cc4421 (per-episode evaluation streams and the batched SIMD
-// evaluation; docs/determinism.md).
+// evaluation; docs/determinism.md); issue 24 from c3ddf126f76145b by adding the mean_return column
+// to raw.csv (the same files with that column removed hash to c3ddf126f76145b again).
 TEST(Determinism, PinnedHashOfATinyReproduction) {
   const std::string dir = make_temp_dir("pinned");
   const char* threads[3] = {"1", "2", "4"};
@@ -106,7 +107,7 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
   EXPECT_EQ(hashes[0], hashes[1]) << "1 and 2 threads disagree";
   EXPECT_EQ(hashes[0], hashes[2]) << "1 and 4 threads disagree";
 #if defined(CIPG_ISA_X86_64_V3)
-  EXPECT_EQ(hashes[0], "c3ddf126f76145b") << "the tiny reproduction's raw results changed; if intended, update the pin";
+  EXPECT_EQ(hashes[0], "a60b6db44063451b") << "the tiny reproduction's raw results changed; if intended, update the pin";
 #endif
   fs::remove_all(dir);
 }

@@ -449,7 +449,7 @@ TEST(SweepLocal, WritesCellsTidySummaryAndFigures) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
 
   const auto rows = parse_csv(slurp(out / "summary.csv"));
-  ASSERT_EQ(rows.size(), 1u + 8 * 4);  // one row per cell and metric
+  ASSERT_EQ(rows.size(), 1u + 8 * 5);  // one row per cell and metric
   const std::vector<std::string> header = rows[0];
   EXPECT_EQ(header, (std::vector<std::string>{"cell", "folder", "algorithm", "env_params.thrust_gain", "beta0", "seed",
                                               "metric", "runs_used", "runs_excluded", "final_iteration", "final_mean",
