@@ -1,6 +1,7 @@
-# Environments: the interface, the registry, the batch engine and one folder per problem
-# (envs/<problem>/: its analytic reference model) in cipg_envs (Eigen only); the physics backends,
-# one library per engine, in envs/bullet/ and envs/box2d/. No algorithm, no GL.
+# Environments (docs/extending.md): the interface, the registry, the model template, the batch
+# engine and one folder per problem in cipg_envs (Eigen only; Highway inside the SIMD kernels'
+# .cc files); the physics backends, one library per engine, in envs/bullet/ and envs/box2d/. No
+# algorithm, no GL.
 #
 # Each physics backend library links its engine PRIVATE: the engine's include paths and
 # definitions (BT_USE_DOUBLE_PRECISION) reach only its .cc files, and the engine libraries reach
@@ -8,13 +9,24 @@
 # includes, so engine headers do not trip -Werror. A backend library adds its environments to the
 # registry when its register_*_environments() is called (envs/bullet/registry.h,
 # envs/box2d/registry.h): a static library's self-registering object would be dropped by the linker.
-add_library(cipg_envs STATIC scene.cc environment.cc registry.cc env_text.cc batch_env.cc batch_analytic.cc
-                             chain_walk/chain_walk.cc pendulum/pendulum.cc mountain_car/mountain_car.cc
-                             cartpole/cartpole.cc acrobot/acrobot.cc)
-cipg_library(cipg_envs envs HEADERS environment.h scene.h registry.h env_text.h batch_env.h
-                                    chain_walk/chain_walk.h pendulum/pendulum.h mountain_car/mountain_car.h
-                                    cartpole/cartpole.h acrobot/acrobot.h)
-# Highway stays inside batch_analytic.cc (no installed header includes it)
+
+# The problems, in the registry's listing order. Each is a folder envs/<problem>/ holding its rules,
+# its analytic model and its SIMD kernel (every .cc and .h in it; the headers are installed) whose
+# register_<problem>() adds its analytic entries to the registry.
+set(CIPG_PROBLEMS chain_walk pendulum mountain_car cartpole acrobot)
+
+set(sources scene.cc environment.cc registry.cc env_text.cc batch_env.cc simd_target.cc)
+set(headers environment.h scene.h registry.h env_text.h model.h batch_env.h simd_batch.h)
+foreach(problem ${CIPG_PROBLEMS})
+  file(GLOB problem_sources CONFIGURE_DEPENDS ${problem}/*.cc)
+  file(GLOB problem_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${problem}/*.h)
+  list(APPEND sources ${problem_sources})
+  list(APPEND headers ${problem_headers})
+endforeach()
+cipg_problem_registry(${CMAKE_CURRENT_BINARY_DIR}/problems.cc ${CIPG_PROBLEMS})
+add_library(cipg_envs STATIC ${sources} ${CMAKE_CURRENT_BINARY_DIR}/problems.cc)
+cipg_library(cipg_envs envs HEADERS ${headers})
+# Highway stays inside the SIMD kernels' .cc files (no installed header includes it)
 target_link_libraries(cipg_envs PUBLIC cipg_core Eigen3::Eigen PRIVATE hwy::hwy)
 
 add_subdirectory(bullet)

@@ -141,13 +141,22 @@ std::unique_ptr<BatchEnvironment> make_scalar_batch(const std::function<std::uni
 }
 
 std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, std::string_view backend,
-                                                         const ParamMap& params, int capacity) {
+                                                         const ParamMap& params, int capacity,
+                                                         const BatchOptions& options) {
   require_capacity(capacity);
   const EnvironmentEntry& entry = find_environment(id, backend);
   std::unique_ptr<Environment> first = entry.make(params);
-  if (auto simd = make_simd_batch(*first, capacity)) return simd;
+  if (entry.make_batch)
+    if (auto batch = entry.make_batch(*first, capacity, options)) return batch;
   return make_scalar_batch(
       [&]() -> std::unique_ptr<Environment> { return first ? std::move(first) : entry.make(params); }, capacity);
+}
+
+std::unique_ptr<BatchEnvironment> make_simd_batch(const Environment& env, int capacity) {
+  if (capacity < 1) return nullptr;
+  const EnvironmentEntry* entry = lookup_environment(env.spec().id, env.spec().backend);
+  if (!entry || !entry->batch_is_simd || !entry->make_batch) return nullptr;
+  return entry->make_batch(env, capacity, BatchOptions{});
 }
 
 }  // namespace cipg

@@ -12,9 +12,11 @@
 // Observations are a structure-of-arrays block: component c of lane i is observation(c)[i]; rows
 // are padded to stride() lanes (a multiple of every SIMD width).
 //
-// The analytic mountain car, pendulum and Gymnasium cart-pole have SIMD batches
-// (envs/batch_analytic.cc, Google Highway with runtime dispatch); every other environment (chain,
-// acrobot, the physics backends) gets a batch of B scalar environments with the same interface.
+// A pair may register its own batch with its registry entry (EnvironmentEntry::make_batch): the
+// analytic mountain car, pendulum and Gymnasium cart-pole register their SIMD kernels
+// (envs/<problem>/<problem>_batch.cc, Google Highway with runtime dispatch; envs/simd_batch.h), and
+// a user's problem can register one the same way. Every other pair (chain, acrobot, the physics
+// backends) gets a batch of B scalar environments with the same interface.
 
 #include <cstdint>
 #include <functional>
@@ -92,15 +94,21 @@ class BatchEnvironment {
   std::vector<int> elapsed_;
 };
 
-/// Builds a batch of `capacity` lanes of environment `id` on `backend` with `params` over the
-/// defaults (the same parameters make_environment takes): a SIMD batch for the analytic mountain
-/// car, pendulum and cart-pole, otherwise `capacity` scalar environments. Throws InputError like
-/// make_environment, and for capacity < 1.
-std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, std::string_view backend,
-                                                         const ParamMap& params, int capacity);
+/// How a batch is built (none of it changes which numbers a lane draws).
+struct BatchOptions {
+  int threads = 1;  ///< threads that step the lanes of a batch of scalar environments
+};
 
-/// The SIMD batch of an analytic environment `env` (its parameters copied), or nullptr when `env`
-/// has none.
+/// Builds a batch of `capacity` lanes of environment `id` on `backend` with `params` over the
+/// defaults (the same parameters make_environment takes): the pair's registered batch where it has
+/// one (EnvironmentEntry::make_batch), otherwise `capacity` scalar environments. Throws InputError
+/// like make_environment, and for capacity < 1.
+std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, std::string_view backend,
+                                                         const ParamMap& params, int capacity,
+                                                         const BatchOptions& options = {});
+
+/// The SIMD batch of `env` (its parameters copied) when its registered pair has a SIMD kernel
+/// (EnvironmentEntry::batch_is_simd) and `env` is of the kind the kernel batches, or nullptr.
 std::unique_ptr<BatchEnvironment> make_simd_batch(const Environment& env, int capacity);
 
 /// A batch of `capacity` scalar environments, each built by `make` (all of one kind).

@@ -4,31 +4,15 @@
 #include <stdexcept>
 
 #include "core/error.h"
-#include "envs/acrobot/acrobot.h"
-#include "envs/cartpole/cartpole.h"
-#include "envs/chain_walk/chain_walk.h"
-#include "envs/mountain_car/mountain_car.h"
-#include "envs/pendulum/pendulum.h"
 
 namespace cipg {
 namespace {
 
+// The problems of cipg_envs only: the physics backends live in their own libraries (cipg::envs_bullet,
+// cipg::envs_box2d) and are added by register_bullet_environments() / register_box2d_environments().
 std::deque<EnvironmentEntry> build_registry() {
-  // The analytic models only: the physics backends live in their own libraries (cipg::envs_bullet,
-  // cipg::envs_box2d) and are added by register_bullet_environments() / register_box2d_environments().
   std::deque<EnvironmentEntry> r;
-  r.push_back(environment_entry<ChainParams, ChainWalk>("chain", "analytic",
-                                                 "20-state chain walk (Lagoudakis & Parr), exact tabular model",
-                                                 {{"success_probability", "1"}}));
-  r.push_back(environment_entry<PendulumParams, Pendulum>("pendulum", "analytic",
-                                                   "inverted pendulum on a cart, eq. 31 integrated with RK4",
-                                                   {{"noise_amplitude", "0"}}));
-  r.push_back(environment_entry<MountainCarParams, MountainCar>("mountain_car", "analytic", "mountain car, eq. 33", {}));
-  r.push_back(environment_entry<CartPoleParams, CartPole>("cartpole", "analytic",
-                                                          "Gymnasium CartPole-v1 (Euler, tau 0.02 s, 500 steps)", {}));
-  r.push_back(environment_entry<AcrobotParams, Acrobot>("acrobot", "analytic",
-                                                        "Gymnasium Acrobot-v1 (book dynamics, one RK4 step of 0.2 s)",
-                                                        {{"torque_noise", "0"}}));
+  for (EnvironmentEntry& e : builtin_environments()) r.push_back(std::move(e));
   return r;
 }
 
@@ -74,6 +58,12 @@ std::vector<std::string> environment_backends(std::string_view id) {
   for (const auto& e : environment_registry())
     if (e.id == id) backends.push_back(e.backend);
   return backends;
+}
+
+const EnvironmentEntry* lookup_environment(std::string_view id, std::string_view backend) {
+  for (const auto& e : environment_registry())
+    if (e.id == id && e.backend == backend) return &e;
+  return nullptr;
 }
 
 const EnvironmentEntry& find_environment(std::string_view id, std::string_view backend) {

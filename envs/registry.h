@@ -14,6 +14,14 @@
 
 namespace cipg {
 
+class BatchEnvironment;
+struct BatchOptions;
+
+/// Builds a pair's own batch of `capacity` lanes like `prototype` (an environment the entry's make
+/// built), or returns null when `prototype` is not of the kind it batches (envs/batch_env.h).
+using BatchFactory = std::function<std::unique_ptr<BatchEnvironment>(const Environment& prototype, int capacity,
+                                                                     const BatchOptions& options)>;
+
 /// One registered (environment, backend) pair.
 struct EnvironmentEntry {
   std::string id;
@@ -25,7 +33,17 @@ struct EnvironmentEntry {
   /// Every parameter's value after applying `values` over the defaults, in binding order.
   std::function<std::vector<std::pair<std::string, std::string>>(const ParamMap&)> resolve;
   double sample_cost = 0;  ///< extra cost of one step relative to an analytic step, for the scheduler
+  /// The pair's own batch (a SIMD kernel over its rules, envs/simd_batch.h), or empty: the batch engine
+  /// then steps one scalar environment per lane (make_batch_environment, envs/batch_env.h).
+  BatchFactory make_batch;
+  /// make_batch is a SIMD kernel of the analytic model, whose lanes agree with it to a few ulp; the
+  /// evaluation engine runs such batches (make_simd_batch).
+  bool batch_is_simd = false;
 };
+
+/// The pairs of the problems built into cipg_envs (every envs/<problem>/), in listing order; generated
+/// from envs/CMakeLists.txt.
+std::vector<EnvironmentEntry> builtin_environments();
 
 /// Every registered (environment, backend) pair, in listing order (references stay valid).
 const std::deque<EnvironmentEntry>& environment_registry();
@@ -72,6 +90,8 @@ EnvironmentEntry environment_entry(std::string id, std::string backend, std::str
 std::unique_ptr<Environment> make_environment(std::string_view id, std::string_view backend = "analytic",
                                               const ParamMap& params = {});
 
+/// The entry of (id, backend), or null when the pair is not registered.
+const EnvironmentEntry* lookup_environment(std::string_view id, std::string_view backend);
 /// The entry of (id, backend); throws InputError like make_environment.
 const EnvironmentEntry& find_environment(std::string_view id, std::string_view backend);
 

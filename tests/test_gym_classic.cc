@@ -233,7 +233,7 @@ std::vector<Episode> cartpole_episodes(const CartPoleParams& p) {
   std::vector<State4> from = {{0, 0, 0, 0}, {2.0, 1.0, 0.15, -1.0}, {-2.3, -1.5, -0.2, 2.5}};
   for (int i = 0; i < 4; ++i) {
     State4 s;
-    cartpole_start_state(p, starts, s);
+    CartPoleRules::start_state(p, starts, s);
     from.push_back(s);
   }
   for (size_t i = 0; i < from.size(); ++i) {
@@ -484,9 +484,9 @@ std::vector<Episode> acrobot_episodes(const AcrobotParams& p) {
                               {1.0, 2.0, -3.0, 20.0}};
   for (int i = 0; i < 3; ++i) {
     State4 s;
-    acrobot_start_state(p, starts, s);
+    AcrobotRules::start_state(p, starts, s);
     from.push_back(s);
-    acrobot_sample_state(p, starts, s);
+    AcrobotRules::sample_state(p, starts, s);
     from.push_back(s);
   }
   for (size_t i = 0; i < from.size(); ++i) {

@@ -134,7 +134,7 @@ std::vector<std::pair<State, int>> cartpole_one_step_states() {
   Rng rng(7);
   for (int i = 0; i < 2000; ++i) {
     State s;
-    cartpole_sample_state(p, rng, s);
+    CartPoleRules::sample_state(p, rng, s);
     out.push_back({s, rng.uniform_int(2)});
   }
   for (double v : {-p.sample_velocity_range, p.sample_velocity_range})
@@ -516,7 +516,7 @@ std::vector<std::pair<State, int>> acrobot_one_step_states(int random, bool corn
   Rng rng(7);
   for (int i = 0; i < random; ++i) {
     State s;
-    acrobot_sample_state(p, rng, s);
+    AcrobotRules::sample_state(p, rng, s);
     out.push_back({s, rng.uniform_int(3)});
   }
   if (corners)

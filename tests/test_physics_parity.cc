@@ -684,9 +684,9 @@ TEST(Box2DMountainCar, StaysOnTheHill) {
     env.set_state(state);
     env.step(rng.uniform_int(3), obs);
   }
-  std::printf("[ parity ] box2d airborne Box2D steps: %ld of %d\n", env.airborne_substeps(),
+  std::printf("[ parity ] box2d airborne Box2D steps: %ld of %d\n", env.dynamics().airborne_substeps(),
               10000 * env.params().substeps);
-  EXPECT_EQ(env.airborne_substeps(), 0);
+  EXPECT_EQ(env.dynamics().airborne_substeps(), 0);
 }
 
 TEST(Box2DMountainCar, ListsTheAnalyticParametersPlusTheWorlds) {

@@ -89,12 +89,16 @@ AcrobotState acrobot_rk4(const AcrobotParams& p, const AcrobotState& s, double t
           s.dtheta2 + w * (k1.dtheta2 + 2 * k2.dtheta2 + 2 * k3.dtheta2 + k4.dtheta2)};
 }
 
+void AcrobotRules::post_step(const Params& p, State& s) {
+  s.theta1 = wrap_angle(s.theta1, -kPi, kPi);
+  s.theta2 = wrap_angle(s.theta2, -kPi, kPi);
+  s.dtheta1 = bound(s.dtheta1, -p.max_vel_1, p.max_vel_1);
+  s.dtheta2 = bound(s.dtheta2, -p.max_vel_2, p.max_vel_2);
+}
+
 AcrobotState acrobot_step(const AcrobotParams& p, const AcrobotState& s, double torque) {
   AcrobotState n = acrobot_rk4(p, s, torque);
-  n.theta1 = wrap_angle(n.theta1, -kPi, kPi);
-  n.theta2 = wrap_angle(n.theta2, -kPi, kPi);
-  n.dtheta1 = bound(n.dtheta1, -p.max_vel_1, p.max_vel_1);
-  n.dtheta2 = bound(n.dtheta2, -p.max_vel_2, p.max_vel_2);
+  AcrobotRules::post_step(p, n);
   return n;
 }
 
@@ -140,7 +144,7 @@ void write_acrobot_observation(const AcrobotState& s, std::span<double> observat
   observation[5] = s.dtheta2;
 }
 
-EnvSpec acrobot_spec(const AcrobotParams& p, std::string backend) {
+EnvSpec AcrobotRules::spec(const Params& p, std::string backend) {
   require_input(p.sample_rate_1_range <= p.max_vel_1 && p.sample_rate_2_range <= p.max_vel_2,
                 "acrobot: sample_rate_1_range and sample_rate_2_range must not exceed max_vel_1 and max_vel_2");
   require_input(p.start_range <= p.max_vel_1 && p.start_range <= p.max_vel_2,
@@ -164,14 +168,14 @@ EnvSpec acrobot_spec(const AcrobotParams& p, std::string backend) {
   return s;
 }
 
-void acrobot_sample_state(const AcrobotParams& p, Rng& rng, std::span<double> state) {
+void AcrobotRules::sample_state(const Params& p, Rng& rng, std::span<double> state) {
   state[0] = rng.uniform(-p.sample_angle_1_range, p.sample_angle_1_range);
   state[1] = rng.uniform(-p.sample_angle_2_range, p.sample_angle_2_range);
   state[2] = rng.uniform(-p.sample_rate_1_range, p.sample_rate_1_range);
   state[3] = rng.uniform(-p.sample_rate_2_range, p.sample_rate_2_range);
 }
 
-void acrobot_start_state(const AcrobotParams& p, Rng& rng, std::span<double> state) {
+void AcrobotRules::start_state(const Params& p, Rng& rng, std::span<double> state) {
   for (int i = 0; i < 4; ++i) state[static_cast<size_t>(i)] = rng.uniform(-p.start_range, p.start_range);
 }
 
@@ -205,31 +209,9 @@ void describe_acrobot(const AcrobotParams& p, const AcrobotState& s, double torq
   }
 }
 
-Acrobot::Acrobot(const AcrobotParams& params) : params_(params), spec_(acrobot_spec(params, "analytic")) {}
-
-void Acrobot::get_state(std::span<double> state) const { write_acrobot_state(state_, state); }
-
-void Acrobot::observe(std::span<double> observation) const { write_acrobot_observation(state_, observation); }
-
-void Acrobot::write_state(std::span<const double> state) {
-  state_ = read_acrobot_state(state);
-  last_torque_ = 0;
+void register_acrobot(std::vector<EnvironmentEntry>& entries) {
+  entries.push_back(model_entry<AcrobotRules, AcrobotRk4>(
+      "acrobot", "Gymnasium Acrobot-v1 (book dynamics, one RK4 step of 0.2 s)", {{"torque_noise", "0"}}));
 }
-
-void Acrobot::sample_state(Rng& rng, std::span<double> state) const { acrobot_sample_state(params_, rng, state); }
-
-void Acrobot::sample_start_state(Rng& rng, std::span<double> state) const { acrobot_start_state(params_, rng, state); }
-
-StepResult Acrobot::advance(int action) {
-  last_torque_ = acrobot_torque(params_, action, rng());
-  state_ = acrobot_step(params_, state_, last_torque_);
-  StepResult r;
-  r.terminated = acrobot_terminal(params_, state_);
-  r.reward = r.terminated ? 0.0 : -1.0;
-  r.applied_input = last_torque_;
-  return r;
-}
-
-void Acrobot::describe(Scene& scene) const { describe_acrobot(params_, state_, last_torque_, scene); }
 
 }  // namespace cipg

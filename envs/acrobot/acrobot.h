@@ -1,5 +1,6 @@
 #pragma once
-// Gymnasium's Acrobot-v1 (Sutton 1996; Sutton & Barto), the analytic reference model.
+// Gymnasium's Acrobot-v1 (Sutton 1996; Sutton & Barto): its rules, written once for every backend,
+// and the analytic reference model.
 //
 // Two links hang from a fixed pivot; theta1 is the first link's angle from straight down, theta2
 // the second link's angle relative to the first, and a torque of -tau, 0 or +tau acts on the joint
@@ -21,9 +22,11 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/params.h"
 #include "envs/environment.h"
+#include "envs/model.h"
 
 namespace cipg {
 
@@ -89,39 +92,48 @@ AcrobotState read_acrobot_state(std::span<const double> state);
 /// Writes Gymnasium's observation (cos th1, sin th1, cos th2, sin th2, dtheta1, dtheta2) of `s`.
 void write_acrobot_observation(const AcrobotState& s, std::span<double> observation);
 
-/// EnvSpec of an acrobot backend ("acrobot"): the state box and Gymnasium's 6-component observation.
-EnvSpec acrobot_spec(const AcrobotParams& p, std::string backend);
-/// Training-state distribution shared by every acrobot backend: angles and rates ~ U[-r, r] per component.
-void acrobot_sample_state(const AcrobotParams& p, Rng& rng, std::span<double> state);
-/// Start-state distribution shared by every acrobot backend: every component ~ U[-start_range, start_range].
-void acrobot_start_state(const AcrobotParams& p, Rng& rng, std::span<double> state);
 /// Draws the two links, the joints, the goal height and the torque (shared by every acrobot backend).
 void describe_acrobot(const AcrobotParams& p, const AcrobotState& s, double torque, Scene& scene);
 
-/// The analytic Gymnasium acrobot.
-class Acrobot final : public Environment {
- public:
-  explicit Acrobot(const AcrobotParams& params = {});
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const AcrobotParams& params() const { return params_; }
-
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
-
- private:
-  AcrobotParams params_;
-  EnvSpec spec_;
-  AcrobotState state_;
-  double last_torque_ = 0;
+/// Gymnasium's acrobot rules, shared by every backend (envs/model.h).
+struct AcrobotRules {
+  using Params = AcrobotParams;
+  using State = AcrobotState;
+  /// The state box and Gymnasium's 6-component observation, three torques; validates `p`.
+  static EnvSpec spec(const Params& p, std::string backend);
+  /// Every component ~ U[-start_range, start_range].
+  static void start_state(const Params& p, Rng& rng, std::span<double> state);
+  /// Angles and rates ~ U[-r, r] per component.
+  static void sample_state(const Params& p, Rng& rng, std::span<double> state);
+  /// Joint torque (N m) of action 0, 1, 2 (-tau, 0, +tau) plus noise drawn from `rng` when torque_noise > 0.
+  static double input(const Params& p, int action, Rng& rng) { return acrobot_torque(p, action, rng); }
+  static State read(std::span<const double> state) { return read_acrobot_state(state); }
+  static void write(const State& s, std::span<double> state) { write_acrobot_state(s, state); }
+  static void observe(const Params&, const State& s, std::span<double> o) { write_acrobot_observation(s, o); }
+  /// Gymnasium's map after every step, on every backend: both angles wrapped into [-pi, pi], the rates clipped.
+  static void post_step(const Params& p, State& s);
+  /// The tip above the goal height.
+  static bool terminal(const Params& p, const State& s) { return acrobot_terminal(p, s); }
+  /// -1 per step, 0 on the terminal step.
+  static double reward(const Params&, bool terminated) { return terminated ? 0.0 : -1.0; }
+  static void describe(const Params& p, const State& s, double torque, Scene& scene) {
+    describe_acrobot(p, s, torque, scene);
+  }
 };
+
+/// The analytic dynamics: one classical RK4 step of size dt with the torque held.
+struct AcrobotRk4 {
+  using Params = AcrobotParams;
+  static constexpr const char* kBackend = "analytic";
+  explicit AcrobotRk4(const Params&) {}
+  void write(const Params&, const AcrobotState&) {}
+  AcrobotState advance(const Params& p, const AcrobotState& s, double torque) const { return acrobot_rk4(p, s, torque); }
+};
+
+/// The analytic Gymnasium acrobot.
+using Acrobot = ModelEnvironment<AcrobotRules, AcrobotRk4>;
+
+/// Appends the analytic acrobot's registry entry to `entries` (envs/registry.cc).
+void register_acrobot(std::vector<EnvironmentEntry>& entries);
 
 }  // namespace cipg

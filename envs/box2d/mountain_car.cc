@@ -48,7 +48,7 @@ struct Hill {
 
 }  // namespace
 
-class Box2DMountainCar::World {
+class Box2DMountainCarDynamics::World {
  public:
   explicit World(const Box2DMountainCarParams& p);
 
@@ -92,7 +92,7 @@ class Box2DMountainCar::World {
   double tangent_reach_;          // m: half-length of the tangent edge
 };
 
-Box2DMountainCar::World::World(const Box2DMountainCarParams& p)
+Box2DMountainCarDynamics::World::World(const Box2DMountainCarParams& p)
     : hill{p.metres_per_unit, p.hill_amplitude, p.hill_frequency},
       tau(p.seconds_per_step()),
       h(tau / p.substeps),
@@ -161,7 +161,7 @@ Box2DMountainCar::World::World(const Box2DMountainCarParams& p)
   place(-0.5, 0.0);
 }
 
-void Box2DMountainCar::World::place(double x, double u) {
+void Box2DMountainCarDynamics::World::place(double x, double u) {
   // A new body has no contacts and hence no warm-start impulses: the step after set_state does not
   // depend on what happened before it.
   if (car_) world_.DestroyBody(car_);
@@ -183,7 +183,7 @@ void Box2DMountainCar::World::place(double x, double u) {
   car_->CreateFixture(&fixture);
 }
 
-void Box2DMountainCar::World::lay_tangent() {
+void Box2DMountainCarDynamics::World::lay_tangent() {
   // The tangent at the surface point under the path point (X, s A sin(f X / s)): that point is
   // contact_distance_ below it along the normal (-slope, 1) / norm; the edge runs tangent_reach_ to
   // either side, with collinear ghost vertices (no corner for the circle to catch on).
@@ -197,13 +197,13 @@ void Box2DMountainCar::World::lay_tangent() {
   terrain_->SetTransform(terrain_->GetPosition(), 0.0f);
 }
 
-void Box2DMountainCar::World::govern() {
+void Box2DMountainCarDynamics::World::govern() {
   const b2Vec2 v = car_->GetLinearVelocity();
   const double vx = std::fabs(static_cast<double>(v.x));
   if (vx > speed_cap) car_->SetLinearVelocity(static_cast<float>(speed_cap / vx) * v);
 }
 
-Box2DMountainCar::World::Contact Box2DMountainCar::World::contact() const {
+Box2DMountainCarDynamics::World::Contact Box2DMountainCarDynamics::World::contact() const {
   Contact c;
   for (const b2ContactEdge* e = car_->GetContactList(); e; e = e->next) {
     if (!e->contact->IsTouching()) continue;
@@ -213,7 +213,7 @@ Box2DMountainCar::World::Contact Box2DMountainCar::World::contact() const {
   return c;
 }
 
-Box2DMountainCar::World::Outcome Box2DMountainCar::World::step(double a) {
+Box2DMountainCarDynamics::World::Outcome Box2DMountainCarDynamics::World::step(double a) {
   // the engine changes the horizontal velocity by thrust_gain units per step, per step
   const double kick = p_.thrust_gain * a * hill.s / tau;  // m/s
   const float mass = car_->GetMass();
@@ -260,75 +260,52 @@ void validate(const Box2DMountainCarParams& p) {
 
 }  // namespace
 
-Box2DMountainCar::Box2DMountainCar(const Box2DMountainCarParams& params)
-    : params_(params), spec_(mountain_car_spec(params, "box2d")) {
-  validate(params_);
-  world_ = std::make_unique<World>(params_);
-  const double start[2] = {x_, v_};
-  write_state(start);
+Box2DMountainCarDynamics::Box2DMountainCarDynamics(const Params& p) {
+  validate(p);
+  world_ = std::make_unique<World>(p);
 }
 
-Box2DMountainCar::~Box2DMountainCar() = default;
+Box2DMountainCarDynamics::~Box2DMountainCarDynamics() = default;
 
-void Box2DMountainCar::get_state(std::span<double> state) const {
-  state[0] = x_;
-  state[1] = v_;
-}
-
-void Box2DMountainCar::observe(std::span<double> observation) const {
-  observation[0] = x_;
-  observation[1] = v_;
-}
-
-void Box2DMountainCar::write_state(std::span<const double> state) {
-  x_ = state[0];
-  v_ = state[1];
-  last_thrust_ = 0;
+void Box2DMountainCarDynamics::write(const Params& p, const MountainCarState& s) {
   // v is the displacement over a step (a mean velocity); Box2D's semi-implicit Euler stores the
   // velocity half a Box2D step back. Both differ from the velocity at x by half a step of the
   // bead's acceleration (per step^2, from the hill's slope and curvature and gravity):
   //   a = -(g h' + h' h'' v^2) / (1 + h'^2),  g = gravity tau^2 / s,
   // so the car starts with v + (1 - 1/substeps) a / 2 units per step.
   const Hill& hill = world_->hill;
-  const double X = hill.s * x_;
+  const double X = hill.s * s.x;
   const double slope = hill.slope(X), curvature = hill.curvature(X) * hill.s;  // per unit
-  const double g = params_.gravity * world_->tau * world_->tau / hill.s;
-  const double accel = -(g * slope + slope * curvature * v_ * v_) / (1 + slope * slope);
-  const double u = v_ + (1.0 - 1.0 / params_.substeps) * 0.5 * accel;
-  world_->place(x_, u * hill.s / world_->tau);
+  const double g = p.gravity * world_->tau * world_->tau / hill.s;
+  const double accel = -(g * slope + slope * curvature * s.v * s.v) / (1 + slope * slope);
+  const double u = s.v + (1.0 - 1.0 / p.substeps) * 0.5 * accel;
+  world_->place(s.x, u * hill.s / world_->tau);
 }
 
-void Box2DMountainCar::sample_state(Rng& rng, std::span<double> state) const {
-  mountain_car_sample_state(params_, rng, state);
-}
-void Box2DMountainCar::sample_start_state(Rng& rng, std::span<double> state) const {
-  mountain_car_start_state(params_, rng, state);
-}
-
-StepResult Box2DMountainCar::advance(int action) {
-  const MountainCarParams& p = params_;
-  last_thrust_ = action - 1.0;
+MountainCarState Box2DMountainCarDynamics::advance(const Params& p, const MountainCarState&, double thrust) {
   const double before = world_->centre_x() / world_->hill.s;
-  const World::Outcome out = world_->step(last_thrust_);
+  const World::Outcome out = world_->step(thrust);
   const double after = out.centre_x / world_->hill.s;
-  StepResult r;
-  r.terminated = after >= p.goal_position;
-  x_ = std::clamp(after, p.min_position, p.goal_position);
+  MountainCarState n;
+  n.x = std::clamp(after, p.min_position, p.goal_position);  // the goal test of the rules: x >= goal_position
   // eq. 33: the wall stops the car (v = 0). A car against the wall at the end of the step reports 0
   // (it may reach the wall in the last Box2D step, before a collision pass reports the contact, hence
   // also after <= min); one that hit the wall and left it again reports its displacement since the stop.
   if (out.against_wall || after <= p.min_position) {
-    v_ = 0;
+    n.v = 0;
   } else {
-    v_ = std::clamp(after - (out.hit_wall ? p.min_position : before), -p.max_speed, p.max_speed);
+    n.v = std::clamp(after - (out.hit_wall ? p.min_position : before), -p.max_speed, p.max_speed);
   }
-  r.reward = r.terminated ? 1.0 : 0.0;
-  r.applied_input = last_thrust_;
-  return r;
+  return n;
 }
 
-long Box2DMountainCar::airborne_substeps() const { return world_->airborne_substeps; }
+long Box2DMountainCarDynamics::airborne_substeps() const { return world_->airborne_substeps; }
 
-void Box2DMountainCar::describe(Scene& scene) const { describe_mountain_car(params_, x_, last_thrust_, scene); }
+void register_box2d_mountain_car() {
+  EnvironmentEntry e = model_entry<MountainCarRules, Box2DMountainCarDynamics>(
+      "mountain_car", "the same car sliding on a hill simulated by Box2D 2.4.1");
+  e.sample_cost = 20;  // an engine step costs about 20 analytic ones (the scheduler's estimate)
+  register_environment_beside_its_id(std::move(e));
+}
 
 }  // namespace cipg

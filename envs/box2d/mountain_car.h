@@ -26,7 +26,7 @@
 // limit |v| <= max_speed of eq. 33 is a governor that scales the car's velocity down when its
 // horizontal speed exceeds max_speed per step; reported v is clipped to it as in eq. 33.
 // Goal (x >= goal_position: terminal, reward 1), bounds, observation, start and training
-// distributions are those of the analytic car (shared helpers of envs/mountain_car/mountain_car.h).
+// distributions are the car's rules (MountainCarRules, envs/mountain_car/mountain_car.h).
 // Engine types stay inside envs/box2d/mountain_car.cc.
 
 #include <memory>
@@ -64,40 +64,35 @@ struct Box2DMountainCarParams : MountainCarParams {
   double seconds_per_step() const;
 };
 
-/// The mountain car simulated by Box2D (see the file comment).
-class Box2DMountainCar final : public Environment {
+/// How the mountain car advances in Box2D: the world of the file comment, one control step of
+/// `substeps` Box2D steps per advance (the rules are MountainCarRules').
+class Box2DMountainCarDynamics {
  public:
+  using Params = Box2DMountainCarParams;
+  static constexpr const char* kBackend = "box2d";
   /// Builds the Box2D world (hill, wall, car); throws InputError on invalid parameters.
-  explicit Box2DMountainCar(const Box2DMountainCarParams& params = {});
-  ~Box2DMountainCar() override;
-  Box2DMountainCar(const Box2DMountainCar&) = delete;
-  Box2DMountainCar& operator=(const Box2DMountainCar&) = delete;
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const Box2DMountainCarParams& params() const { return params_; }
+  explicit Box2DMountainCarDynamics(const Params& p);
+  ~Box2DMountainCarDynamics();
+  Box2DMountainCarDynamics(const Box2DMountainCarDynamics&) = delete;
+  Box2DMountainCarDynamics& operator=(const Box2DMountainCarDynamics&) = delete;
+  /// Places the car on the hill at x moving along it with the velocity that reports v (see the file comment).
+  void write(const Params& p, const MountainCarState& s);
+  /// One control step under thrust a in {-1, 0, 1}: the car's new position and displacement (v).
+  MountainCarState advance(const Params& p, const MountainCarState& s, double thrust);
   /// Box2D steps since construction after which the car touched neither the hill nor the wall (a diagnostic).
   long airborne_substeps() const;
 
   /// The Box2D world (forward-declared so that no Box2D type leaves the .cc file).
   class World;
 
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
-
  private:
-  Box2DMountainCarParams params_;
-  EnvSpec spec_;
   std::unique_ptr<World> world_;
-  double x_ = -0.5, v_ = 0;  ///< model-unit state, read back after each step (exactly as written by set_state)
-  double last_thrust_ = 0;
 };
+
+/// The mountain car simulated by Box2D (see the file comment).
+using Box2DMountainCar = ModelEnvironment<MountainCarRules, Box2DMountainCarDynamics>;
+
+/// Registers (mountain_car, box2d) beside the car's other backends (register_box2d_environments() calls it).
+void register_box2d_mountain_car();
 
 }  // namespace cipg

@@ -1,7 +1,8 @@
 #pragma once
 // The Box2D backend of the environment registry (library cipg::envs_box2d). It is not registered
 // by the analytic library (cipg::envs): a program that links cipg::envs_box2d calls
-// register_box2d_environments() once at the start of main, before it looks environments up.
+// register_box2d_environments() once at the start of main, before it looks environments up. The
+// function is generated from the problem list of envs/box2d/CMakeLists.txt (cipg_backend_registry).
 
 namespace cipg {
 

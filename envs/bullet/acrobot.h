@@ -15,7 +15,7 @@
 // After each control step the joint positions and velocities are read back, the angles wrapped
 // into [-pi, pi] and the rates clipped to +-max_vel as Gymnasium does, and written back to Bullet.
 // State, observation, terminal test, rewards (-1 per step, 0 on the terminal one), start and
-// training distributions are those of the analytic model (shared helpers of envs/acrobot/acrobot.h).
+// training distributions are the acrobot's rules (AcrobotRules, envs/acrobot/acrobot.h).
 // Engine types stay inside envs/bullet/engines.cc.
 
 #include <memory>
@@ -40,35 +40,32 @@ struct BulletAcrobotParams : AcrobotParams {
   void bind(ParamList& p);
 };
 
-/// Gymnasium's acrobot simulated by Bullet (see the file comment).
-class BulletAcrobot final : public Environment {
+/// How the acrobot advances in Bullet: `substeps` Bullet steps of its two-link btMultiBody per control
+/// step under the held torque (the rules, Gymnasium's wrap and clip included, are AcrobotRules').
+class BulletAcrobotDynamics {
  public:
-  /// Builds the Bullet world of the acrobot; throws InputError on invalid parameters.
-  explicit BulletAcrobot(const BulletAcrobotParams& params = {});
-  ~BulletAcrobot() override;
-  BulletAcrobot(const BulletAcrobot&) = delete;
-  BulletAcrobot& operator=(const BulletAcrobot&) = delete;
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const BulletAcrobotParams& params() const { return params_; }
-
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
+  using Params = BulletAcrobotParams;
+  static constexpr const char* kBackend = "bullet";
+  /// The acrobot's spec; only the "book" dynamics is accepted (InputError otherwise).
+  static EnvSpec spec(const Params& p);
+  /// Builds the Bullet world of the acrobot.
+  explicit BulletAcrobotDynamics(const Params& p);
+  ~BulletAcrobotDynamics();
+  BulletAcrobotDynamics(const BulletAcrobotDynamics&) = delete;
+  BulletAcrobotDynamics& operator=(const BulletAcrobotDynamics&) = delete;
+  /// Sets the joint positions and velocities to exactly `s`.
+  void write(const Params& p, const AcrobotState& s);
+  /// `substeps` Bullet steps under `torque`; the joint coordinates read back.
+  AcrobotState advance(const Params& p, const AcrobotState& s, double torque);
 
  private:
-  BulletAcrobotParams params_;
-  EnvSpec spec_;
   std::unique_ptr<bullet::AcrobotEngine> engine_;
-  AcrobotState state_;  ///< after each step: Bullet's, wrapped and clipped (and written back to Bullet)
-  double last_torque_ = 0;
 };
+
+/// Gymnasium's acrobot simulated by Bullet (see the file comment).
+using BulletAcrobot = ModelEnvironment<AcrobotRules, BulletAcrobotDynamics>;
+
+/// Registers (acrobot, bullet) beside the acrobot's other backends (register_bullet_environments() calls it).
+void register_bullet_acrobot();
 
 }  // namespace cipg

@@ -10,60 +10,36 @@ void BulletCartPoleParams::bind(ParamList& p) {
   p.integer("substeps", substeps, "", "Bullet fixed steps (semi-implicit Euler) per control step", {1, 1000000});
 }
 
-namespace {
-
 // The spec's observation box rests on how far one control step can move the cart and the pole.
 // Bullet's substeps move a position by tau v + tau^2 a (n + 1) / (2n) under a constant acceleration
 // a, never more than Gymnasium's semi-implicit step (tau v + tau^2 a), so the spec is that one's.
-EnvSpec bullet_cartpole_spec(const BulletCartPoleParams& p) {
+EnvSpec BulletCartPoleDynamics::spec(const Params& p) {
   require_input(p.integrator == CartPoleIntegrator::kEuler,
                 "cartpole (bullet): integrator selects the analytic model's kinematics; Bullet integrates with "
                 "its own semi-implicit Euler steps (set substeps), so integrator must stay 'euler'");
   CartPoleParams kinematics = p;
   kinematics.integrator = CartPoleIntegrator::kSemiImplicitEuler;
-  return cartpole_spec(kinematics, "bullet");
+  return CartPoleRules::spec(kinematics, "bullet");
 }
 
-}  // namespace
+BulletCartPoleDynamics::BulletCartPoleDynamics(const Params& p)
+    : engine_(bullet::make_multibody_cartpole({p.cart_mass, p.pole_mass, p.half_length, p.gravity})) {}
 
-BulletCartPole::BulletCartPole(const BulletCartPoleParams& params)
-    : params_(params), spec_(bullet_cartpole_spec(params)) {
-  engine_ = bullet::make_multibody_cartpole({params_.cart_mass, params_.pole_mass, params_.half_length, params_.gravity});
-  engine_->write(state_);
+BulletCartPoleDynamics::~BulletCartPoleDynamics() = default;
+
+void BulletCartPoleDynamics::write(const Params&, const CartPoleState& s) { engine_->write(s); }
+
+CartPoleState BulletCartPoleDynamics::advance(const Params& p, const CartPoleState&, double force) {
+  const double h = p.tau / p.substeps;
+  for (int i = 0; i < p.substeps; ++i) engine_->step(force, h);
+  return engine_->read();
 }
 
-BulletCartPole::~BulletCartPole() = default;
-
-void BulletCartPole::get_state(std::span<double> state) const { write_gym_cartpole_state(state_, state); }
-
-void BulletCartPole::observe(std::span<double> observation) const { write_gym_cartpole_state(state_, observation); }
-
-void BulletCartPole::write_state(std::span<const double> state) {
-  state_ = read_gym_cartpole_state(state);
-  engine_->write(state_);
-  last_force_ = 0;
+void register_bullet_cartpole() {
+  EnvironmentEntry e = model_entry<CartPoleRules, BulletCartPoleDynamics>(
+      "cartpole", "CartPole-v1's cart and pole simulated by Bullet 3.24 (btMultiBody)");
+  e.sample_cost = 20;  // an engine step costs about 20 analytic ones (the scheduler's estimate)
+  register_environment_beside_its_id(std::move(e));
 }
-
-void BulletCartPole::sample_state(Rng& rng, std::span<double> state) const {
-  cartpole_sample_state(params_, rng, state);
-}
-
-void BulletCartPole::sample_start_state(Rng& rng, std::span<double> state) const {
-  cartpole_start_state(params_, rng, state);
-}
-
-StepResult BulletCartPole::advance(int action) {
-  last_force_ = cartpole_force(params_, action);
-  const double h = params_.tau / params_.substeps;
-  for (int i = 0; i < params_.substeps; ++i) engine_->step(last_force_, h);
-  state_ = engine_->read();
-  StepResult r;
-  r.terminated = cartpole_failed(params_, state_);
-  r.reward = 1.0;
-  r.applied_input = last_force_;
-  return r;
-}
-
-void BulletCartPole::describe(Scene& scene) const { describe_gym_cartpole(params_, state_, last_force_, scene); }
 
 }  // namespace cipg

@@ -14,7 +14,7 @@
 // Gymnasium's optional semi-implicit Euler (to rounding); parity in tests/test_gym_parity.cc.
 // State and observation (x, x_dot, theta, theta_dot), termination (|x| > 2.4 m or |theta| > 12 deg
 // after a step), reward 1 per step, start and training distributions are those of the analytic
-// model (shared helpers of envs/cartpole/cartpole.h). Engine types stay inside envs/bullet/engines.cc.
+// model (CartPoleRules, envs/cartpole/cartpole.h). Engine types stay inside envs/bullet/engines.cc.
 
 #include <memory>
 
@@ -38,35 +38,33 @@ struct BulletCartPoleParams : CartPoleParams {
   void bind(ParamList& p);
 };
 
-/// Gymnasium's cart-pole simulated by Bullet (see the file comment).
-class BulletCartPole final : public Environment {
+/// How the cart-pole advances in Bullet: `substeps` Bullet steps of its btMultiBody per control step
+/// under the held force (the rules are CartPoleRules').
+class BulletCartPoleDynamics {
  public:
-  /// Builds the Bullet world of the cart-pole; throws InputError on invalid parameters.
-  explicit BulletCartPole(const BulletCartPoleParams& params = {});
-  ~BulletCartPole() override;
-  BulletCartPole(const BulletCartPole&) = delete;
-  BulletCartPole& operator=(const BulletCartPole&) = delete;
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const BulletCartPoleParams& params() const { return params_; }
-
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
+  using Params = BulletCartPoleParams;
+  static constexpr const char* kBackend = "bullet";
+  /// The cart-pole's spec, its observation box that of the semi-implicit kinematics (see the .cc);
+  /// `integrator` must stay "euler" (InputError otherwise).
+  static EnvSpec spec(const Params& p);
+  /// Builds the Bullet world of the cart-pole.
+  explicit BulletCartPoleDynamics(const Params& p);
+  ~BulletCartPoleDynamics();
+  BulletCartPoleDynamics(const BulletCartPoleDynamics&) = delete;
+  BulletCartPoleDynamics& operator=(const BulletCartPoleDynamics&) = delete;
+  /// Places cart and pole in state `s`.
+  void write(const Params& p, const CartPoleState& s);
+  /// `substeps` Bullet steps under `force`; the state read back.
+  CartPoleState advance(const Params& p, const CartPoleState& s, double force);
 
  private:
-  BulletCartPoleParams params_;
-  EnvSpec spec_;
   std::unique_ptr<bullet::CartPoleEngine> engine_;
-  CartPoleState state_;  ///< read back from Bullet after each step (exactly the written state after set_state)
-  double last_force_ = 0;
 };
+
+/// Gymnasium's cart-pole simulated by Bullet (see the file comment).
+using BulletCartPole = ModelEnvironment<CartPoleRules, BulletCartPoleDynamics>;
+
+/// Registers (cartpole, bullet) beside the cart-pole's other backends (register_bullet_environments() calls it).
+void register_bullet_cartpole();
 
 }  // namespace cipg

@@ -15,51 +15,34 @@ void BulletPendulumParams::bind(ParamList& p) {
             {1, 10000});
 }
 
-BulletPendulum::BulletPendulum(const BulletPendulumParams& params)
-    : params_(params), spec_(pendulum_spec(params, "bullet")) {
-  const bullet::CartPoleBodies bodies{params_.cart_mass, params_.pole_mass, params_.half_length, params_.gravity};
-  if (params_.formulation == "multibody") {
+BulletPendulumDynamics::BulletPendulumDynamics(const Params& p) {
+  const bullet::CartPoleBodies bodies{p.cart_mass, p.pole_mass, p.half_length, p.gravity};
+  if (p.formulation == "multibody") {
     engine_ = bullet::make_multibody_cartpole(bodies);
-  } else if (params_.formulation == "rigid_body") {
-    engine_ = bullet::make_rigid_body_cartpole(bodies, params_.solver_iterations);
+  } else if (p.formulation == "rigid_body") {
+    engine_ = bullet::make_rigid_body_cartpole(bodies, p.solver_iterations);
   } else {
-    throw InputError("pendulum (bullet): formulation '" + params_.formulation +
+    throw InputError("pendulum (bullet): formulation '" + p.formulation +
                      "' is invalid; expected one of: multibody, rigid_body");
   }
-  engine_->write(state_);
 }
 
-BulletPendulum::~BulletPendulum() = default;
+BulletPendulumDynamics::~BulletPendulumDynamics() = default;
 
-void BulletPendulum::get_state(std::span<double> state) const { write_cartpole_state(state_, state); }
+void BulletPendulumDynamics::write(const Params&, const CartPoleState& s) { engine_->write(s); }
 
-void BulletPendulum::observe(std::span<double> observation) const { write_cartpole_observation(state_, observation); }
-
-void BulletPendulum::write_state(std::span<const double> state) {
-  state_ = read_cartpole_state(state);
-  engine_->write(state_);
-  last_force_ = 0;
+CartPoleState BulletPendulumDynamics::advance(const Params& p, const CartPoleState&, double force) {
+  const double h = p.dt / p.substeps;
+  for (int i = 0; i < p.substeps; ++i) engine_->step(force, h);
+  return engine_->read();
 }
 
-void BulletPendulum::sample_state(Rng& rng, std::span<double> state) const {
-  pendulum_sample_state(params_, rng, state);
+void register_bullet_pendulum() {
+  EnvironmentEntry e = model_entry<PendulumRules, BulletPendulumDynamics>(
+      "pendulum", "the same cart-pole simulated by Bullet 3.24 (double precision, btMultiBody)",
+      {{"noise_amplitude", "0"}});
+  e.sample_cost = 20;  // an engine step costs about 20 analytic ones (the scheduler's estimate)
+  register_environment_beside_its_id(std::move(e));
 }
-void BulletPendulum::sample_start_state(Rng& rng, std::span<double> state) const {
-  pendulum_start_state(params_, rng, state);
-}
-
-StepResult BulletPendulum::advance(int action) {
-  last_force_ = pendulum_force(params_, action, rng());
-  const double h = params_.dt / params_.substeps;
-  for (int i = 0; i < params_.substeps; ++i) engine_->step(last_force_, h);
-  state_ = engine_->read();
-  StepResult r;
-  r.terminated = std::fabs(state_.theta) > params_.failure_angle;
-  r.reward = r.terminated ? -1.0 : 0.0;
-  r.applied_input = last_force_;
-  return r;
-}
-
-void BulletPendulum::describe(Scene& scene) const { describe_cartpole(params_, state_, last_force_, scene); }
 
 }  // namespace cipg

@@ -19,8 +19,8 @@
 //   rigid_body btRigidBody cart and pole in maximal coordinates held by a btSliderConstraint (cart
 //              on the track) and a btHingeConstraint (pole on the cart), solved by sequential impulses.
 // State (theta, theta_dot, x, x_dot), observation (theta, theta_dot), rewards, failure (|theta| > pi/2
-// after a step: terminal, reward -1), start and training distributions are those of the analytic
-// pendulum (shared helpers of envs/pendulum/pendulum.h). The Bullet worlds are those of envs/bullet/engines.h
+// after a step: terminal, reward -1), start and training distributions are the pendulum's rules
+// (PendulumRules, envs/pendulum/pendulum.h). The Bullet worlds are those of envs/bullet/engines.h
 // (shared with Gymnasium's cart-pole, envs/bullet/cartpole.h); engine types stay inside envs/bullet/engines.cc.
 
 #include <memory>
@@ -50,38 +50,30 @@ struct BulletPendulumParams : PendulumParams {
   void bind(ParamList& p);
 };
 
-/// The inverted pendulum simulated by Bullet (see the file comment).
-class BulletPendulum final : public Environment {
+/// How the pendulum advances in Bullet: `substeps` Bullet steps of the formulation's world per control
+/// step under the held force (the rules are PendulumRules').
+class BulletPendulumDynamics {
  public:
-  /// Builds the Bullet world of the cart-pole; throws InputError on invalid parameters.
-  explicit BulletPendulum(const BulletPendulumParams& params = {});
-  ~BulletPendulum() override;
-  BulletPendulum(const BulletPendulum&) = delete;
-  BulletPendulum& operator=(const BulletPendulum&) = delete;
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const BulletPendulumParams& params() const { return params_; }
-
-  /// The engine behind a formulation (forward-declared so that no Bullet type leaves envs/bullet/engines.cc).
-  using Engine = bullet::CartPoleEngine;
-
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
+  using Params = BulletPendulumParams;
+  static constexpr const char* kBackend = "bullet";
+  /// Builds the Bullet world of the formulation; throws InputError on an unknown one.
+  explicit BulletPendulumDynamics(const Params& p);
+  ~BulletPendulumDynamics();
+  BulletPendulumDynamics(const BulletPendulumDynamics&) = delete;
+  BulletPendulumDynamics& operator=(const BulletPendulumDynamics&) = delete;
+  /// Places cart and pole in state `s` at rest of any solver history.
+  void write(const Params& p, const CartPoleState& s);
+  /// `substeps` Bullet steps under `force`; the state read back.
+  CartPoleState advance(const Params& p, const CartPoleState& s, double force);
 
  private:
-  BulletPendulumParams params_;
-  EnvSpec spec_;
-  std::unique_ptr<Engine> engine_;
-  CartPoleState state_;  ///< read back from Bullet after each step (exactly the written state after set_state)
-  double last_force_ = 0;
+  std::unique_ptr<bullet::CartPoleEngine> engine_;
 };
+
+/// The inverted pendulum simulated by Bullet (see the file comment).
+using BulletPendulum = ModelEnvironment<PendulumRules, BulletPendulumDynamics>;
+
+/// Registers (pendulum, bullet) beside the pendulum's other backends (register_bullet_environments() calls it).
+void register_bullet_pendulum();
 
 }  // namespace cipg

@@ -1,7 +1,8 @@
 #pragma once
 // The Bullet backends of the environment registry (library cipg::envs_bullet). They are not
 // registered by the analytic library (cipg::envs): a program that links cipg::envs_bullet calls
-// register_bullet_environments() once at the start of main, before it looks environments up.
+// register_bullet_environments() once at the start of main, before it looks environments up. The
+// function is generated from the problem list of envs/bullet/CMakeLists.txt (cipg_backend_registry).
 
 namespace cipg {
 

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "envs/simd_batch.h"
 
 namespace cipg {
 
@@ -74,7 +75,7 @@ bool cartpole_failed(const CartPoleParams& p, const CartPoleState& s) {
   return s.x < -p.x_threshold || s.x > p.x_threshold || s.theta < -p.theta_threshold || s.theta > p.theta_threshold;
 }
 
-EnvSpec cartpole_spec(const CartPoleParams& p, std::string backend) {
+EnvSpec CartPoleRules::spec(const Params& p, std::string backend) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   // set_state accepts the non-failed positions and angles with rates that cover half the distance
   // to the threshold in one step (60 m/s and 5.2 rad/s by default; an episode from the start
@@ -125,14 +126,14 @@ EnvSpec cartpole_spec(const CartPoleParams& p, std::string backend) {
   return s;
 }
 
-void cartpole_sample_state(const CartPoleParams& p, Rng& rng, std::span<double> state) {
+void CartPoleRules::sample_state(const Params& p, Rng& rng, std::span<double> state) {
   state[0] = rng.uniform(-p.x_threshold, p.x_threshold);
   state[1] = rng.uniform(-p.sample_velocity_range, p.sample_velocity_range);
   state[2] = rng.uniform(-p.theta_threshold, p.theta_threshold);
   state[3] = rng.uniform(-p.sample_rate_range, p.sample_rate_range);
 }
 
-void cartpole_start_state(const CartPoleParams& p, Rng& rng, std::span<double> state) {
+void CartPoleRules::start_state(const Params& p, Rng& rng, std::span<double> state) {
   for (int i = 0; i < 4; ++i) state[static_cast<size_t>(i)] = rng.uniform(-p.start_range, p.start_range);
 }
 
@@ -176,33 +177,12 @@ void describe_gym_cartpole(const CartPoleParams& p, const CartPoleState& s, doub
   }
 }
 
-CartPole::CartPole(const CartPoleParams& params) : params_(params), spec_(cartpole_spec(params, "analytic")) {}
-
-void CartPole::get_state(std::span<double> state) const { write_gym_cartpole_state(state_, state); }
-
-void CartPole::observe(std::span<double> observation) const { write_gym_cartpole_state(state_, observation); }
-
-void CartPole::write_state(std::span<const double> state) {
-  state_ = read_gym_cartpole_state(state);
-  last_force_ = 0;
+void register_cartpole(std::vector<EnvironmentEntry>& entries) {
+  EnvironmentEntry e =
+      model_entry<CartPoleRules, CartPoleEuler>("cartpole", "Gymnasium CartPole-v1 (Euler, tau 0.02 s, 500 steps)");
+  e.make_batch = simd_batch<CartPoleRules, CartPoleEuler>(cartpole_batch_step);
+  e.batch_is_simd = true;
+  entries.push_back(std::move(e));
 }
-
-void CartPole::sample_state(Rng& rng, std::span<double> state) const { cartpole_sample_state(params_, rng, state); }
-
-void CartPole::sample_start_state(Rng& rng, std::span<double> state) const {
-  cartpole_start_state(params_, rng, state);
-}
-
-StepResult CartPole::advance(int action) {
-  last_force_ = cartpole_force(params_, action);
-  state_ = cartpole_step(params_, state_, last_force_);
-  StepResult r;
-  r.terminated = cartpole_failed(params_, state_);
-  r.reward = 1.0;
-  r.applied_input = last_force_;
-  return r;
-}
-
-void CartPole::describe(Scene& scene) const { describe_gym_cartpole(params_, state_, last_force_, scene); }
 
 }  // namespace cipg

@@ -1,5 +1,6 @@
 #pragma once
-// Gymnasium's CartPole-v1 (Barto, Sutton & Anderson 1983), the analytic reference model.
+// Gymnasium's CartPole-v1 (Barto, Sutton & Anderson 1983): its rules, written once for every
+// backend, and the analytic reference model.
 //
 // A cart of mass M on a frictionless track, a uniform pole of mass m and half-length l, a force
 // of +-F on the cart (two actions: push left, push right). With total mass T = m + M and
@@ -18,9 +19,11 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/params.h"
 #include "envs/environment.h"
+#include "envs/model.h"
 #include "envs/pendulum/pendulum.h"
 
 namespace cipg {
@@ -60,40 +63,50 @@ CartPoleState cartpole_step(const CartPoleParams& p, const CartPoleState& s, dou
 /// True when `s` is beyond the position or angle threshold (Gymnasium's termination test).
 bool cartpole_failed(const CartPoleParams& p, const CartPoleState& s);
 
-/// EnvSpec of a Gymnasium cart-pole backend ("cartpole"): state = observation = (x, x_dot, theta, theta_dot).
-EnvSpec cartpole_spec(const CartPoleParams& p, std::string backend);
-/// Training-state distribution shared by every cart-pole backend: uniform over the non-failed
-/// positions and angles and the sample velocity ranges.
-void cartpole_sample_state(const CartPoleParams& p, Rng& rng, std::span<double> state);
-/// Start-state distribution shared by every cart-pole backend: every component ~ U[-start_range, start_range].
-void cartpole_start_state(const CartPoleParams& p, Rng& rng, std::span<double> state);
 /// Draws the cart, the pole, the track and its failure limits (shared by every cart-pole backend).
 void describe_gym_cartpole(const CartPoleParams& p, const CartPoleState& s, double force, Scene& scene);
 
-/// The analytic Gymnasium cart-pole.
-class CartPole final : public Environment {
- public:
-  explicit CartPole(const CartPoleParams& params = {});
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const CartPoleParams& params() const { return params_; }
-
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
-
- private:
-  CartPoleParams params_;
-  EnvSpec spec_;
-  CartPoleState state_;
-  double last_force_ = 0;
+/// Gymnasium's cart-pole rules, shared by every backend and its SIMD batch (envs/model.h).
+struct CartPoleRules {
+  using Params = CartPoleParams;
+  using State = CartPoleState;
+  /// State = observation = (x, x_dot, theta, theta_dot), actions push left and right; validates `p`.
+  static EnvSpec spec(const Params& p, std::string backend);
+  /// Every component ~ U[-start_range, start_range].
+  static void start_state(const Params& p, Rng& rng, std::span<double> state);
+  /// Uniform over the non-failed positions and angles and the sample velocity ranges.
+  static void sample_state(const Params& p, Rng& rng, std::span<double> state);
+  /// Force (N) of action 0 (-F) or 1 (+F).
+  static double input(const Params& p, int action, Rng&) { return cartpole_force(p, action); }
+  static State read(std::span<const double> state) { return read_gym_cartpole_state(state); }
+  static void write(const State& s, std::span<double> state) { write_gym_cartpole_state(s, state); }
+  static void observe(const Params&, const State& s, std::span<double> o) { write_gym_cartpole_state(s, o); }
+  /// Beyond the position or angle threshold.
+  static bool terminal(const Params& p, const State& s) { return cartpole_failed(p, s); }
+  /// 1 on every step, the terminating one included.
+  static double reward(const Params&, bool) { return 1.0; }
+  static void describe(const Params& p, const State& s, double force, Scene& scene) {
+    describe_gym_cartpole(p, s, force, scene);
+  }
 };
+
+/// The analytic dynamics: one step of Gymnasium's equations with the kinematics of `integrator`.
+struct CartPoleEuler {
+  using Params = CartPoleParams;
+  static constexpr const char* kBackend = "analytic";
+  explicit CartPoleEuler(const Params&) {}
+  void write(const Params&, const CartPoleState&) {}
+  CartPoleState advance(const Params& p, const CartPoleState& s, double force) const {
+    return cartpole_step(p, s, force);
+  }
+};
+
+/// The analytic Gymnasium cart-pole.
+using CartPole = ModelEnvironment<CartPoleRules, CartPoleEuler>;
+
+/// One SIMD step of the cart-pole over the state rows (x, x_dot, theta, theta_dot) (envs/simd_batch.h).
+void cartpole_batch_step(const CartPoleParams& p, double* const* rows, const double* force, double* done, int count);
+/// Appends the analytic cart-pole's registry entry (with its SIMD batch) to `entries` (envs/registry.cc).
+void register_cartpole(std::vector<EnvironmentEntry>& entries);
 
 }  // namespace cipg

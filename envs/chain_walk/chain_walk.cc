@@ -122,4 +122,9 @@ Eigen::VectorXd chain_optimal_value(const ChainTabular& model, double gamma) {
   return chain_policy_value(model, chain_optimal_left_probability(static_cast<int>(model.reward[0].size())), gamma);
 }
 
+void register_chain_walk(std::vector<EnvironmentEntry>& entries) {
+  entries.push_back(environment_entry<ChainParams, ChainWalk>(
+      "chain", "analytic", "20-state chain walk (Lagoudakis & Parr), exact tabular model", {{"success_probability", "1"}}));
+}
+
 }  // namespace cipg

@@ -5,10 +5,13 @@
 // state entered (r_{t+1} = r(s_{t+1}), default) or for the state left (r(s_t), the LSPI code).
 // No state is terminal; episodes end only by truncation.
 
+#include <vector>
+
 #include <Eigen/Dense>
 
 #include "core/params.h"
 #include "envs/environment.h"
+#include "envs/registry.h"
 
 namespace cipg {
 
@@ -75,5 +78,8 @@ Eigen::VectorXd chain_optimal_left_probability(int num_states);
 
 /// V* (N): the value of the optimal policy.
 Eigen::VectorXd chain_optimal_value(const ChainTabular& model, double gamma);
+
+/// Appends the chain walk's registry entry to `entries` (envs/registry.cc).
+void register_chain_walk(std::vector<EnvironmentEntry>& entries);
 
 }  // namespace cipg

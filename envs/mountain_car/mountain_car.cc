@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "envs/simd_batch.h"
 
 namespace cipg {
 
@@ -19,7 +20,7 @@ void MountainCarParams::bind(ParamList& p) {
   p.integer("max_episode_steps", max_episode_steps, "steps", "truncation limit of an episode", {1, 100000000});
 }
 
-EnvSpec mountain_car_spec(const MountainCarParams& p, std::string backend) {
+EnvSpec MountainCarRules::spec(const Params& p, std::string backend) {
   require_input(p.min_position < p.goal_position,
                 "mountain_car: min_position must be below goal_position (got " + format_double(p.min_position) +
                     " and " + format_double(p.goal_position) + ")");
@@ -38,12 +39,12 @@ EnvSpec mountain_car_spec(const MountainCarParams& p, std::string backend) {
   return s;
 }
 
-void mountain_car_sample_state(const MountainCarParams& p, Rng& rng, std::span<double> state) {
+void MountainCarRules::sample_state(const Params& p, Rng& rng, std::span<double> state) {
   state[0] = rng.uniform(p.min_position, p.goal_position);
   state[1] = rng.uniform(-p.max_speed, p.max_speed);
 }
 
-void mountain_car_start_state(const MountainCarParams& p, Rng& rng, std::span<double> state) {
+void MountainCarRules::start_state(const Params& p, Rng& rng, std::span<double> state) {
   state[0] = rng.uniform(p.start_low, p.start_high);
   state[1] = 0;
 }
@@ -99,47 +100,21 @@ void describe_mountain_car(const MountainCarParams& p, double x, double thrust, 
   }
 }
 
-MountainCar::MountainCar(const MountainCarParams& params)
-    : params_(params), spec_(mountain_car_spec(params, "analytic")) {}
-
-void MountainCar::get_state(std::span<double> state) const {
-  state[0] = x_;
-  state[1] = v_;
-}
-
-void MountainCar::observe(std::span<double> observation) const {
-  observation[0] = x_;
-  observation[1] = v_;
-}
-
-void MountainCar::write_state(std::span<const double> state) {
-  x_ = state[0];
-  v_ = state[1];
-  last_thrust_ = 0;
-}
-
-void MountainCar::sample_state(Rng& rng, std::span<double> state) const {
-  mountain_car_sample_state(params_, rng, state);
-}
-void MountainCar::sample_start_state(Rng& rng, std::span<double> state) const {
-  mountain_car_start_state(params_, rng, state);
-}
-
-StepResult MountainCar::advance(int action) {
-  const MountainCarParams& p = params_;
-  last_thrust_ = action - 1.0;
+MountainCarState MountainCarEq33::advance(const Params& p, const MountainCarState& s, double thrust) const {
   // eq. 33: velocity first (from the current position), then position with the new velocity
-  v_ = std::clamp(v_ + p.thrust_gain * last_thrust_ - p.gravity_term * std::cos(p.hill_frequency * x_), -p.max_speed,
-                  p.max_speed);
-  x_ = std::clamp(x_ + v_, p.min_position, p.goal_position);
-  if (x_ == p.min_position) v_ = 0;  // the left wall stops the car
-  StepResult r;
-  r.terminated = x_ >= p.goal_position;
-  r.reward = r.terminated ? 1.0 : 0.0;
-  r.applied_input = last_thrust_;
-  return r;
+  MountainCarState n;
+  n.v = std::clamp(s.v + p.thrust_gain * thrust - p.gravity_term * std::cos(p.hill_frequency * s.x), -p.max_speed,
+                   p.max_speed);
+  n.x = std::clamp(s.x + n.v, p.min_position, p.goal_position);
+  if (n.x == p.min_position) n.v = 0;  // the left wall stops the car
+  return n;
 }
 
-void MountainCar::describe(Scene& scene) const { describe_mountain_car(params_, x_, last_thrust_, scene); }
+void register_mountain_car(std::vector<EnvironmentEntry>& entries) {
+  EnvironmentEntry e = model_entry<MountainCarRules, MountainCarEq33>("mountain_car", "mountain car, eq. 33");
+  e.make_batch = simd_batch<MountainCarRules, MountainCarEq33>(mountain_car_batch_step);
+  e.batch_is_simd = true;
+  entries.push_back(std::move(e));
+}
 
 }  // namespace cipg

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "envs/simd_batch.h"
 
 namespace cipg {
 
@@ -84,7 +85,7 @@ double cartpole_momentum(const PendulumParams& p, const CartPoleState& s) {
   return (p.cart_mass + p.pole_mass) * s.x_dot + p.pole_mass * p.half_length * s.theta_dot * std::cos(s.theta);
 }
 
-EnvSpec pendulum_spec(const PendulumParams& p, std::string backend) {
+EnvSpec PendulumRules::spec(const Params& p, std::string backend) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double pi = 3.141592653589793;
   require_input(p.start_range <= p.failure_angle,
@@ -109,21 +110,21 @@ EnvSpec pendulum_spec(const PendulumParams& p, std::string backend) {
   return s;
 }
 
-void pendulum_sample_state(const PendulumParams& p, Rng& rng, std::span<double> state) {
+void PendulumRules::sample_state(const Params& p, Rng& rng, std::span<double> state) {
   state[0] = rng.uniform(-p.failure_angle, p.failure_angle);
   state[1] = rng.uniform(-p.sample_rate_range, p.sample_rate_range);
   state[2] = 0;
   state[3] = 0;
 }
 
-void pendulum_start_state(const PendulumParams& p, Rng& rng, std::span<double> state) {
+void PendulumRules::start_state(const Params& p, Rng& rng, std::span<double> state) {
   state[0] = rng.uniform(-p.start_range, p.start_range);
   state[1] = rng.uniform(-p.start_range, p.start_range);
   state[2] = 0;
   state[3] = 0;
 }
 
-double pendulum_force(const PendulumParams& p, int action, Rng& rng) {
+double PendulumRules::input(const Params& p, int action, Rng& rng) {
   const double noise = rng.uniform(-p.noise_amplitude, p.noise_amplitude);
   return (action - 1) * p.force_magnitude + noise;
 }
@@ -167,8 +168,6 @@ void describe_cartpole(const PendulumParams& p, const CartPoleState& s, double a
   }
 }
 
-Pendulum::Pendulum(const PendulumParams& params) : params_(params), spec_(pendulum_spec(params, "analytic")) {}
-
 void write_cartpole_state(const CartPoleState& s, std::span<double> state) {
   state[0] = s.theta;
   state[1] = s.theta_dot;
@@ -183,30 +182,14 @@ void write_cartpole_observation(const CartPoleState& s, std::span<double> observ
 
 CartPoleState read_cartpole_state(std::span<const double> state) { return {state[0], state[1], state[2], state[3]}; }
 
-void Pendulum::get_state(std::span<double> state) const { write_cartpole_state(state_, state); }
+bool PendulumRules::terminal(const Params& p, const State& s) { return std::fabs(s.theta) > p.failure_angle; }
 
-void Pendulum::observe(std::span<double> observation) const { write_cartpole_observation(state_, observation); }
-
-void Pendulum::write_state(std::span<const double> state) {
-  state_ = read_cartpole_state(state);
-  last_force_ = 0;
+void register_pendulum(std::vector<EnvironmentEntry>& entries) {
+  EnvironmentEntry e = model_entry<PendulumRules, PendulumRk4>(
+      "pendulum", "inverted pendulum on a cart, eq. 31 integrated with RK4", {{"noise_amplitude", "0"}});
+  e.make_batch = simd_batch<PendulumRules, PendulumRk4>(pendulum_batch_step);
+  e.batch_is_simd = true;
+  entries.push_back(std::move(e));
 }
-
-void Pendulum::sample_state(Rng& rng, std::span<double> state) const { pendulum_sample_state(params_, rng, state); }
-void Pendulum::sample_start_state(Rng& rng, std::span<double> state) const {
-  pendulum_start_state(params_, rng, state);
-}
-
-StepResult Pendulum::advance(int action) {
-  last_force_ = pendulum_force(params_, action, rng());
-  state_ = cartpole_integrate(params_, state_, last_force_, params_.dt, params_.substeps);
-  StepResult r;
-  r.terminated = std::fabs(state_.theta) > params_.failure_angle;
-  r.reward = r.terminated ? -1.0 : 0.0;
-  r.applied_input = last_force_;
-  return r;
-}
-
-void Pendulum::describe(Scene& scene) const { describe_cartpole(params_, state_, last_force_, scene); }
 
 }  // namespace cipg

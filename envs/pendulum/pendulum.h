@@ -1,5 +1,6 @@
 #pragma once
-// The inverted pendulum on a cart (paper Sec. V.B, eq. 31), the analytic reference model.
+// The inverted pendulum on a cart (paper Sec. V.B, eq. 31): its rules, written once for every
+// backend, and the analytic reference model.
 //
 // Pole angle theta from upright (rad, positive leaning toward +x), rate theta_dot (rad/s); a cart
 // of mass M on a frictionless track, a uniform rod of mass m and length 2l, force F (N) on the cart:
@@ -8,13 +9,17 @@
 // The second line is the cart equation of the same system; eq. 31 does not depend on x or x_dot,
 // so the pole's trajectory is exactly the paper's, and the cart comes along for the physics
 // backend and the renderer. Each 0.1 s control step holds F = action force + U[-noise, noise] and
-// integrates the four states with classical RK4 over `substeps` equal substeps.
-// Failure (terminal, reward -1) when |theta| > pi/2 after a step; reward 0 otherwise.
+// the analytic model integrates the four states with classical RK4 over `substeps` equal substeps.
+// Failure (terminal, reward -1) when |theta| > failure_angle (pi/2) after a step; reward 0 otherwise.
+// State (theta, theta_dot, x, x_dot); observation (theta, theta_dot).
 
-#include <array>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "core/params.h"
 #include "envs/environment.h"
+#include "envs/model.h"
 
 namespace cipg {
 
@@ -61,40 +66,49 @@ double cartpole_energy(const PendulumParams& p, const CartPoleState& s);
 double cartpole_momentum(const PendulumParams& p, const CartPoleState& s);
 /// Draws the cart-pole of `p` in state `s` (shared by every pendulum backend).
 void describe_cartpole(const PendulumParams& p, const CartPoleState& s, double applied_force, Scene& scene);
-/// EnvSpec of a pendulum backend: state (theta, theta_dot, x, x_dot), observation (theta, theta_dot).
-EnvSpec pendulum_spec(const PendulumParams& p, std::string backend);
 
-/// The analytic inverted pendulum (RK4 on eq. 31 plus the cart).
-class Pendulum final : public Environment {
- public:
-  explicit Pendulum(const PendulumParams& params = {});
-
-  const EnvSpec& spec() const override { return spec_; }
-  void get_state(std::span<double> state) const override;
-  void observe(std::span<double> observation) const override;
-  void sample_state(Rng& rng, std::span<double> state) const override;
-  void describe(Scene& scene) const override;
-
-  /// The parameters this instance was built with.
-  const PendulumParams& params() const { return params_; }
-
- protected:
-  void sample_start_state(Rng& rng, std::span<double> state) const override;
-  void write_state(std::span<const double> state) override;
-  StepResult advance(int action) override;
-
- private:
-  PendulumParams params_;
-  EnvSpec spec_;
-  CartPoleState state_;
-  double last_force_ = 0;
+/// The pendulum's rules, shared by every backend and its SIMD batch (envs/model.h).
+struct PendulumRules {
+  using Params = PendulumParams;
+  using State = CartPoleState;
+  /// State (theta, theta_dot, x, x_dot), observation (theta, theta_dot), three forces; validates `p`.
+  static EnvSpec spec(const Params& p, std::string backend);
+  /// theta, theta_dot ~ U[-start_range, start_range], the cart at rest at 0.
+  static void start_state(const Params& p, Rng& rng, std::span<double> state);
+  /// theta ~ U[-failure_angle, failure_angle], theta_dot ~ U[-sample_rate_range, sample_rate_range], the cart at rest.
+  static void sample_state(const Params& p, Rng& rng, std::span<double> state);
+  /// Force (N) of action 0, 1, 2 (-F, 0, +F) plus the uniform noise drawn from `rng`.
+  static double input(const Params& p, int action, Rng& rng);
+  static State read(std::span<const double> state) { return read_cartpole_state(state); }
+  static void write(const State& s, std::span<double> state) { write_cartpole_state(s, state); }
+  static void observe(const Params&, const State& s, std::span<double> o) { write_cartpole_observation(s, o); }
+  /// |theta| beyond the failure angle.
+  static bool terminal(const Params& p, const State& s);
+  /// -1 on failure, 0 otherwise.
+  static double reward(const Params&, bool terminated) { return terminated ? -1.0 : 0.0; }
+  static void describe(const Params& p, const State& s, double force, Scene& scene) {
+    describe_cartpole(p, s, force, scene);
+  }
 };
 
-/// Training-state distribution shared by every pendulum backend.
-void pendulum_sample_state(const PendulumParams& p, Rng& rng, std::span<double> state);
-/// Start-state distribution shared by every pendulum backend.
-void pendulum_start_state(const PendulumParams& p, Rng& rng, std::span<double> state);
-/// Applied force of `action` including noise drawn from `rng` (N).
-double pendulum_force(const PendulumParams& p, int action, Rng& rng);
+/// The analytic dynamics: RK4 on eq. 31 plus the cart, `substeps` substeps per control step.
+struct PendulumRk4 {
+  using Params = PendulumParams;
+  static constexpr const char* kBackend = "analytic";
+  explicit PendulumRk4(const Params&) {}
+  void write(const Params&, const CartPoleState&) {}
+  CartPoleState advance(const Params& p, const CartPoleState& s, double force) const {
+    return cartpole_integrate(p, s, force, p.dt, p.substeps);
+  }
+};
+
+/// The analytic inverted pendulum.
+using Pendulum = ModelEnvironment<PendulumRules, PendulumRk4>;
+
+/// One SIMD step of the analytic pendulum over state rows (envs/simd_batch.h): the RK4 of
+/// cartpole_integrate on (theta, theta_dot, x, x_dot) under the held forces, in its operation order.
+void pendulum_batch_step(const PendulumParams& p, double* const* rows, const double* force, double* done, int count);
+/// Appends the analytic pendulum's registry entry (with its SIMD batch) to `entries` (envs/registry.cc).
+void register_pendulum(std::vector<EnvironmentEntry>& entries);
 
 }  // namespace cipg
