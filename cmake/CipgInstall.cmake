@@ -42,14 +42,7 @@ install(TARGETS cipg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runti
 if(TARGET cipg_bench)
   install(TARGETS cipg_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
 endif()
-# The Python package (docs/python.md): PYTHONPATH=<prefix>/<CIPG_PYTHON_INSTALL_DIR> python3 -c "import cipg"
-if(TARGET cipg_python)
-  set(CIPG_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
-      CACHE STRING "Where cmake --install puts the Python package cipg, relative to the prefix")
-  install(TARGETS cipg_python LIBRARY DESTINATION ${CIPG_PYTHON_INSTALL_DIR}/cipg COMPONENT Python)
-  install(DIRECTORY python/cipg/ DESTINATION ${CIPG_PYTHON_INSTALL_DIR}/cipg COMPONENT Python
-          FILES_MATCHING PATTERN "*.py")
-endif()
+# The Python package: python/CMakeLists.txt (component Python).
 install(FILES README.md BENCHMARKS.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT Documentation)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT Documentation)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples COMPONENT Documentation)

@@ -13,8 +13,10 @@ packages=(
   libopenmpi-dev openmpi-bin
   # tests, benchmarks, figures
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
-  # Python bindings (pybind11), their tests, SIMD math, frame text, the gallery check
-  python3-dev python3-numpy python3-pytest pybind11-dev libhwy-dev
+  # Python bindings (pybind11), their tests, pip install . offline (docs/python.md), SIMD math,
+  # frame text, the gallery check
+  python3-dev python3-numpy python3-pytest pybind11-dev python3-pip python3-setuptools python3-wheel
+  python3-venv libhwy-dev
   libfreetype-dev fonts-dejavu-core chromium
 )
 

@@ -9,6 +9,7 @@
 
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -47,6 +48,23 @@ struct TaskCost {
   double eval_steps = 0;    ///< typical evaluation episode length (0: no episodes are evaluated)
 };
 
+/// How the task is offered to Python users through Gymnasium's registry (python/cipg/registration.py,
+/// docs/python.md): one registered id per backend, "cipg/<Name><Backend>-vN" ("cipg/CartPole-v1",
+/// "cipg/CartPoleBullet-v1"; no backend for the analytic model).
+struct GymnasiumRegistration {
+  /// "Name-vN". With `exact`, Gymnasium's own id of the environment the analytic model is; otherwise
+  /// a name Gymnasium does not use. Empty: the environment id in CamelCase with "-v0".
+  std::string name;
+  /// The analytic model is Gymnasium's environment `name`: same dynamics, rewards, termination and
+  /// step limit (Python gives it float32 observations by default, on every backend, as Gymnasium does).
+  bool exact = false;
+  /// Gymnasium's reward_threshold: the mean episode return at which the task counts as solved;
+  /// NaN where the task defines none.
+  double reward_threshold = std::numeric_limits<double>::quiet_NaN();
+  /// Frames per second at which rendered episodes play (Gymnasium's metadata["render_fps"]).
+  int render_fps = 30;
+};
+
 /// One problem.
 struct Task {
   std::string id;                     ///< the environment id
@@ -63,6 +81,7 @@ struct Task {
   TaskCost cost;
   bool paper = false;                 ///< part of the paper's experiments (cipg reproduce runs it)
   std::string physics_backend;        ///< the backend `reproduce --backend physics` adds ("" = none)
+  GymnasiumRegistration gymnasium;    ///< its ids and metadata in Gymnasium's registry (Python)
   /// Exact value errors of `critic` and `policy` on `env` (empty where no exact model exists).
   std::function<ValueErrors(const Environment& env, const FeatureMap& features, const Critic& critic,
                             const GibbsPolicy& policy, double gamma)>

@@ -46,6 +46,8 @@ Task chain() {
   t.cost = {12, 0};
   t.paper = true;
   t.value_errors = chain_value_errors;
+  t.gymnasium.name = "PaperChain-v0";
+  t.gymnasium.render_fps = 4;  // [choice] one state per step, slow enough to follow
   t.check_params = [](const AlgorithmParams& p) -> std::string {
     if (p.gamma < 1) return "";
     return "gamma = 1 is invalid on the chain (it never terminates, so V* and V^pi are undefined); expected gamma in "
@@ -67,6 +69,9 @@ Task pendulum() {
   t.cost = {10, 300};
   t.paper = true;
   t.physics_backend = "bullet";
+  t.gymnasium.name = "PaperPendulum-v0";
+  t.gymnasium.reward_threshold = 0;  // a return of 0: no failure within the 3000 steps, a success [paper]
+  t.gymnasium.render_fps = 10;       // dt = 0.1 s: real time
   return t;
 }
 
@@ -83,6 +88,9 @@ Task mountain_car() {
   t.cost = {13, 600};
   t.paper = true;
   t.physics_backend = "box2d";
+  t.gymnasium.name = "PaperMountainCar-v0";
+  t.gymnasium.reward_threshold = 1;  // a return of 1: the goal reached within the 5000 steps, a success [paper]
+  t.gymnasium.render_fps = 30;       // [Gymnasium MountainCar-v0]
   return t;
 }
 
@@ -101,6 +109,7 @@ Task cartpole() {
                    0.5, "cartpole_sigma", "RBF width of the cart-pole features");
   t.metrics = {"mean_steps", "success_rate"};
   t.cost = {82, 200};
+  t.gymnasium = {"CartPole-v1", true, 475, 50};  // [Gymnasium CartPole-v1; 50 fps = tau 0.02 s]
   return t;
 }
 
@@ -125,6 +134,7 @@ Task acrobot() {
                    0.75, "acrobot_sigma", "RBF width of the acrobot features");
   t.metrics = {"mean_steps", "success_rate"};
   t.cost = {37, 300};
+  t.gymnasium = {"Acrobot-v1", true, -100, 15};  // [Gymnasium Acrobot-v1]
   return t;
 }
 

@@ -62,7 +62,7 @@ cipg_test(test_hot_loops SOURCES test_hot_loops.cc alloc_counter.cc LIBS cipg_ta
 
 # The Python package's pytest suite (docs/python.md), one CTest entry per file so that ctest -j
 # spreads them; PYTHONPATH is the build tree's package, CIPG_EXE the executable the trajectory
-# test compares with.
+# test compares with, CIPG_BUILD_DIR the build whose module the pip-install test reuses.
 if(TARGET cipg_python)
   file(GLOB CIPG_PYTEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(test_file ${CIPG_PYTEST_FILES})
@@ -70,7 +70,7 @@ if(TARGET cipg_python)
     add_test(NAME Python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(Python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT
-                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CIPG_EXE=$<TARGET_FILE:cipg>;PYTHONDONTWRITEBYTECODE=1")
+                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CIPG_EXE=$<TARGET_FILE:cipg>;CIPG_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
 

@@ -6,8 +6,10 @@ For every (environment, backend) pair it measures environment steps per second o
   - the single-env loop: env.step(action) from Python, reset when an episode ends;
   - cipg.VectorEnv with N = 1, 16, 256, 4096 environments on 1 and 2 threads (next-step autoreset,
     actions drawn beforehand, so the loop is step() alone);
-  - Gymnasium's env of the same task (CartPole-v1, Acrobot-v1, MountainCar-v0), single and
-    SyncVectorEnv with N = 16, where Gymnasium is importable.
+  - Gymnasium's environment of each cipg id that is one (cipg/CartPole-v1 -> CartPole-v1, ...;
+    cipg/names.py), single and SyncVectorEnv with N = 16, where Gymnasium is importable.
+Observations are float64 and the vector environment returns its buffers (copy=False), so the
+figures are the C++ stepping and the Python call, not conversions or copies.
 Each figure is the best of --repeats timings of at least --seconds each. It prints a Markdown
 table (the one in docs/python.md). This is a benchmark, not a test: nothing is asserted.
 
@@ -25,7 +27,6 @@ import cipg
 
 SIZES = (1, 16, 256, 4096)
 THREADS = (1, 2)
-GYMNASIUM_IDS = {"cartpole": "CartPole-v1", "acrobot": "Acrobot-v1", "mountain_car": "MountainCar-v0"}
 
 
 def best_rate(run, seconds, repeats):
@@ -95,11 +96,12 @@ def main():
         if args.only and name not in args.only:
             continue
         n_actions = int(cipg.make(env_id, backend=backend).action_space.n)
-        cells = [name, fmt(single_loop(lambda: cipg.make(env_id, backend=backend), n_actions, args.seconds,
-                                       args.repeats))]
+        cells = [name, fmt(single_loop(lambda: cipg.make(env_id, backend=backend, observation_dtype="float64"),
+                                       n_actions, args.seconds, args.repeats))]
         for n in args.sizes:
             for t in THREADS:
-                venv = cipg.VectorEnv(env_id, n, backend=backend, num_threads=t)
+                venv = cipg.VectorEnv(env_id, n, backend=backend, num_threads=t, copy=False,
+                                      observation_dtype="float64")
                 cells.append(fmt(vector_loop(venv, n_actions, args.seconds, args.repeats)))
                 del venv
         print("| " + " | ".join(cells) + " |", flush=True)
@@ -112,7 +114,10 @@ def main():
     print(f"\nGymnasium {gymnasium.__version__} (its own Python classic-control environments):\n")
     print("| Gymnasium env | single-env loop | SyncVectorEnv N=16 |")
     print("|---|---|---|")
-    for env_id, gym_name in GYMNASIUM_IDS.items():
+    for pair, name in cipg.gym_ids().items():
+        if not cipg.names.is_gymnasium_environment(*pair):
+            continue
+        gym_name = name.split("/", 1)[1]
         n_actions = int(gymnasium.make(gym_name).action_space.n)
         single = single_loop(lambda: gymnasium.make(gym_name).unwrapped, n_actions, args.seconds, args.repeats)
         venv = gymnasium.vector.SyncVectorEnv([lambda: gymnasium.make(gym_name)] * 16)

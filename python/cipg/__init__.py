@@ -8,13 +8,34 @@ arrays. docs/python.md describes it.
     obs, reward, terminated, truncated, info = env.step(2)
 """
 
-from cipg import critics, features
-from cipg._core import __version__, Rng, environment_backends, environment_ids, environment_params, environment_summary
-from cipg._gymnasium import gymnasium
-from cipg.envs import Env, EnvSpec, ResetNeeded, make
-from cipg.names import gym_id, gym_ids
-from cipg.registration import register_with_gymnasium
-from cipg.vector import VectorEnv
+import sys
+
+from cipg import _build_info as BUILD_INFO
+
+
+def _explain_import_failure(error):
+    """An ImportError that names the interpreter the extension module was built for."""
+    return ImportError(
+        f"cipg's extension module cannot be loaded by this interpreter ({sys.executable}, Python "
+        f"{sys.version.split()[0]}): {error}. It was built for {BUILD_INFO.INTERPRETER} (Python "
+        f"{BUILD_INFO.PYTHON_VERSION}, NumPy {BUILD_INFO.NUMPY_VERSION}); run that interpreter, or rebuild for this "
+        f"one (cmake -DPython3_EXECUTABLE={sys.executable}, or pip install . with it; docs/python.md)")
+
+
+try:
+    import numpy  # noqa: F401  (the module needs it; say so before the module fails less clearly)
+    from cipg import _core
+except ImportError as error:
+    raise _explain_import_failure(error) from error
+
+from cipg import critics, features  # noqa: E402
+from cipg._core import (  # noqa: E402
+    Rng, __version__, environment_backends, environment_ids, environment_params, environment_summary)
+from cipg._gymnasium import gymnasium  # noqa: E402
+from cipg.envs import Env, EnvSpec, ResetNeeded, make  # noqa: E402
+from cipg.names import gym_id, gym_ids  # noqa: E402
+from cipg.registration import register_with_gymnasium  # noqa: E402
+from cipg.vector import VectorEnv  # noqa: E402
 
 #: True when the environments are gymnasium.Env subclasses (Gymnasium importable).
 HAS_GYMNASIUM = gymnasium is not None
@@ -22,7 +43,7 @@ HAS_GYMNASIUM = gymnasium is not None
 register_with_gymnasium()
 
 __all__ = [
-    "Env", "EnvSpec", "HAS_GYMNASIUM", "ResetNeeded", "Rng", "VectorEnv", "critics", "environment_backends",
-    "environment_ids", "environment_params", "environment_summary", "features", "gym_id", "gym_ids", "make",
-    "register_with_gymnasium",
+    "BUILD_INFO", "Env", "EnvSpec", "HAS_GYMNASIUM", "ResetNeeded", "Rng", "VectorEnv", "critics",
+    "environment_backends", "environment_ids", "environment_params", "environment_summary", "features", "gym_id",
+    "gym_ids", "make", "register_with_gymnasium",
 ]

@@ -68,6 +68,11 @@ class Box(_Space):
         out[neither] = self._np_random.normal(size=int(neither.sum()))
         return out
 
+    def __eq__(self, other):
+        """Same shape, dtype and bounds (as Gymnasium's Box compares)."""
+        return (isinstance(other, Box) and self.shape == other.shape and self.dtype == other.dtype
+                and np.array_equal(self.low, other.low) and np.array_equal(self.high, other.high))
+
     def __repr__(self):
         return f"Box({self.low}, {self.high}, {self.shape}, {self.dtype})"
 
@@ -92,6 +97,10 @@ class Discrete(_Space):
         """A uniformly drawn element."""
         return np.int64(self.start + self._np_random.integers(self.n))
 
+    def __eq__(self, other):
+        """Same n and start."""
+        return isinstance(other, Discrete) and self.n == other.n and self.start == other.start
+
     def __repr__(self):
         return f"Discrete({self.n})"
 
@@ -112,6 +121,10 @@ class MultiDiscrete(_Space):
     def sample(self):
         """A uniformly drawn element."""
         return self._np_random.integers(self.nvec).astype(np.int64)
+
+    def __eq__(self, other):
+        """Same nvec."""
+        return isinstance(other, MultiDiscrete) and np.array_equal(self.nvec, other.nvec)
 
     def __repr__(self):
         return f"MultiDiscrete({self.nvec})"

@@ -71,5 +71,7 @@ void bind_vector_env(py::module_& m);
 void bind_critics(py::module_& m);
 /// The feature maps.
 void bind_features(py::module_& m);
+/// The task table's Gymnasium registration data.
+void bind_tasks(py::module_& m);
 
 }  // namespace cipg::python

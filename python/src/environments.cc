@@ -1,7 +1,9 @@
 // The environment registry and one environment, as seen from Python: the raw layer under the
 // Gymnasium-style class of cipg/envs.py (which adds spaces, seeding rules and info dicts).
+#include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -59,6 +61,22 @@ py::list param_list(const EnvironmentEntry& e) {
     out.append(d);
   }
   return out;
+}
+
+// The RNG is trivially copyable, so its bytes are its whole state (same build and platform).
+static_assert(std::is_trivially_copyable_v<Rng>);
+
+py::bytes rng_state(PyEnvironment& e) {
+  char bytes[sizeof(Rng)];
+  std::memcpy(bytes, &e.env().rng(), sizeof bytes);
+  return {bytes, sizeof bytes};
+}
+
+void set_rng_state(PyEnvironment& e, const py::bytes& state) {
+  const std::string bytes = state;
+  require_input(bytes.size() == sizeof(Rng), e.spec().id + ": an RNG state has " + std::to_string(sizeof(Rng)) +
+                                                 " bytes; got " + std::to_string(bytes.size()));
+  std::memcpy(&e.env().rng(), bytes.data(), sizeof(Rng));
 }
 
 }  // namespace
@@ -154,6 +172,14 @@ void bind_environments(py::module_& m) {
         [](const std::string& id, const std::string& backend) { return param_list(find_environment(id, backend)); },
         py::arg("id"), py::arg("backend") = "analytic",
         "Parameters of (id, backend): name, default, unit, valid values, meaning.");
+  m.def(
+      "environment_resolve",
+      [](const std::string& id, const std::string& backend, const py::dict& params) {
+        return find_environment(id, backend).resolve(param_map(params));
+      },
+      py::arg("id"), py::arg("backend") = "analytic", py::arg("params") = py::dict(),
+      "Every parameter of (id, backend) as (name, value text) after applying `params` over the defaults, "
+      "validated as the environment would (ValueError or TypeError naming the parameter).");
   m.def("environment_summary",
         [](const std::string& id, const std::string& backend) { return find_environment(id, backend).summary; },
         py::arg("id"), py::arg("backend") = "analytic", "One line describing (id, backend).");
@@ -175,6 +201,9 @@ void bind_environments(py::module_& m) {
            "A state from the training distribution drawn with `rng` (a cipg.Rng).")
       .def_property_readonly("elapsed_steps", [](const PyEnvironment& e) { return e.env().elapsed_steps(); },
                              "Steps since the last reset or set_state.")
+      .def("rng_state", &rng_state, "The environment RNG's whole state as bytes (to save and continue its stream).")
+      .def("set_rng_state", &set_rng_state, py::arg("state"),
+           "Continues the RNG stream from a state returned by rng_state().")
       .def("render", &PyEnvironment::render, py::arg("width") = 600, py::arg("height") = 400,
            "The current state drawn off-screen (OSMesa) as a height x width x 3 uint8 array.");
 }

@@ -2,11 +2,18 @@
 Gymnasium is importable (tests that need it skip cleanly when it is not)."""
 
 import os
+import sys
 
-import numpy as np
-import pytest
+# CIPG_TEST_PYTHONPATH: folders (":"-separated) put in front of sys.path before cipg is imported,
+# e.g. a Gymnasium source tree, so that the tests that need Gymnasium run (docs/python.md):
+#   CIPG_TEST_PYTHONPATH=/path/to/gymnasium-src ctest --test-dir build -L python
+for folder in reversed([f for f in os.environ.get("CIPG_TEST_PYTHONPATH", "").split(os.pathsep) if f]):
+    sys.path.insert(0, folder)
 
-import cipg
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import cipg  # noqa: E402
 
 PAIRS = cipg.gym_ids()
 

@@ -23,23 +23,72 @@ def episode(env, seed, actions):
 def test_spaces_and_metadata(pair):
     env = cipg.make(*pair)
     spec = env.cipg_spec
+    task = cipg.names.registration(pair[0])
     d = len(spec["observation"]["names"])
+    # float32 observations by default where the task's analytic model is a Gymnasium environment
+    dtype = np.float32 if task["exact"] else np.float64
+    assert env.observation_dtype is dtype
     assert env.observation_space.shape == (d,)
-    assert env.observation_space.dtype == np.float64
-    assert env.observation_space.low.dtype == np.float64 and env.observation_space.high.shape == (d,)
+    assert env.observation_space.dtype == dtype
+    assert env.observation_space.low.dtype == dtype and env.observation_space.high.shape == (d,)
     assert np.all(env.observation_space.low <= env.observation_space.high)
     assert int(env.action_space.n) == len(spec["action_names"]) >= 2
-    assert env.metadata["render_modes"] == ["rgb_array"] and env.metadata["render_fps"] > 0
+    assert env.metadata["render_modes"] == ["rgb_array"]
+    assert env.metadata["render_fps"] == task["render_fps"] > 0
     assert env.spec.id == cipg.gym_id(*pair) and env.spec.id.startswith("cipg/")
+    assert env.spec.reward_threshold == task["reward_threshold"]
+    assert env.spec.vector_entry_point == "cipg.vector:VectorEnv"
     assert env.unwrapped is env
-    assert env.max_episode_steps == spec["max_episode_steps"] > 0
+    assert env.max_episode_steps == env.spec.max_episode_steps == spec["max_episode_steps"] > 0
+    params = {p["name"]: p["default"] for p in cipg.environment_params(*pair)}
+    assert env.max_episode_steps == int(params["max_episode_steps"])
+
+
+def test_observation_dtype_option(pair):
+    wide = cipg.make(*pair, observation_dtype="float64")
+    narrow = cipg.make(*pair, observation_dtype=np.float32)
+    assert wide.observation_space.dtype == np.float64 and narrow.observation_space.dtype == np.float32
+    a, _ = wide.reset(seed=5)
+    b, _ = narrow.reset(seed=5)
+    assert a.dtype == np.float64 and b.dtype == np.float32 and np.array_equal(a.astype(np.float32), b)
+    for action in random_actions(wide.action_space.n, 50, seed=6):
+        a, _, term, trunc, _ = wide.step(int(action))
+        b, *_ = narrow.step(int(action))
+        assert np.array_equal(a.astype(np.float32), b) and narrow.observation_space.contains(b)
+        if term or trunc:
+            break
+    with pytest.raises(ValueError, match="observation_dtype"):
+        cipg.make(*pair, observation_dtype="int32")
+
+
+def test_time_limit_off_lifts_the_own_limit(pair):
+    env = cipg.make(*pair, time_limit=False)
+    assert env.max_episode_steps is None and env.spec.max_episode_steps is None
+    assert env.cipg_spec["max_episode_steps"] is None
+    with pytest.raises(ValueError, match="time_limit=False"):
+        cipg.make(*pair, time_limit=False, max_episode_steps=10)
+
+
+def test_zero_dimensional_arrays_are_actions(pair):
+    env, twin = cipg.make(*pair), cipg.make(*pair)
+    env.reset(seed=2)
+    twin.reset(seed=2)
+    for a in random_actions(env.action_space.n, 20, seed=3):
+        one = env.step(np.array(a))  # a 0-d int64 array, as Discrete.sample() wrapped by some wrappers
+        two = twin.step(int(a))
+        assert np.array_equal(one[0], two[0]) and one[1:4] == two[1:4]
+        if one[2] or one[3]:
+            break
+    env.reset(seed=2)
+    with pytest.raises(TypeError, match="integer"):
+        env.step(np.array(1.0))
 
 
 def test_observations_stay_in_the_space(pair):
     env = cipg.make(*pair)
     obs, info = env.reset(seed=3)
     assert info == {}
-    assert isinstance(obs, np.ndarray) and obs.dtype == np.float64
+    assert isinstance(obs, np.ndarray) and obs.dtype == env.observation_dtype
     assert env.observation_space.contains(obs)
     for a in random_actions(env.action_space.n, 300, seed=4):
         obs, r, term, trunc, info = env.step(int(a))
@@ -139,20 +188,3 @@ def test_render_rgb_array(pair):
     assert env.render().shape == (120, 160, 3)
     assert cipg.make(*pair).render() is None  # no render_mode: nothing rendered, as in Gymnasium
     env.close()
-
-
-def test_gymnasium_make_and_env_checker(pair, gymnasium):
-    from gymnasium.utils.env_checker import check_env
-
-    env_id = cipg.gym_id(*pair)
-    env = gymnasium.make(env_id)
-    assert isinstance(env.unwrapped, gymnasium.Env)
-    assert isinstance(env.observation_space, gymnasium.spaces.Box)
-    assert isinstance(env.action_space, gymnasium.spaces.Discrete)
-    obs, _ = env.reset(seed=1)
-    assert env.observation_space.contains(obs)
-    env.step(env.action_space.sample())
-    check_env(env.unwrapped, skip_render_check=True)
-    frame = gymnasium.make(env_id, render_mode="rgb_array").unwrapped
-    frame.reset(seed=0)
-    assert frame.render().ndim == 3

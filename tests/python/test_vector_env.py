@@ -51,7 +51,8 @@ def test_vector_env_equals_single_envs(pair, mode):
     for threads in (1, 2):
         venv = cipg.VectorEnv(pair[0], N, backend=pair[1], num_threads=threads, autoreset_mode=mode, **limit)
         obs, infos = venv.reset(seed=100)
-        assert infos == {} and obs.shape == (N, probe.observation_space.shape[0]) and obs.dtype == np.float64
+        assert infos == {} and obs.shape == (N, probe.observation_space.shape[0])
+        assert obs.dtype == probe.observation_dtype == venv.observation_dtype
         assert np.array_equal(obs, expected[0][0])
         for t in range(STEPS):
             obs, rew, term, trunc, infos = venv.step(actions[t])
@@ -69,8 +70,22 @@ def test_vector_env_equals_single_envs(pair, mode):
     assert ended_somewhere  # the autoreset path was exercised
 
 
-def test_buffers_are_shared_not_copied(pair):
+def test_arrays_belong_to_the_caller_by_default(pair):
     venv = cipg.VectorEnv(pair[0], 4, backend=pair[1])
+    obs0, _ = venv.reset(seed=1)
+    kept = obs0.copy()
+    obs1, rew1, term1, trunc1, _ = venv.step(np.zeros(4, dtype=np.int64))
+    obs2, rew2, term2, trunc2, _ = venv.step(np.ones(4, dtype=np.int32))
+    for first, second in ((obs0, obs1), (obs1, obs2), (rew1, rew2), (term1, term2), (trunc1, trunc2)):
+        assert first is not second and first.flags.writeable and first.flags.owndata
+        assert not np.shares_memory(first, second)
+    assert np.array_equal(obs0, kept)  # later steps did not overwrite it
+    obs2 *= 0  # Gymnasium's wrappers write into what they get
+    rew2 += 1
+
+
+def test_copy_false_returns_the_buffers(pair):
+    venv = cipg.VectorEnv(pair[0], 4, backend=pair[1], copy=False, observation_dtype="float64")
     obs0, _ = venv.reset(seed=1)
     obs1, rew1, term1, trunc1, _ = venv.step(np.zeros(4, dtype=np.int64))
     obs2, rew2, term2, trunc2, _ = venv.step(np.ones(4, dtype=np.int32))
@@ -78,6 +93,12 @@ def test_buffers_are_shared_not_copied(pair):
     assert not obs1.flags.writeable and not obs1.flags.owndata
     assert venv.observation_space.shape == (4, venv.single_observation_space.shape[0])
     assert venv.action_space.shape == (4,) and venv.metadata["autoreset_mode"] is not None
+
+
+def test_step_before_reset_is_refused(pair):
+    venv = cipg.VectorEnv(pair[0], 2, backend=pair[1])
+    with pytest.raises(cipg.ResetNeeded):
+        venv.step(np.zeros(2, dtype=np.int64))
 
 
 def test_seeds_per_environment(pair):

@@ -1,0 +1,59 @@
+"""cipg's Gymnasium-named models against Gymnasium's environments over whole closed-loop episodes
+(skipped without Gymnasium), with python/benchmarks/compare_gymnasium.py's episodes (the numbers
+docs/python.md quotes come from that script):
+
+  - one step from the same state agrees to a few units in the last place of each state component,
+    with Gymnasium as it is (NumPy's sin/cos) and with the C library's sin/cos;
+  - with the C library's sin and cos in Gymnasium, whole closed-loop cart-pole episodes (30 seeds,
+    each balanced up to the 500-step limit) are identical bit for bit: states, lengths, endings.
+"""
+
+import importlib.util
+import pathlib
+
+import numpy as np
+import pytest
+
+import cipg
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+ULPS_PER_STEP = 4  # NumPy's sin/cos differ from the C library's by up to 3 ulp (docs/python.md)
+
+
+@pytest.fixture
+def compare(gymnasium):
+    """python/benchmarks/compare_gymnasium.py as a module."""
+    spec = importlib.util.spec_from_file_location("compare_gymnasium",
+                                                  ROOT / "python" / "benchmarks" / "compare_gymnasium.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def gymnasium_pairs():
+    """The pairs that are exactly a Gymnasium environment, with Gymnasium's name."""
+    return [(pair, gid.split("/", 1)[1]) for pair, gid in cipg.gym_ids().items()
+            if cipg.names.is_gymnasium_environment(*pair)]
+
+
+@pytest.mark.parametrize("pair,name", gymnasium_pairs(), ids=lambda x: str(x))
+@pytest.mark.parametrize("functions", ["NumPy", "C library"])
+def test_one_step_agrees_to_a_few_ulp(compare, gymnasium, pair, name, functions):
+    patched = compare.math_functions(gymnasium.make(name), None if functions == "C library" else [])
+    for seed in range(5):
+        one_step, _, g_states, _, _ = compare.episode_pair(pair, name, seed, patched)
+        # the difference after each step, against a few ulp of the state component it is in
+        scale = np.spacing(np.maximum(np.abs(np.array(g_states[1:len(one_step) + 1])), 1.0)).max(axis=1)
+        assert np.all(np.array(one_step) <= ULPS_PER_STEP * scale), (seed, max(one_step))
+
+
+def test_cartpole_with_the_c_librarys_sin_cos_is_bit_identical(compare, gymnasium):
+    (pair, name), = [(p, n) for p, n in gymnasium_pairs() if n.startswith("CartPole")]
+    patched = compare.math_functions(gymnasium.make(name), None)
+    lengths = []
+    for seed in range(30):
+        _, c_states, g_states, c_end, g_end = compare.episode_pair(pair, name, seed, patched)
+        assert c_end == g_end and len(c_states) == len(g_states)
+        assert all(np.array_equal(a, b) for a, b in zip(c_states, g_states)), seed
+        lengths.append(c_end)
+    assert min(lengths) > 100  # long episodes: the policy balances the pole
