@@ -10,7 +10,8 @@ wheel. Nothing is downloaded. Environment variables:
   CIPG_BUILD_DIR   a configured CMake build of this checkout made for the same interpreter (for
                    example build/ of the release preset): its module is reused, only the target
                    cipg_python is brought up to date. Without it a fresh build is configured in
-                   build-pip/ (tests and benchmarks off), which compiles the libraries once.
+                   build-pip/<ABI>/cmake (tests and benchmarks off; one per interpreter ABI, e.g.
+                   cpython-311-x86_64-linux-gnu), which compiles the libraries once.
   CMAKE_ARGS       extra arguments for configuring that fresh build, e.g.
                    "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache".
 """
@@ -57,7 +58,8 @@ def cmake_tree():
     """(the CMake build folder, True if it is the caller's CIPG_BUILD_DIR)."""
     given = os.environ.get("CIPG_BUILD_DIR", "")
     if not given:
-        return os.path.join(ROOT, "build-pip", "cmake"), False
+        # one fresh build per interpreter ABI: interpreters of one ABI (venvs of one Python) share it
+        return os.path.join(ROOT, "build-pip", sysconfig.get_config_var("SOABI"), "cmake"), False
     tree = os.path.abspath(given)
     source = cache_value(tree, "CMAKE_HOME_DIRECTORY")
     if source is None:
@@ -69,7 +71,7 @@ def cmake_tree():
 
 TREE, REUSED = cmake_tree()
 # setuptools' own scratch folders (build/, *.egg-info) go beside the CMake build, not into the sources.
-SCRATCH = os.path.join(TREE, "python-wheel") if REUSED else os.path.join(ROOT, "build-pip")
+SCRATCH = os.path.join(TREE, "python-wheel") if REUSED else os.path.dirname(TREE)
 os.makedirs(SCRATCH, exist_ok=True)
 
 
@@ -100,6 +102,10 @@ class BuildWithCMake(build_py):
             if cache_value(TREE, "CMAKE_GENERATOR") is None and shutil.which("ninja"):
                 configure += ["-G", "Ninja"]
             run(configure + shlex.split(os.environ.get("CMAKE_ARGS", "")))
+        if not os.path.isdir(os.path.join(TREE, "python", "CMakeFiles", "cipg_python.dir")):
+            raise SystemExit(f"setup.py: the CMake build in {TREE} has no Python module: CMake did not find what "
+                             f"it needs for {sys.executable} (its headers, NumPy, pybind11; Debian: python3-dev, "
+                             f"python3-numpy, pybind11-dev); the configure output above says which is missing")
         run(["cmake", "--build", TREE, "--target", "cipg_python"])
         staging = os.path.join(SCRATCH, "staging")
         shutil.rmtree(staging, ignore_errors=True)

@@ -10,9 +10,11 @@
 # envs/box2d/registry.h): a static library's self-registering object would be dropped by the linker.
 add_library(cipg_envs STATIC scene.cc environment.cc registry.cc env_text.cc batch_env.cc batch_analytic.cc
                              chain_walk/chain_walk.cc pendulum/pendulum.cc mountain_car/mountain_car.cc
+                             mountain_car/gym_mountain_car.cc
                              cartpole/cartpole.cc acrobot/acrobot.cc)
 cipg_library(cipg_envs envs HEADERS environment.h scene.h registry.h env_text.h batch_env.h
                                     chain_walk/chain_walk.h pendulum/pendulum.h mountain_car/mountain_car.h
+                                    mountain_car/gym_mountain_car.h
                                     cartpole/cartpole.h acrobot/acrobot.h)
 # Highway stays inside batch_analytic.cc (no installed header includes it)
 target_link_libraries(cipg_envs PUBLIC cipg_core Eigen3::Eigen PRIVATE hwy::hwy)

@@ -7,6 +7,7 @@
 #include "envs/acrobot/acrobot.h"
 #include "envs/cartpole/cartpole.h"
 #include "envs/chain_walk/chain_walk.h"
+#include "envs/mountain_car/gym_mountain_car.h"
 #include "envs/mountain_car/mountain_car.h"
 #include "envs/pendulum/pendulum.h"
 
@@ -29,6 +30,8 @@ std::deque<EnvironmentEntry> build_registry() {
   r.push_back(environment_entry<AcrobotParams, Acrobot>("acrobot", "analytic",
                                                         "Gymnasium Acrobot-v1 (book dynamics, one RK4 step of 0.2 s)",
                                                         {{"torque_noise", "0"}}));
+  r.push_back(environment_entry<GymMountainCarParams, GymMountainCar>(
+      "gym_mountain_car", "analytic", "Gymnasium MountainCar-v0 (200 steps, reward -1 per step)", {}));
   return r;
 }
 

@@ -138,8 +138,27 @@ Task acrobot() {
   return t;
 }
 
+// Gymnasium's MountainCar-v0 (envs/mountain_car/gym_mountain_car.h): the paper's car task on
+// Gymnasium's car (reward -1 per step, 200 steps, right bound 0.6); protocol and features as the
+// paper's car [choice], with their own parameter names.
+Task gym_mountain_car() {
+  Task t;
+  t.id = "gym_mountain_car";
+  t.title = "Gymnasium MountainCar-v0 (not in the paper)";
+  t.protocol = {1000, 20, 0.99, 1000, kPaperXi, 100, 0};
+  t.features = rbf({axis(0, {-1.1, -0.6, -0.1, 0.4}, 1.0, "gym_car_position_scale", "unit", "x normalisation"),
+                    axis(1, {-0.7, 0.0, 0.7}, 0.07, "gym_car_velocity_scale", "unit/step", "v normalisation")},
+                   0.5, "gym_car_sigma", "RBF width of the Gymnasium mountain-car features");
+  t.metrics = {"mean_steps", "success_rate"};
+  t.cost = {13, 200};
+  t.gymnasium = {"MountainCar-v0", true, -110, 30};  // [Gymnasium MountainCar-v0]
+  return t;
+}
+
 }  // namespace
 
-std::vector<Task> builtin_tasks() { return {chain(), pendulum(), mountain_car(), cartpole(), acrobot()}; }
+std::vector<Task> builtin_tasks() {
+  return {chain(), pendulum(), mountain_car(), cartpole(), acrobot(), gym_mountain_car()};
+}
 
 }  // namespace cipg

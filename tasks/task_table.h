@@ -8,7 +8,7 @@
 namespace cipg {
 
 /// The tasks cipg ships: the paper's chain, pendulum and mountain car, then Gymnasium's
-/// CartPole-v1 and Acrobot-v1.
+/// CartPole-v1, Acrobot-v1 and MountainCar-v0.
 std::vector<Task> builtin_tasks();
 
 /// Exact value errors on the chain walk (V* and V^pi by solving its Bellman equations).

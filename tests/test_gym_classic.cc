@@ -2,7 +2,9 @@
 // an independent Python reference written from the published equations
 // (tests/reference/gym_classic_reference.py), against Gymnasium itself when `python3 -c 'import
 // gymnasium'` works (a Gymnasium checkout on PYTHONPATH plus numpy suffices), and the invariants of
-// the two tasks.
+// the two tasks. Gymnasium's MountainCar-v0 (envs/mountain_car/gym_mountain_car.h): steps written
+// out by hand in Gymnasium's operation order, its bounds, goal, reward and limit (the episodes
+// against Gymnasium itself are tests/python/test_gymnasium_parity.py).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -21,6 +23,7 @@
 #include "core/params.h"
 #include "envs/acrobot/acrobot.h"
 #include "envs/cartpole/cartpole.h"
+#include "envs/mountain_car/gym_mountain_car.h"
 
 namespace cipg {
 namespace {
@@ -796,6 +799,91 @@ TEST(GymAcrobot, ParametersBindAndDescribe) {
   env.describe(scene);
   EXPECT_GE(scene.primitives.size(), 6u);
   EXPECT_DOUBLE_EQ(scene.view_max.x, 2.2);
+}
+
+using State2 = std::array<double, 2>;
+
+TEST(GymMountainCar, OneStepIsGymnasiumsStepWrittenOut) {
+  // Gymnasium: velocity += (action - 1) * force + cos(3 * position) * (-gravity), clip, then position
+  GymMountainCar env;
+  double obs[2];
+  for (int action = 0; action < 3; ++action) {
+    const double x = -0.5, v = 0.01;
+    env.set_state(State2{x, v});
+    const StepResult r = env.step(action, obs);
+    const double v1 = v + ((action - 1) * 0.001 + std::cos(3 * x) * (-0.0025));
+    EXPECT_EQ(obs[1], v1) << action;
+    EXPECT_EQ(obs[0], x + v1) << action;
+    EXPECT_EQ(r.reward, -1.0);
+    EXPECT_EQ(r.applied_input, action - 1.0);
+    EXPECT_FALSE(r.terminated);
+  }
+  EXPECT_EQ(env.spec().max_episode_steps, 200);
+  EXPECT_EQ(env.spec().observation.high[0], 0.6);  // the right bound is 0.6, past the goal at 0.5
+}
+
+TEST(GymMountainCar, GoalNeedsPositionAndNonNegativeVelocity) {
+  GymMountainCar env;
+  double obs[2];
+  env.set_state(State2{0.58, 0.07});  // overshoots the right bound: clipped to 0.6, at the goal
+  StepResult r = env.step(2, obs);
+  EXPECT_EQ(obs[0], 0.6);
+  EXPECT_EQ(obs[1], 0.07);  // the velocity is clipped, the position bound does not stop the car
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(r.reward, -1.0);  // -1 on the terminal step too
+  env.set_state(State2{0.56, -0.01});  // past the goal but moving back: not terminal
+  r = env.step(0, obs);
+  EXPECT_GE(obs[0], 0.5);
+  EXPECT_LT(obs[1], 0);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST(GymMountainCar, LeftWallStopsOnlyACarMovingLeft) {
+  GymMountainCar env;
+  double obs[2];
+  env.set_state(State2{-1.19, -0.05});
+  env.step(0, obs);
+  EXPECT_EQ(obs[0], -1.2);
+  EXPECT_EQ(obs[1], 0.0);
+  env.set_state(State2{-1.2, 0.0});  // at the wall, pushed right by the slope and the thrust
+  env.step(2, obs);
+  EXPECT_GT(obs[1], 0);
+  EXPECT_GT(obs[0], -1.2);
+}
+
+TEST(GymMountainCar, CoastingTruncatesAt200StepsWithRewardMinusOne) {
+  GymMountainCar env;
+  double obs[2];
+  env.reset(3, obs);
+  EXPECT_GE(obs[0], -0.6);
+  EXPECT_LT(obs[0], -0.4);
+  EXPECT_EQ(obs[1], 0.0);
+  StepResult r;
+  int steps = 0;
+  double total = 0;
+  do {
+    r = env.step(1, obs);
+    total += r.reward;
+    ++steps;
+  } while (!r.done());
+  EXPECT_EQ(steps, 200);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(total, -200.0);
+}
+
+TEST(GymMountainCar, ParametersValidateAndTheSceneIsDrawn) {
+  const GymMountainCarParams p = make_params<GymMountainCarParams>({{"goal_velocity", "0.01"}}, "test");
+  EXPECT_EQ(p.goal_velocity, 0.01);
+  GymMountainCarParams bad;
+  bad.goal_position = 0.7;  // beyond the right bound
+  EXPECT_THROW(GymMountainCar{bad}, InputError);
+  GymMountainCar env;
+  env.set_state(State2{0.55, 0.01});
+  Scene scene;
+  env.describe(scene);
+  EXPECT_GE(scene.primitives.size(), 6u);
+  EXPECT_GT(scene.view_max.x, 0.6);  // the whole track, up to the right bound, is in view
 }
 
 }  // namespace

@@ -146,7 +146,7 @@ def main():
                 largest = max(largest, diff)
                 identical += int(c_end == g_end and diff == 0.0)
                 other_end += int(c_end != g_end)
-            call_text = "(the C library's)"
+            call_text = "(the C library's)" if label == "C library" else "no NumPy sin or cos calls"
             if calls:
                 values = np.array(calls)
                 away = np.abs(values[:, 1]) >= 2.0 ** -10  # away from a zero of sin or cos

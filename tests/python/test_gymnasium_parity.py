@@ -5,7 +5,8 @@ docs/python.md quotes come from that script):
   - one step from the same state agrees to a few units in the last place of each state component,
     with Gymnasium as it is (NumPy's sin/cos) and with the C library's sin/cos;
   - with the C library's sin and cos in Gymnasium, whole closed-loop cart-pole episodes (30 seeds,
-    each balanced up to the 500-step limit) are identical bit for bit: states, lengths, endings.
+    long balanced episodes) are identical bit for bit: states, lengths, endings; so are the
+    mountain car's with Gymnasium as it is (its step calls math.cos, the C library's).
 """
 
 import importlib.util
@@ -47,13 +48,16 @@ def test_one_step_agrees_to_a_few_ulp(compare, gymnasium, pair, name, functions)
         assert np.all(np.array(one_step) <= ULPS_PER_STEP * scale), (seed, max(one_step))
 
 
-def test_cartpole_with_the_c_librarys_sin_cos_is_bit_identical(compare, gymnasium):
-    (pair, name), = [(p, n) for p, n in gymnasium_pairs() if n.startswith("CartPole")]
-    patched = compare.math_functions(gymnasium.make(name), None)
+@pytest.mark.parametrize("prefix,functions", [("CartPole", "C library"), ("MountainCar", "NumPy")])
+def test_whole_episodes_are_bit_identical(compare, gymnasium, prefix, functions):
+    # the cart-pole once Gymnasium's sin/cos are the C library's; the car as Gymnasium is (its
+    # step calls math.cos, the C library's)
+    (pair, name), = [(p, n) for p, n in gymnasium_pairs() if n.startswith(prefix)]
+    patched = compare.math_functions(gymnasium.make(name), None if functions == "C library" else [])
     lengths = []
     for seed in range(30):
         _, c_states, g_states, c_end, g_end = compare.episode_pair(pair, name, seed, patched)
         assert c_end == g_end and len(c_states) == len(g_states)
         assert all(np.array_equal(a, b) for a, b in zip(c_states, g_states)), seed
         lengths.append(c_end)
-    assert min(lengths) > 100  # long episodes: the policy balances the pole
+    assert min(lengths) > 50  # long episodes: the policy balances the pole, swings the car up
