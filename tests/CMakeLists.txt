@@ -83,6 +83,11 @@ if(TARGET cipg_python)
     set_tests_properties(Python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT
                          "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CIPG_EXE=$<TARGET_FILE:cipg>;CIPG_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # the pip-install test brings cipg_python of this build up to date (setup.py with CIPG_BUILD_DIR): after a
+  # commit that relinks the module (the version stamp), so it runs alone, never while another test imports it
+  if(TEST Python.test_packaging)
+    set_tests_properties(Python.test_packaging PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endif()
 
 # The consumer: installs this build into a scratch prefix, builds examples/ against it as a

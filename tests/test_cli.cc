@@ -94,7 +94,7 @@ TEST_P(CliBadInput, ExitsWithCode2AndNamesTheInput) {
 INSTANTIATE_TEST_SUITE_P(
     Foundation, CliBadInput,
     ::testing::Values(
-        BadInput{"unknown_env", {"rollout", "--env", "pong", "--actions", "0"}, "unknown environment 'pong'; valid environments: chain, pendulum, mountain_car, cartpole, acrobot"},
+        BadInput{"unknown_env", {"rollout", "--env", "pong", "--actions", "0"}, "unknown environment 'pong'; valid environments: chain, pendulum, mountain_car, gym_mountain_car, cartpole, acrobot"},
         BadInput{"unknown_backend", {"rollout", "--env", "chain", "--backend", "bullet", "--actions", "0"}, "no backend 'bullet'; valid backends: analytic"},
         BadInput{"unknown_param", {"rollout", "--env", "pendulum", "-p", "mass=3", "--actions", "0"}, "unknown parameter 'mass'; valid parameters: gravity"},
         BadInput{"param_out_of_range", {"rollout", "--env", "pendulum", "-p", "dt=-1", "--actions", "0"}, "'dt' = '-1' is invalid; expected a finite number in [1e-06, 10]"},

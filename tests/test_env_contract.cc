@@ -200,7 +200,7 @@ TEST(Registry, UnknownNamesListTheValidChoices) {
     make_environment("pong", "analytic");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("valid environments: chain, pendulum, mountain_car, cartpole, acrobot"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("valid environments: chain, pendulum, mountain_car, gym_mountain_car, cartpole, acrobot"), std::string::npos);
   }
   try {
     make_environment("chain", "bullet");
