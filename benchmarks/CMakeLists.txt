@@ -10,3 +10,7 @@ if(CIPG_BUILD_BENCHMARKS)
   add_executable(cipg_soak soak.cc)
   target_link_libraries(cipg_soak PRIVATE cipg_envs cipg_all_backends cipg_options)
 endif()
+# The coverage simulation of the 95% intervals behind docs/statistics.md (scripts/generate_docs.sh
+# runs it into docs/generated/coverage.md): always built, it needs only the statistics.
+add_executable(cipg_stats_coverage stats_coverage.cc)
+target_link_libraries(cipg_stats_coverage PRIVATE cipg_experiments cipg_options)

@@ -263,6 +263,138 @@ MeanInterval improvement_interval(const std::vector<double>& x, const std::vecto
   return r;
 }
 
+namespace {
+
+// The q quantile of sorted values (numpy's linear interpolation between order statistics).
+double quantile_of_sorted(const std::vector<double>& sorted, double q) {
+  const double h = static_cast<double>(sorted.size() - 1) * q;
+  const size_t k = static_cast<size_t>(std::floor(h));
+  const double a = sorted[k], b = sorted[std::min(k + 1, sorted.size() - 1)], frac = h - static_cast<double>(k);
+  return frac == 0 || a == b ? a : a + frac * (b - a);
+}
+
+// The same quantile of unsorted values, by selection (the values are reordered).
+double select_quantile(std::vector<double>& values, double q) {
+  const double h = static_cast<double>(values.size() - 1) * q;
+  const size_t k = static_cast<size_t>(std::floor(h));
+  const double frac = h - static_cast<double>(k);
+  const auto kth = values.begin() + static_cast<std::ptrdiff_t>(k);
+  std::nth_element(values.begin(), kth, values.end());
+  const double a = *kth;
+  if (frac == 0 || k + 1 >= values.size()) return a;
+  const double b = *std::min_element(kth + 1, values.end());
+  return a == b ? a : a + frac * (b - a);
+}
+
+}  // namespace
+
+MeanInterval studentized_mean_interval(const std::vector<double>& x, Bounds bounds) {
+  Scratch& w = scratch();
+  const size_t n = sorted_finite(x, w.values);
+  if (n == 0) return no_values();
+  MeanInterval r;
+  r.n = static_cast<int>(n);
+  double sum = 0;
+  for (double v : w.values) sum += v;
+  const double nd = static_cast<double>(n);
+  r.mean = r.low = r.high = std::clamp(sum / nd, w.values.front(), w.values.back());
+  if (w.values.front() == w.values.back()) return r;
+  // centred values keep the sums of squares free of cancellation
+  w.other.resize(n);
+  double ss = 0;
+  for (size_t i = 0; i < n; ++i) {
+    w.other[i] = w.values[i] - r.mean;
+    ss += w.other[i] * w.other[i];
+  }
+  const double sample_var = ss / (nd - 1), se = std::sqrt(sample_var / nd);
+  Resamples resamples(n, 0);
+  w.stats.assign(kResamples, 0.0);
+  w.counts.assign(kResamples, 0.0);
+  double* sums = w.stats.data();
+  double* squares = w.counts.data();
+  if (const double* counts = resamples.table()) {
+    for (size_t i = 0; i < n; ++i) {
+      const double u = w.other[i], u2 = u * u, *c = counts + i * kResamples;
+      for (size_t b = 0; b < kResamples; ++b) {
+        sums[b] += c[b] * u;
+        squares[b] += c[b] * u2;
+      }
+    }
+  } else {
+    for (size_t b = 0; b < kResamples; ++b) {
+      const double* c = resamples.next();
+      for (size_t i = 0; i < n; ++i) {
+        sums[b] += c[i] * w.other[i];
+        squares[b] += c[i] * w.other[i] * w.other[i];
+      }
+    }
+  }
+  for (size_t b = 0; b < kResamples; ++b) {
+    const double shift = sums[b] / nd;  // mean*_b - mean
+    const double var = std::max(0.0, (squares[b] - sums[b] * shift) / (nd - 1));
+    // a resample of one repeated value has no spread of its own (its computed variance is rounding,
+    // at most ~1e-16 of the sample's): it is studentized by the sample's se (t = +-inf instead would
+    // stretch the interval to a bound whenever runs pile up at one value, e.g. success 1)
+    const double se_b = var > 1e-10 * sample_var ? std::sqrt(var / nd) : se;
+    sums[b] = shift / se_b;
+  }
+  const double t_low = select_quantile(w.stats, kLowQuantile), t_high = select_quantile(w.stats, kHighQuantile);
+  r.low = std::clamp(r.mean - t_high * se, bounds.low, bounds.high);
+  r.high = std::clamp(r.mean - t_low * se, bounds.low, bounds.high);
+  r.mean = std::clamp(r.mean, bounds.low, bounds.high);
+  return r;
+}
+
+MeanInterval percentile_bootstrap(size_t n, const std::function<double(const std::vector<double>& weights)>& statistic) {
+  if (n == 0) return no_values();
+  MeanInterval r;
+  r.n = static_cast<int>(n);
+  std::vector<double> w(n, 1.0);
+  r.mean = r.low = r.high = statistic(w);
+  if (n < 2) return r;
+  Resamples resamples(n, 0);
+  std::vector<double> stats(kResamples);
+  for (size_t b = 0; b < kResamples; ++b) {
+    const double* c = resamples.next();
+    for (size_t i = 0; i < n; ++i) w[i] = c[i * resamples.stride()];
+    const double v = statistic(w);
+    stats[b] = std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+  }
+  std::sort(stats.begin(), stats.end());
+  r.low = quantile_of_sorted(stats, kLowQuantile);
+  r.high = quantile_of_sorted(stats, kHighQuantile);
+  return r;
+}
+
+std::vector<double> paired_differences(const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<double> d;
+  const size_t n = std::min(x.size(), y.size());
+  d.reserve(n);
+  for (size_t i = 0; i < n; ++i)
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) d.push_back(x[i] - y[i]);
+  return d;
+}
+
+MeanInterval paired_difference_interval(const std::vector<double>& x, const std::vector<double>& y, Bounds bounds) {
+  return studentized_mean_interval(paired_differences(x, y), bounds);
+}
+
+MeanInterval paired_improvement_interval(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::vector<double> d = paired_differences(x, y);
+  if (d.empty()) return no_values();
+  double k = 0;
+  for (double v : d) k += v > 0 ? 1.0 : v == 0 ? 0.5 : 0.0;
+  const double n = static_cast<double>(d.size()), z = 1.959964, z2 = z * z;
+  MeanInterval r;
+  r.n = static_cast<int>(d.size());
+  r.mean = k / n;
+  const double centre = (k + z2 / 2) / (n + z2);
+  const double half = z * std::sqrt(k * (n - k) / n + z2 / 4) / (n + z2);
+  r.low = std::clamp(centre - half, 0.0, r.mean);
+  r.high = std::clamp(centre + half, r.mean, 1.0);
+  return r;
+}
+
 std::vector<MeanInterval> performance_profile(const std::vector<double>& scores, const std::vector<double>& thresholds,
                                               ProfileSide side) {
   Scratch& w = scratch();

@@ -1,344 +1,499 @@
 #include "paper/claims.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
-#include "paper/readings.h"
 #include "paper/report_data.h"
 
 namespace cipg::report {
 namespace {
 
-// --- verdict rules -------------------------------------------------------------------------------
-ClaimOutcome judged(std::string ours, bool reproduced) {
-  return {std::move(ours), reproduced ? Verdict::reproduced : Verdict::not_reproduced, {}};
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr Bounds kNonNegative{0, kInf};
+constexpr Bounds kUnit{0, 1};
+/// "about x" in the paper: within a factor 1.5 of x (both ways).
+constexpr double kAboutFactor = 1.5;
+/// Fig. 2's one rule for "grows" and "stays flat": the per-run ratio of the norm at the end to the
+/// norm at a tenth of the samples, against 1 +- kFlatBand.
+constexpr double kFlatBand = 0.1;
+/// "success 1" / "100% success": a mean success rate of at least 0.99.
+constexpr double kAllSucceed = 0.99;
+/// "better than RLSTD-PG" on the pendulum: at least 10% more balancing steps.
+constexpr double kBetterMargin = 1.1;
 
-ClaimOutcome not_comparable(std::string ours, std::string why) {
-  return {std::move(ours), Verdict::not_comparable, std::move(why)};
-}
+const char* const kLsBased[] = {"rlstd-pg", "cipg-rrc", "cipg-frrc"};
 
-// judged only when the profile ran at least `needed` iterations (`its`)
-ClaimOutcome judged_after(std::string ours, int its, int needed, bool reproduced) {
-  if (its < needed) return not_comparable(std::move(ours), "profile has " + std::to_string(its) + " iterations");
-  return judged(std::move(ours), reproduced);
-}
-
-// "about x" rule: within a factor 1.5 of the paper's value
-bool about(double ours, double paper) { return std::isfinite(ours) && ours >= paper / 1.5 && ours <= paper * 1.5; }
-
-// "a, b" joined with `sep`
-void append(std::string& list, const std::string& sep, const std::string& item) {
-  list += (list.empty() ? "" : sep) + item;
-}
-
-// --- Fig. 2: norms of the critics' weights under a uniform random policy -------------------------
-std::optional<ClaimOutcome> fig2_norms_grow(const ReportContext& ctx, const std::string&) {
-  const Fig2Result& f2 = *ctx.fig2;
-  const Fig2Checkpoints k = fig2_checkpoints(ctx.fig2_params);
-  const double rl = fig2_norm_at(f2, "rlstd", k.end) / fig2_norm_at(f2, "rlstd", k.early);
-  const double rc = fig2_norm_at(f2, "rc", k.end) / fig2_norm_at(f2, "rc", k.early);
-  return judged("theta norm ratio " + std::to_string(k.end) + "/" + std::to_string(k.early) + " samples: RLSTD " +
-                    fmt(rl) + ", RC " + fmt(rc),
-                rl > 1.02 && rc > 1.02);
-}
-
-std::optional<ClaimOutcome> fig2_norms_flat(const ReportContext& ctx, const std::string&) {
-  const Fig2Result& f2 = *ctx.fig2;
-  const Fig2Checkpoints k = fig2_checkpoints(ctx.fig2_params);
-  std::string ours;
-  bool flat = true;
-  for (const char* c : {"rrc", "frrc", "frrc-literal"}) {
-    const double change = fig2_norm_at(f2, c, k.end) / fig2_norm_at(f2, c, k.mid) - 1;
-    append(ours, ", ", std::string(c) + " " + fmt(100 * change, 2) + "%");
-    flat = flat && std::fabs(change) < 0.15;
+// --- building outcomes ------------------------------------------------------------------------------
+class Outcome {
+ public:
+  void add(std::string label, const MeanInterval& value, const Region& region) {
+    parts_.push_back({std::move(label), value, region, judge(value, region)});
   }
-  return judged("change from " + std::to_string(k.mid) + " to " + std::to_string(k.end) + " samples: " + ours, flat);
+  void note(const std::string& text) { notes_ += (notes_.empty() ? "" : "; ") + text; }
+  /// Every part in its region.
+  ClaimOutcome all() {
+    std::vector<Verdict> v;
+    for (const auto& p : parts_) v.push_back(p.verdict);
+    return finish(all_of(v));
+  }
+  ClaimOutcome finish(Verdict v) {
+    ClaimOutcome o{std::move(parts_), std::move(notes_), v, {}};
+    return o;
+  }
+
+ private:
+  std::vector<ClaimPart> parts_;
+  std::string notes_;
+};
+
+ClaimOutcome not_comparable(std::string why) {
+  ClaimOutcome o;
+  o.why_not_comparable = std::move(why);
+  return o;
 }
 
-// RC crosses RRC and `frrc` (one of the FRRC curves) near k = 2000
-ClaimCheck fig2_crossing(std::string frrc) {
-  return [frrc](const ReportContext& ctx, const std::string&) -> std::optional<ClaimOutcome> {
-    const Fig2Result& f2 = *ctx.fig2;
+// the experiments ran fewer iterations than the claim reads
+std::optional<ClaimOutcome> too_few(int iterations) {
+  return not_comparable("profile has " + std::to_string(iterations) + " iterations");
+}
+
+JobRuns job_of(const ReportContext& ctx, const std::string& v, const Claim& c, const char* algorithm) {
+  return find_job(ctx, v, c.task, c.backend, algorithm);
+}
+
+// The jobs of `algorithms` for claim c, or nullopt when one is missing (the claim was not run there).
+template <size_t N>
+std::optional<std::array<JobRuns, N>> jobs_of(const ReportContext& ctx, const std::string& v, const Claim& c,
+                                               const char* const (&algorithms)[N]) {
+  std::array<JobRuns, N> out;
+  for (size_t i = 0; i < N; ++i) {
+    out[i] = job_of(ctx, v, c, algorithms[i]);
+    if (!out[i]) return std::nullopt;
+  }
+  return out;
+}
+
+int fewest_iterations(std::span<const JobRuns> jobs) {
+  int its = std::numeric_limits<int>::max();
+  for (const JobRuns& j : jobs) its = std::min(its, j->spec.iterations);
+  return its;
+}
+
+Bounds steps_bounds(const JobRuns& j) { return {0, episode_step_cap(j)}; }
+
+std::string after(int iteration) { return " after " + std::to_string(iteration); }
+
+// "P(a > b) p [low, high]" on paired runs (a note: it does not decide)
+std::string paired_improvement_note(const std::string& a, const std::vector<double>& x, const std::string& b,
+                                    const std::vector<double>& y) {
+  return "P(" + a + " > " + b + ", paired) " + fmt_mi(paired_improvement_interval(x, y), 2);
+}
+
+// --- Fig. 2: norms of the critics' weights under a uniform random policy (checks) -----------------
+// Each run's ratio of its norm at the end to its norm at a tenth of the samples.
+std::vector<double> norm_ratios(const ReportContext& ctx, const std::string& critic) {
+  const Fig2Checkpoints k = fig2_checkpoints(ctx.fig2_params);
+  const std::vector<double> end = fig2_run_norms(*ctx.fig2, critic, k.end), start = fig2_run_norms(*ctx.fig2, critic, k.early);
+  std::vector<double> r;
+  for (size_t i = 0; i < end.size(); ++i) r.push_back(end[i] / start[i]);
+  return r;
+}
+
+std::optional<ClaimOutcome> fig2_norms(const ReportContext& ctx, const std::string&, const Claim& c,
+                                       std::initializer_list<const char*> critics) {
+  const Fig2Checkpoints k = fig2_checkpoints(ctx.fig2_params);
+  Outcome o;
+  for (const char* critic : critics)
+    o.add(std::string(critic) + ": norm at " + std::to_string(k.end) + " / at " + std::to_string(k.early),
+          studentized_mean_interval(norm_ratios(ctx, critic), kNonNegative), c.regions[0].region);
+  return o.all();
+}
+
+// RC crosses `others` near k = 2000: the crossing sample of the mean curves, with a percentile
+// bootstrap interval over runs (a resample that never crosses counts as crossing at infinity)
+ClaimCheck fig2_crossing(std::vector<std::string> others) {
+  return [others](const ReportContext& ctx, const std::string&, const Claim& c) -> std::optional<ClaimOutcome> {
     const int k_end = fig2_checkpoints(ctx.fig2_params).end;
-    auto crossing = [&](const std::string& a, const std::string& b) {
-      for (const auto& c : f2.crossings)
-        if (c.a == a && c.b == b) return c.sample;
-      return -1.0;
-    };
-    auto text = [](double x) { return x < 0 ? std::string("none") : fmt(x, 4); };
-    const double x1 = crossing("rc", "rrc"), x2 = crossing("rc", frrc);
-    const bool near = x1 >= 1500 && x1 <= 2500 && x2 >= 1500 && x2 <= 2500;
-    std::string ours = "RC x RRC at " + text(x1) + ", RC x " + frrc + " at " + text(x2);
-    if (k_end < 2500) return not_comparable(std::move(ours), "profile stops at " + std::to_string(k_end) + " samples");
-    return judged(std::move(ours), near);
+    if (k_end < 2500) return not_comparable("profile stops at " + std::to_string(k_end) + " samples");
+    Outcome o;
+    for (const auto& b : others) o.add("RC x " + b + ": crossing sample", fig2_crossing_interval(*ctx.fig2, "rc", b),
+                                       c.regions[0].region);
+    return o.all();
   };
 }
 
 // --- Figs. 3-4: chain walk ------------------------------------------------------------------------
-const ReportJob* chain(const ReportContext& ctx, const std::string& v, const char* algorithm) {
-  return find_job(ctx, v, "chain", "analytic", algorithm);
+std::optional<ClaimOutcome> chain_ls_mse_after_4(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const auto jobs = jobs_of(ctx, v, c, kLsBased);
+  if (!jobs) return std::nullopt;
+  if (fewest_iterations(*jobs) < 4) return too_few(fewest_iterations(*jobs));
+  Outcome o;
+  for (size_t i = 0; i < jobs->size(); ++i)
+    o.add(std::string(kLsBased[i]) + ": mean MSE" + after(4),
+          studentized_mean_interval(metric_runs((*jobs)[i], 4, &IterationMetrics::mse_vstar), kNonNegative),
+          c.regions[0].region);
+  return o.all();
 }
 
-std::optional<ClaimOutcome> chain_ls_mse_after_4(const ReportContext& ctx, const std::string& v) {
-  std::string ours;
-  bool ok = true;
-  for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    const MeanInterval m = metric_at(chain(ctx, v, a), 4, &IterationMetrics::mse_vstar);
-    append(ours, "; ", std::string(a) + " " + fmt_mi(m));
-    ok = ok && about(m.mean, 0.2);
+std::optional<ClaimOutcome> chain_cpg_mse_after_20(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const JobRuns cpg = job_of(ctx, v, c, "c-pg");
+  if (!cpg) return std::nullopt;
+  if (cpg->spec.iterations < 20) return too_few(cpg->spec.iterations);
+  Outcome o;
+  o.add("c-pg: mean MSE" + after(20),
+        studentized_mean_interval(metric_runs(cpg, 20, &IterationMetrics::mse_vstar), kNonNegative), c.regions[0].region);
+  return o.all();
+}
+
+// at the last iteration: c-PG's MSE minus each LS-based algorithm's, on the runs that share a seed
+std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const char* const algorithms[] = {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"};
+  const auto jobs = jobs_of(ctx, v, c, algorithms);
+  if (!jobs) return std::nullopt;
+  const int its = fewest_iterations(*jobs);
+  const std::vector<double> cpg = metric_runs((*jobs)[0], its, &IterationMetrics::mse_vstar);
+  Outcome o;
+  for (size_t i = 1; i < jobs->size(); ++i) {
+    const std::vector<double> ls = metric_runs((*jobs)[i], its, &IterationMetrics::mse_vstar);
+    o.add("c-pg - " + std::string(algorithms[i]) + ": mean MSE difference" + after(its),
+          paired_difference_interval(cpg, ls), c.regions[0].region);
+    o.note(paired_improvement_note("c-pg", cpg, algorithms[i], ls));
   }
-  return judged_after(ours, task_iterations(ctx, "chain"), 4, ok);
+  return o.all();
 }
 
-std::optional<ClaimOutcome> chain_cpg_mse_after_20(const ReportContext& ctx, const std::string& v) {
-  const MeanInterval cpg = metric_at(chain(ctx, v, "c-pg"), 20, &IterationMetrics::mse_vstar);
-  return judged_after("c-pg " + fmt_mi(cpg), task_iterations(ctx, "chain"), 20, about(cpg.mean, 0.7));
-}
-
-std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx, const std::string& v) {
-  const int its = task_iterations(ctx, "chain");
-  std::string ls_vs;
-  bool smaller = true;
-  const double cpg_end = metric_at(chain(ctx, v, "c-pg"), its, &IterationMetrics::mse_vstar).mean;
-  const std::vector<double> cpg_runs = metric_runs(chain(ctx, v, "c-pg"), its, &IterationMetrics::mse_vstar);
-  std::string improvements;
-  for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-    const std::vector<double> runs = metric_runs(chain(ctx, v, a), its, &IterationMetrics::mse_vstar);
-    const double mse = mean_interval(runs).mean;
-    append(ls_vs, ", ", std::string(a) + " " + fmt(mse));
-    append(improvements, "; ", fmt_improvement("c-pg", cpg_runs, a, runs));
-    smaller = smaller && mse < cpg_end;
+// per state: mean over runs of P(optimal action | s) after 6; the claim needs 90% of the states
+std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& ctx, const std::string& v,
+                                                           const Claim& c) {
+  const JobRuns rrc = job_of(ctx, v, c, "cipg-rrc");
+  if (!rrc) return std::nullopt;
+  if (rrc->spec.iterations < 6) return too_few(rrc->spec.iterations);
+  const std::vector<std::vector<double>> per_state = optimal_action_by_state(rrc, 6);
+  if (per_state.empty()) return not_comparable("no policy recorded");
+  std::vector<Verdict> states;
+  int inside = 0, outside = 0;
+  double lowest = 1;
+  for (const auto& runs : per_state) {
+    const MeanInterval m = studentized_mean_interval(runs, kUnit);
+    states.push_back(judge(m, c.regions[0].region));
+    inside += states.back() == Verdict::reproduced ? 1 : 0;
+    outside += states.back() == Verdict::not_reproduced ? 1 : 0;
+    lowest = std::min(lowest, m.mean);
   }
-  return judged(
-      "MSE after iteration " + std::to_string(its) + ": " + ls_vs + " vs c-pg " + fmt(cpg_end) + "; " + improvements,
-      smaller);
+  const size_t need = (9 * per_state.size() + 9) / 10;  // at least 90% of the states, rounded up
+  Outcome o;
+  o.note(std::to_string(inside) + " of " + std::to_string(per_state.size()) + " states inside, " +
+         std::to_string(outside) + " outside, " + std::to_string(per_state.size() - inside - outside) +
+         " straddling (need " + std::to_string(need) + " inside); lowest mean " + fmt(lowest));
+  return o.finish(at_least(states, need));
 }
 
-std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& ctx, const std::string& v) {
-  const auto p6 = optimal_action_probability(chain(ctx, v, "cipg-rrc"), 6);
-  int good = 0;
-  double worst = 1;
-  for (double p : p6) {
-    good += p >= 0.9 ? 1 : 0;
-    worst = std::min(worst, p);
+// after 2: CIPG-RRC's mean over states of P(optimal action) minus each other's, paired
+std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const char* const algorithms[] = {"cipg-rrc", "rlstd-pg", "c-pg"};
+  const auto jobs = jobs_of(ctx, v, c, algorithms);
+  if (!jobs) return std::nullopt;
+  if (fewest_iterations(*jobs) < 2) return too_few(fewest_iterations(*jobs));
+  const std::vector<double> rrc = optimal_action_runs((*jobs)[0], 2);
+  Outcome o;
+  for (size_t i = 1; i < jobs->size(); ++i) {
+    const std::vector<double> other = optimal_action_runs((*jobs)[i], 2);
+    o.add("cipg-rrc - " + std::string(algorithms[i]) + ": mean P(optimal) difference" + after(2),
+          paired_difference_interval(rrc, other), c.regions[0].region);
+    o.note(paired_improvement_note("cipg-rrc", rrc, algorithms[i], other));
   }
-  return judged_after(p6.empty() ? "n/a"
-                                 : std::to_string(good) + " of " + std::to_string(p6.size()) +
-                                       " states have P(optimal) >= 0.9; lowest " + fmt(worst),
-                      task_iterations(ctx, "chain"), 6, good * 10 >= 9 * static_cast<int>(p6.size()));
+  return o.all();
 }
 
-// "best" is a claim about runs: P(CIPG-RRC's run beats the other's) > 1/2 against each other
-std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx, const std::string& v) {
-  const std::vector<double> rrc = optimal_action_runs(chain(ctx, v, "cipg-rrc"), 2);
-  std::string means = "cipg-rrc " + fmt(mean_interval(rrc).mean), improvements;
-  bool best = !rrc.empty();
-  for (const char* a : {"rlstd-pg", "c-pg"}) {
-    const std::vector<double> other = optimal_action_runs(chain(ctx, v, a), 2);
-    append(means, ", ", std::string(a) + " " + fmt(mean_interval(other).mean));
-    append(improvements, "; ", fmt_improvement("cipg-rrc", rrc, a, other));
-    best = best && probability_of_improvement(rrc, other) > 0.5;
+// --- Figs. 6-7: inverted pendulum ----------------------------------------------------------------------
+std::optional<ClaimOutcome> pendulum_rrc_steps_30(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const JobRuns rrc = job_of(ctx, v, c, "cipg-rrc");
+  if (!rrc) return std::nullopt;
+  if (rrc->spec.iterations < 30) return too_few(rrc->spec.iterations);
+  const std::vector<double> runs = metric_runs(rrc, 30, &IterationMetrics::mean_steps);
+  Outcome o;
+  o.add("cipg-rrc: mean steps" + after(30), studentized_mean_interval(runs, steps_bounds(rrc)), c.regions[0].region);
+  o.note("IQM " + fmt_mi(iqm_interval(runs), 4));
+  return o.all();
+}
+
+std::optional<ClaimOutcome> pendulum_rrc_success_30(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const JobRuns rrc = job_of(ctx, v, c, "cipg-rrc");
+  if (!rrc) return std::nullopt;
+  if (rrc->spec.iterations < 30) return too_few(rrc->spec.iterations);
+  Outcome o;
+  o.add("cipg-rrc: mean success" + after(30),
+        studentized_mean_interval(metric_runs(rrc, 30, &IterationMetrics::success_rate), kUnit), c.regions[0].region);
+  return o.all();
+}
+
+// at min(30, last): CIPG-RRC's success rate minus each other's, paired
+std::optional<ClaimOutcome> pendulum_rrc_highest(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const char* const algorithms[] = {"cipg-rrc", "c-pg", "rlstd-pg", "cipg-frrc"};
+  const auto jobs = jobs_of(ctx, v, c, algorithms);
+  if (!jobs) return std::nullopt;
+  const int its = fewest_iterations(*jobs);
+  if (its < 30) return too_few(its);
+  const std::vector<double> rrc = metric_runs((*jobs)[0], 30, &IterationMetrics::success_rate);
+  Outcome o;
+  for (size_t i = 1; i < jobs->size(); ++i) {
+    const std::vector<double> other = metric_runs((*jobs)[i], 30, &IterationMetrics::success_rate);
+    o.add("cipg-rrc - " + std::string(algorithms[i]) + ": mean success difference" + after(30),
+          paired_difference_interval(rrc, other), c.regions[0].region);
+    o.note(paired_improvement_note("cipg-rrc", rrc, algorithms[i], other));
   }
-  return judged_after("mean over states of P(optimal action): " + means + "; " + improvements,
-                      task_iterations(ctx, "chain"), 2, best);
+  return o.all();
 }
 
-// --- per-backend claims ------------------------------------------------------------------------------
-// A check of the experiments on one backend.
-using BackendCheck = std::optional<ClaimOutcome> (*)(const ReportContext&, const std::string& backend,
-                                                     const std::string& v);
+// each run's mean steps over iterations 15..last: CIPG-FRRC (and c-PG) minus 1.1 x RLSTD-PG, paired
+std::optional<ClaimOutcome> pendulum_better_than_rlstd(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const char* const algorithms[] = {"rlstd-pg", "cipg-frrc", "c-pg"};
+  const auto jobs = jobs_of(ctx, v, c, algorithms);
+  if (!jobs) return std::nullopt;
+  const int its = fewest_iterations(*jobs);
+  if (its < 15) return too_few(its);
+  std::vector<double> rl = metric_runs_over((*jobs)[0], 15, its, &IterationMetrics::mean_steps);
+  std::vector<double> scaled = rl;
+  for (double& x : scaled) x *= kBetterMargin;
+  Outcome o;
+  for (size_t i = 1; i < jobs->size(); ++i) {
+    const std::vector<double> other = metric_runs_over((*jobs)[i], 15, its, &IterationMetrics::mean_steps);
+    o.add(std::string(algorithms[i]) + " - " + fmt(kBetterMargin) + " x rlstd-pg: mean steps over iterations 15-" +
+              std::to_string(its),
+          paired_difference_interval(other, scaled), c.regions[0].region);
+    o.note(std::string(algorithms[i]) + " " + fmt(finite_mean(other), 4) + " vs rlstd-pg " + fmt(finite_mean(rl), 4));
+  }
+  return o.all();
+}
 
-// `check` on `backend`, applying when CIPG-RRC ran on `env` there.
-ClaimCheck when_ran(std::string env, std::string backend, BackendCheck check) {
-  return [env, backend, check](const ReportContext& ctx, const std::string& v) -> std::optional<ClaimOutcome> {
-    if (!find_job(ctx, v, env, backend, "cipg-rrc")) return std::nullopt;
-    return check(ctx, backend, v);
+// --- Figs. 9-10: mountain car ----------------------------------------------------------------------------
+std::optional<ClaimOutcome> car_ls_after_3(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const auto jobs = jobs_of(ctx, v, c, kLsBased);
+  if (!jobs) return std::nullopt;
+  if (fewest_iterations(*jobs) < 3) return too_few(fewest_iterations(*jobs));
+  Outcome o;
+  for (size_t i = 0; i < jobs->size(); ++i) {
+    const JobRuns& j = (*jobs)[i];
+    const std::vector<double> steps = metric_runs(j, 3, &IterationMetrics::mean_steps);
+    o.add(std::string(kLsBased[i]) + ": mean steps" + after(3), studentized_mean_interval(steps, steps_bounds(j)),
+          c.regions[0].region);
+    o.add(std::string(kLsBased[i]) + ": mean success" + after(3),
+          studentized_mean_interval(metric_runs(j, 3, &IterationMetrics::success_rate), kUnit), c.regions[1].region);
+    o.note(std::string(kLsBased[i]) + " IQM steps " + fmt_mi(iqm_interval(steps), 4));
+  }
+  return o.all();
+}
+
+std::optional<ClaimOutcome> car_success_after_2(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const char* const algorithms[] = {"cipg-rrc", "rlstd-pg"};
+  const auto jobs = jobs_of(ctx, v, c, algorithms);
+  if (!jobs) return std::nullopt;
+  if (fewest_iterations(*jobs) < 2) return too_few(fewest_iterations(*jobs));
+  Outcome o;
+  for (size_t i = 0; i < jobs->size(); ++i)
+    o.add(std::string(algorithms[i]) + ": mean success" + after(2),
+          studentized_mean_interval(metric_runs((*jobs)[i], 2, &IterationMetrics::success_rate), kUnit),
+          c.regions[0].region);
+  return o.all();
+}
+
+std::optional<ClaimOutcome> car_cpg_after_7(const ReportContext& ctx, const std::string& v, const Claim& c) {
+  const JobRuns cpg = job_of(ctx, v, c, "c-pg");
+  if (!cpg) return std::nullopt;
+  if (cpg->spec.iterations < 7) return too_few(cpg->spec.iterations);
+  const std::vector<double> steps = metric_runs(cpg, 7, &IterationMetrics::mean_steps);
+  Outcome o;
+  o.add("c-pg: mean steps" + after(7), studentized_mean_interval(steps, steps_bounds(cpg)), c.regions[0].region);
+  o.add("c-pg: mean success" + after(7),
+        studentized_mean_interval(metric_runs(cpg, 7, &IterationMetrics::success_rate), kUnit), c.regions[1].region);
+  o.note("IQM steps " + fmt_mi(iqm_interval(steps), 4));
+  return o.all();
+}
+
+// --- Table I: training time (checks) -----------------------------------------------------------------
+using Pair = std::pair<const char*, const char*>;
+
+// In each pair (slower, cheaper) the first costs more training CPU time per run than the second, on
+// the runs that share a seed.
+ClaimCheck costs_more(std::vector<Pair> pairs) {
+  return [pairs](const ReportContext& ctx, const std::string& v, const Claim& c) -> std::optional<ClaimOutcome> {
+    Outcome o;
+    for (const auto& [slower, cheaper] : pairs) {
+      const JobRuns s = job_of(ctx, v, c, slower), q = job_of(ctx, v, c, cheaper);
+      if (!s || !q) return std::nullopt;
+      const std::vector<double> ts = train_seconds_runs(s), tq = train_seconds_runs(q);
+      o.add(std::string(slower) + " - " + cheaper + ": training CPU s per run", paired_difference_interval(ts, tq),
+            c.regions[0].region);
+      o.note(std::string(slower) + " / " + cheaper + " " + fmt(finite_mean(ts) / finite_mean(tq)));
+    }
+    return o.all();
   };
 }
 
-const ReportJob* pend(const ReportContext& ctx, const std::string& backend, const std::string& v,
-                      const char* algorithm) {
-  return find_job(ctx, v, "pendulum", backend, algorithm);
-}
-
-const ReportJob* car(const ReportContext& ctx, const std::string& backend, const std::string& v,
-                     const char* algorithm) {
-  return find_job(ctx, v, "mountain_car", backend, algorithm);
-}
-
-// --- Figs. 6-7: inverted pendulum, per backend ------------------------------------------------------
-// The pendulum claims on `backend`; each applies when CIPG-RRC ran there.
+// the claims of the paper's three tasks on one backend
 std::vector<Claim> pendulum_claims(const std::string& backend) {
-  const std::string tag = " [" + backend + "]";
-  auto on = [&](BackendCheck check) { return when_ran("pendulum", backend, check); };
+  const std::string tag = " [" + backend + "]", key = backend == "analytic" ? "" : "-" + backend;
   return {
-      {"Fig. 6" + tag, "CIPG-RRC balances about 2800 steps on average after 30 iterations", "about 2800",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const std::vector<double> runs = metric_runs(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::mean_steps);
-         return judged_after(fmt_mean_iqm(runs), task_iterations(ctx, "pendulum"), 30,
-                             about(mean_interval(runs).mean, 2800));
-       })},
-      {"Fig. 7" + tag, "CIPG-RRC success rate about 0.9 after 30 iterations", "about 0.9",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const MeanInterval succ = metric_at(pend(ctx, b, v, "cipg-rrc"), 30, &IterationMetrics::success_rate);
-         return judged_after(fmt_mi(succ), task_iterations(ctx, "pendulum"), 30, about(succ.mean, 0.9));
-       })},
-      {"Fig. 7" + tag, "CIPG-RRC's success rate is higher than any other algorithm's",
-       "highest (we require P(CIPG-RRC's run > the other's) > 0.5 against each)",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const int its = task_iterations(ctx, "pendulum");
-         const int at = std::min(its, 30);
-         const std::vector<double> rrc = metric_runs(pend(ctx, b, v, "cipg-rrc"), at, &IterationMetrics::success_rate);
-         std::string all, improvements;
-         bool highest = !rrc.empty();
-         for (const char* a : {"c-pg", "rlstd-pg", "cipg-frrc"}) {
-           const std::vector<double> other = metric_runs(pend(ctx, b, v, a), at, &IterationMetrics::success_rate);
-           append(all, ", ", std::string(a) + " " + fmt(mean_interval(other).mean));
-           append(improvements, "; ", fmt_improvement("cipg-rrc", rrc, a, other));
-           highest = highest && probability_of_improvement(rrc, other) > 0.5;
-         }
-         return judged_after("cipg-rrc " + fmt(mean_interval(rrc).mean) + " vs " + all + "; " + improvements, its, 30,
-                             highest);
-       })},
-      // "better" needs a margin: at least 10% more balancing steps than RLSTD-PG
-      {"Fig. 6" + tag, "CIPG-FRRC and c-PG perform better than RLSTD-PG after 15 iterations",
-       "better (we require at least 10% more steps)",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const int its = task_iterations(ctx, "pendulum");
-         const double rl = metric_mean_over(pend(ctx, b, v, "rlstd-pg"), 15, its, &IterationMetrics::mean_steps);
-         const double fr = metric_mean_over(pend(ctx, b, v, "cipg-frrc"), 15, its, &IterationMetrics::mean_steps);
-         const double cp = metric_mean_over(pend(ctx, b, v, "c-pg"), 15, its, &IterationMetrics::mean_steps);
-         const std::string range = its > 15 ? "iterations 15-" + std::to_string(its) : "iteration 15";
-         auto runs = [&](const char* a) {
-           return metric_runs_over(pend(ctx, b, v, a), 15, its, &IterationMetrics::mean_steps);
-         };
-         return judged_after("mean steps over " + range + ": cipg-frrc " + fmt(fr, 4) + ", c-pg " + fmt(cp, 4) +
-                                 ", rlstd-pg " + fmt(rl, 4) + "; " +
-                                 fmt_improvement("cipg-frrc", runs("cipg-frrc"), "rlstd-pg", runs("rlstd-pg")) + "; " +
-                                 fmt_improvement("c-pg", runs("c-pg"), "rlstd-pg", runs("rlstd-pg")),
-                             its, 15, fr > 1.1 * rl && cp > 1.1 * rl);
-       })},
+      {"fig6-rrc-steps-30" + key, "Fig. 6" + tag, "CIPG-RRC balances about 2800 steps on average after 30 iterations",
+       "about 2800", ClaimKind::learning_curve,
+       {{"CIPG-RRC's mean balancing steps after 30", Region::about(2800, kAboutFactor)}}, "", pendulum_rrc_steps_30},
+      {"fig7-rrc-success-30" + key, "Fig. 7" + tag, "CIPG-RRC success rate about 0.9 after 30 iterations",
+       "about 0.9", ClaimKind::learning_curve,
+       {{"CIPG-RRC's mean success rate after 30", Region::about(0.9, kAboutFactor)}}, "", pendulum_rrc_success_30},
+      {"fig7-rrc-highest" + key, "Fig. 7" + tag, "CIPG-RRC's success rate is higher than any other algorithm's",
+       "highest", ClaimKind::learning_curve,
+       {{"CIPG-RRC's success rate after 30 minus each other's (paired by seed)", Region::above(0)}}, "",
+       pendulum_rrc_highest},
+      {"fig6-better-than-rlstd" + key, "Fig. 6" + tag,
+       "CIPG-FRRC and c-PG perform better than RLSTD-PG after 15 iterations", "better", ClaimKind::learning_curve,
+       {{"mean steps over iterations 15-last of CIPG-FRRC (and c-PG) minus 1.1 x RLSTD-PG's (paired; at least 10% "
+         "more)",
+         Region::above(0)}},
+       "", pendulum_better_than_rlstd},
   };
 }
 
-// --- Figs. 9-10: mountain car, per backend ---------------------------------------------------------
-// The mountain-car claims on `backend`; each applies when CIPG-RRC ran there.
 std::vector<Claim> mountain_car_claims(const std::string& backend) {
-  const std::string tag = " [" + backend + "]";
-  auto on = [&](BackendCheck check) { return when_ran("mountain_car", backend, check); };
+  const std::string tag = " [" + backend + "]", key = backend == "analytic" ? "" : "-" + backend;
   return {
-      {"Figs. 9-10" + tag, "LS-based algorithms need under 800 steps with 100% success after 3 iterations",
-       "< 800 steps, success 1",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         std::string ours;
-         bool ok = true;
-         for (const char* a : {"rlstd-pg", "cipg-rrc", "cipg-frrc"}) {
-           const std::vector<double> steps = metric_runs(car(ctx, b, v, a), 3, &IterationMetrics::mean_steps);
-           const MeanInterval su = metric_at(car(ctx, b, v, a), 3, &IterationMetrics::success_rate);
-           append(ours, "; ", std::string(a) + " steps " + fmt_mean_iqm(steps) + ", success " + fmt_mi(su));
-           ok = ok && mean_interval(steps).mean < 800 && su.mean >= 0.99;
-         }
-         return judged_after(ours, task_iterations(ctx, "mountain_car"), 3, ok);
-       })},
-      {"Fig. 10" + tag, "CIPG-RRC and RLSTD-PG reach success 1 after 2 iterations", "1",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         std::string ours;
-         bool ok = true;
-         for (const char* a : {"cipg-rrc", "rlstd-pg"}) {
-           const MeanInterval su = metric_at(car(ctx, b, v, a), 2, &IterationMetrics::success_rate);
-           append(ours, ", ", std::string(a) + " " + fmt_mi(su));
-           ok = ok && su.mean >= 0.99;
-         }
-         return judged_after(ours, task_iterations(ctx, "mountain_car"), 2, ok);
-       })},
-      {"Figs. 9-10" + tag, "c-PG needs more than 7 iterations to reach about 1200 steps and 93.8% success",
-       "about 1200 steps, 0.938",
-       on([](const ReportContext& ctx, const std::string& b, const std::string& v) -> std::optional<ClaimOutcome> {
-         const std::vector<double> steps = metric_runs(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::mean_steps);
-         const MeanInterval su = metric_at(car(ctx, b, v, "c-pg"), 7, &IterationMetrics::success_rate);
-         const double st7 = mean_interval(steps).mean, su7 = su.mean;
-         return judged_after("after 7 iterations: steps " + fmt_mean_iqm(steps) + ", success " + fmt_mi(su),
-                             task_iterations(ctx, "mountain_car"), 7,
-                             about(st7, 1200) && std::fabs(su7 - 0.938) <= 0.1);
-       })},
+      {"fig9-ls-under-800-3" + key, "Figs. 9-10" + tag,
+       "LS-based algorithms need under 800 steps with 100% success after 3 iterations", "< 800 steps, success 1",
+       ClaimKind::learning_curve,
+       {{"mean steps after 3 (each LS-based algorithm)", Region::below(800)},
+        {"mean success rate after 3", Region::between(kAllSucceed, 1)}},
+       "", car_ls_after_3},
+      {"fig10-success-1-after-2" + key, "Fig. 10" + tag, "CIPG-RRC and RLSTD-PG reach success 1 after 2 iterations",
+       "1", ClaimKind::learning_curve,
+       {{"mean success rate after 2 (each)", Region::between(kAllSucceed, 1)}}, "", car_success_after_2},
+      {"fig9-cpg-after-7" + key, "Figs. 9-10" + tag,
+       "c-PG needs more than 7 iterations to reach about 1200 steps and 93.8% success", "about 1200 steps, 0.938",
+       ClaimKind::learning_curve,
+       {{"c-PG's mean steps after 7", Region::about(1200, kAboutFactor)},
+        {"c-PG's mean success rate after 7 (0.938 +- 0.1)", Region::between(0.938 - 0.1, 1)}},
+       "", car_cpg_after_7},
   };
-}
-
-// --- Table I: training time -------------------------------------------------------------------------
-// CIPG-RRC is the most expensive on `pt.env` and `backend`; applies when c-PG ran there.
-Claim table1_claim(const PaperTime& pt, const std::string& backend) {
-  const std::string env = pt.env;
-  return {"Table I [" + backend + "]", env + ": CIPG-RRC is the most expensive and CIPG-FRRC cheaper than it",
-          "CIPG-RRC / CIPG-FRRC = " + fmt(pt.t[2] / pt.t[3]),
-          [env, backend](const ReportContext& ctx, const std::string& v) -> std::optional<ClaimOutcome> {
-            if (!find_job(ctx, v, env, backend, "c-pg")) return std::nullopt;
-            double t[4];
-            for (int i = 0; i < 4; ++i) t[i] = mean_train_seconds(find_job(ctx, v, env, backend, kAlgorithms[i]));
-            const bool rrc_slowest = t[2] > t[0] && t[2] > t[1] && t[2] > t[3];
-            return judged(
-                "CIPG-RRC / CIPG-FRRC = " + fmt(t[2] / t[3]) + "; RRC slowest: " + (rrc_slowest ? "yes" : "no"),
-                rrc_slowest && t[3] < t[2]);
-          }};
 }
 
 }  // namespace
 
-std::string verdict_text(const ClaimOutcome& outcome) {
-  switch (outcome.verdict) {
-    case Verdict::reproduced:
-      return "reproduced";
-    case Verdict::not_reproduced:
-      return "not reproduced";
-    case Verdict::not_comparable:
-      break;
-  }
-  return "not comparable (" + outcome.why_not_comparable + ")";
+std::string outcome_text(const ClaimOutcome& o) {
+  std::string text;
+  for (const ClaimPart& p : o.parts) text += (text.empty() ? "" : "; ") + p.label + " " + fmt_mi(p.value);
+  if (!o.notes.empty()) text += (text.empty() ? "" : "; ") + o.notes;
+  return text.empty() ? "n/a" : text;
+}
+
+std::string verdict_text(const ClaimOutcome& o) {
+  if (o.verdict == Verdict::not_comparable)
+    return "not comparable" + (o.why_not_comparable.empty() ? std::string() : " (" + o.why_not_comparable + ")");
+  return verdict_name(o.verdict);
+}
+
+std::string regions_text(const Claim& c) {
+  std::string text;
+  for (const ClaimRegion& r : c.regions) text += (text.empty() ? "" : "; ") + r.statistic + " " + r.region.text();
+  if (!c.rule.empty()) text += "; " + c.rule;
+  return text;
 }
 
 std::vector<Claim> paper_claims() {
+  const Region crossing = Region::between(1500, 2500);
   std::vector<Claim> table = {
-      {"Fig. 2", "RLSTD (xi 0.2) and RC (xi 0.2) norms grow with the number of samples", "grow over 0..5000 samples",
-       fig2_norms_grow, true},
-      {"Fig. 2", "RRC and FRRC (xi 1e-4) norms stay flat", "almost invariant", fig2_norms_flat, true},
-      {"Fig. 2", "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight 2n xi, the default)", "k = 2000",
-       fig2_crossing("frrc"), true},
-      {"Fig. 2", "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight xi, read literally)", "k = 2000",
-       fig2_crossing("frrc-literal"), true},
-      {"Fig. 3", "LS-based algorithms' MSE about 0.2 after 4 iterations", "about 0.2", chain_ls_mse_after_4},
-      {"Fig. 3", "c-PG's MSE about 0.7 after 20 iterations", "about 0.7", chain_cpg_mse_after_20},
-      {"Fig. 3", "LS-based algorithms have smaller MSE than c-PG", "smaller", chain_ls_below_cpg},
-      {"Fig. 4", "CIPG-RRC near-optimal after 6 iterations",
-       "near optimal (we require P(optimal action) >= 0.9 in at least 90% of states)", chain_rrc_near_optimal_after_6},
-      {"Fig. 4", "CIPG-RRC's policy is the best of CIPG-RRC, RLSTD-PG and c-PG after 2 iterations",
-       "best (we require P(CIPG-RRC's run > the other's) > 0.5 against each)", chain_rrc_best_after_2},
+      {"fig2-grow", "Fig. 2", "RLSTD (xi 0.2) and RC (xi 0.2) norms grow with the number of samples",
+       "grow over 0..5000 samples", ClaimKind::check,
+       {{"each run's norm at 5000 / at 500 samples, mean over runs", Region::above(1 + kFlatBand)}}, "",
+       [](const ReportContext& ctx, const std::string& v, const Claim& c) {
+         return fig2_norms(ctx, v, c, {"rlstd", "rc"});
+       }},
+      {"fig2-flat", "Fig. 2", "RRC and FRRC (xi 1e-4) norms stay flat", "almost invariant", ClaimKind::check,
+       {{"each run's norm at 5000 / at 500 samples, mean over runs", Region::between(1 - kFlatBand, 1 + kFlatBand)}},
+       "", [](const ReportContext& ctx, const std::string& v, const Claim& c) {
+         return fig2_norms(ctx, v, c, {"rrc", "frrc"});
+       }},
+      {"fig2-cross", "Fig. 2",
+       "RC, RRC and FRRC curves cross near k = 2000 (FRRC weight 2n xi, the default; RC x RRC is exact: both solve "
+       "the same system at k = 1999)",
+       "k = 2000", ClaimKind::check, {{"crossing sample of the mean curves", crossing}}, "",
+       fig2_crossing({"rrc", "frrc"})},
+      {"fig2-cross-literal", "Fig. 2",
+       "RC and FRRC cross near k = 2000 with FRRC's weight xi read literally (a ridge 2n times weaker: it cannot "
+       "cross)",
+       "k = 2000", ClaimKind::diagnostic, {{"crossing sample of the mean curves", crossing}}, "",
+       fig2_crossing({"frrc-literal"})},
+      {"fig3-ls-mse-4", "Fig. 3", "LS-based algorithms' MSE about 0.2 after 4 iterations", "about 0.2",
+       ClaimKind::learning_curve,
+       {{"mean MSE after 4 (each LS-based algorithm)", Region::about(0.2, kAboutFactor)}}, "", chain_ls_mse_after_4},
+      {"fig3-cpg-mse-20", "Fig. 3", "c-PG's MSE about 0.7 after 20 iterations", "about 0.7",
+       ClaimKind::learning_curve, {{"c-PG's mean MSE after 20", Region::about(0.7, kAboutFactor)}}, "",
+       chain_cpg_mse_after_20},
+      {"fig3-ls-below-cpg", "Fig. 3", "LS-based algorithms have smaller MSE than c-PG", "smaller",
+       ClaimKind::learning_curve,
+       {{"c-PG's MSE minus each LS-based algorithm's after the last iteration (paired by seed)", Region::above(0)}},
+       "", chain_ls_below_cpg},
+      {"fig4-rrc-near-optimal-6", "Fig. 4", "CIPG-RRC near-optimal after 6 iterations", "near optimal",
+       ClaimKind::learning_curve, {{"mean P(optimal action given s) after 6, per state", Region::between(0.9, 1)}},
+       "in at least 90% of the states", chain_rrc_near_optimal_after_6},
+      {"fig4-rrc-best-2", "Fig. 4", "CIPG-RRC's policy is the best of CIPG-RRC, RLSTD-PG and c-PG after 2 iterations",
+       "best", ClaimKind::learning_curve,
+       {{"CIPG-RRC's mean over states of P(optimal action) after 2 minus each other's (paired)", Region::above(0)}},
+       "", chain_rrc_best_after_2},
   };
-  auto add = [&](std::vector<Claim> claims) {
-    for (auto& c : claims) table.push_back(std::move(c));
-  };
-  for (auto& c : table) c.task = c.figure == "Fig. 2" ? "" : "chain";
-  for (auto& c : table) c.backend = c.task.empty() ? "" : "analytic";
-  auto add_on = [&](std::vector<Claim> claims, const char* task, const char* backend) {
-    for (auto& c : claims) {
-      c.task = task;
-      c.backend = backend;
+  for (auto& c : table) {
+    c.task = c.figure == "Fig. 2" ? "" : "chain";
+    c.backend = c.task.empty() ? "" : "analytic";
+  }
+  table[4].last_iteration = 4;
+  table[5].last_iteration = 20;
+  table[6].last_iteration = 20;
+  table[7].last_iteration = 6;
+  table[8].last_iteration = 2;
+  auto add_on = [&](std::vector<Claim> claims, const char* task, const char* backend, std::vector<int> last) {
+    for (size_t i = 0; i < claims.size(); ++i) {
+      claims[i].task = task;
+      claims[i].backend = backend;
+      claims[i].last_iteration = last[i];
+      table.push_back(std::move(claims[i]));
     }
-    add(std::move(claims));
   };
-  for (const char* backend : {"analytic", "bullet"}) add_on(pendulum_claims(backend), "pendulum", backend);
-  for (const char* backend : {"analytic", "box2d"}) add_on(mountain_car_claims(backend), "mountain_car", backend);
-  for (const PaperTime& pt : paper_table1())
-    for (const char* backend : kBackends) add_on({table1_claim(pt, backend)}, pt.env, backend);
+  for (const char* backend : {"analytic", "bullet"}) add_on(pendulum_claims(backend), "pendulum", backend, {30, 30, 30, 30});
+  for (const char* backend : {"analytic", "box2d"}) add_on(mountain_car_claims(backend), "mountain_car", backend, {3, 2, 7});
+  // Table I: what the paper's own seconds say, per task (chain: only the digits that are legible)
+  for (const char* backend : kBackends) {
+    const std::string tag = " [" + std::string(backend) + "]", key = std::string(backend) == "analytic" ? "" : std::string("-") + backend;
+    const Region more = Region::above(0);
+    const std::vector<ClaimRegion> regions = {{"paired difference of training CPU seconds per run", more}};
+    add_on({{"table1-chain" + key, "Table I" + tag,
+             "chain: CIPG-FRRC is the cheapest (the legible digits: c-PG 5.x, RLSTD-PG 5.x, CIPG-RRC 5.27, CIPG-FRRC "
+             "3.685 s; c-PG and RLSTD-PG read about 5.5 and 5.9 s, above CIPG-RRC, so the paper does not claim "
+             "CIPG-RRC is the most expensive there)",
+             "3.685 s, the smallest", ClaimKind::check, regions, "each of the other three minus CIPG-FRRC",
+             costs_more({{"c-pg", "cipg-frrc"}, {"rlstd-pg", "cipg-frrc"}, {"cipg-rrc", "cipg-frrc"}})}},
+           "chain", backend, {0});
+    for (const PaperTime& pt : paper_table1()) {
+      if (std::string(pt.env) == "chain") continue;
+      add_on({{"table1-" + std::string(pt.env) + key, "Table I" + tag,
+               std::string(pt.env) + ": CIPG-RRC is the most expensive and CIPG-FRRC cheaper than it",
+               fmt(pt.t[0], 4) + " / " + fmt(pt.t[1], 4) + " / " + fmt(pt.t[2], 5) + " / " + fmt(pt.t[3], 4) +
+                   " s (c-PG / RLSTD-PG / CIPG-RRC / CIPG-FRRC)",
+               ClaimKind::check,
+               {{"paired difference of training CPU seconds per run", more}}, "CIPG-RRC minus each of the other three",
+               costs_more({{"cipg-rrc", "c-pg"}, {"cipg-rrc", "rlstd-pg"}, {"cipg-rrc", "cipg-frrc"}})}},
+             pt.env, backend, {0});
+    }
+  }
   return table;
 }
 
-std::vector<EvaluatedClaim> evaluate_claims(const std::vector<Claim>& table, const ReportContext& ctx) {
+std::vector<EvaluatedClaim> evaluate_claims(const std::vector<Claim>& table, const ReportContext& ctx,
+                                            const std::vector<std::string>& variants) {
   std::vector<EvaluatedClaim> out;
   for (const Claim& c : table) {
     EvaluatedClaim e{&c, {}};
     bool any = false;
-    for (const Reading& r : paper_readings()) {
-      e.outcomes.push_back(c.check(ctx, reading_variant(r)));
+    for (const std::string& v : variants) {
+      e.outcomes.push_back(c.check(ctx, v, c));
       any = any || e.outcomes.back().has_value();
     }
     if (any) out.push_back(std::move(e));

@@ -154,6 +154,11 @@ Fig2Result run_fig2(const Fig2Params& p, const ParamMap& env_params, int threads
     curve.xi = list[c].xi;
     for (const auto& run : per_run)
       if (!run[c].empty() && !std::isfinite(run[c].back().first)) ++curve.diverged_runs;
+    for (const auto& run : per_run) {
+      std::vector<double> norms;
+      for (int i = 0; i < records; ++i) norms.push_back(run[c][static_cast<size_t>(i)].first);
+      curve.theta_runs.push_back(std::move(norms));
+    }
     for (int i = 0; i < records; ++i) {
       std::vector<double> theta, rho;
       for (const auto& run : per_run) {

@@ -39,6 +39,7 @@ struct NormCurve {
   std::string critic;  ///< "rlstd", "rc", "rrc", "frrc" (weight 2n xi), "frrc-literal" (weight xi)
   double xi = 0;
   std::vector<MeanInterval> theta_norm, rho_norm;
+  std::vector<std::vector<double>> theta_runs;  ///< ||theta|| per run (outer) and recorded sample count (inner); NaN after a fault
   int diverged_runs = 0;
 };
 

@@ -7,6 +7,7 @@
 #include "core/io.h"
 #include "core/version.h"
 #include "paper/claims.h"
+#include "paper/counts.h"
 #include "paper/readings.h"
 
 namespace cipg {
@@ -65,41 +66,74 @@ constexpr const char* kStyle = R"(body{font-family:"DejaVu Sans",Helvetica,Arial
 h1{font-size:1.6em;margin-bottom:.2em}h2{margin-top:1.6em;border-bottom:1px solid #ccd;padding-bottom:.2em}
 .meta{color:#555a66;font-size:.92em}
 table{border-collapse:collapse;font-size:.86em}th,td{border:1px solid #ccd;padding:.3em .5em;vertical-align:top;text-align:left}
-th{background:#eef0f5}td.reproduced{background:#e3f3e3}td.not{background:#fbe7e4}td.na{background:#f4f4f4;color:#555}
+th{background:#eef0f5}.reproduced{background:#e3f3e3}.inconclusive{background:#fdf3d6}.not{background:#fbe7e4}td.na{background:#f4f4f4;color:#555}
 .grid{display:flex;flex-wrap:wrap;gap:1.2em}figure{margin:0;max-width:30em}figure img,figure video{width:100%;border:1px solid #dde}
 figcaption{font-size:.88em;color:#444}
 )";
 
+// the CSS class of a verdict cell: one per state, so the page shows the three verdicts apart
+const char* verdict_class(const std::optional<ClaimOutcome>& o) {
+  if (!o) return "na";
+  switch (o->verdict) {
+    case Verdict::reproduced:
+      return "reproduced";
+    case Verdict::inconclusive:
+      return "inconclusive";
+    case Verdict::not_reproduced:
+      return "not";
+    case Verdict::not_comparable:
+      break;
+  }
+  return "na";
+}
+
+void verdict_cell(std::ostream& page, const std::optional<ClaimOutcome>& o) {
+  page << "<td class=\"" << verdict_class(o) << "\">";
+  if (o)
+    page << "<b>" << html(verdict_text(*o)) << "</b><br>" << html(outcome_text(*o));
+  else
+    page << "not run under this reading";
+  page << "</td>";
+}
+
 void write_verdict_table(std::ostream& page, const ReportContext& ctx) {
   const auto& readings = paper_readings();
   const std::vector<Claim> table = paper_claims();
-  const std::vector<EvaluatedClaim> claims = evaluate_claims(table, ctx);
+  std::vector<std::string> variants;
+  for (const Reading& r : readings) variants.push_back(reading_variant(r));
+  const std::vector<EvaluatedClaim> claims = evaluate_claims(table, ctx, variants);
+  const ReadingCounts counts = count_readings(claims);
   page << "<h2 id=\"verdicts\">Verdicts</h2>\n<p>Each claim of the paper beside our value under every reading of "
-          "the paper's unstated choices (REPORT.md explains the readings and the rules).</p>\n<table>\n<tr><th>figure"
-          "</th><th>paper's claim</th><th>paper</th>";
+          "the paper's unstated choices, decided by its 95% interval against the region that supports the claim: "
+          "<span class=\"reproduced\">reproduced</span> (inside), <span class=\"inconclusive\">inconclusive</span> "
+          "(straddling), <span class=\"not\">not reproduced</span> (outside). REPORT.md explains the readings and the "
+          "rules.</p>\n<table>\n<tr><th>figure</th><th>paper's claim</th><th>paper</th><th>region (decides)</th>";
   for (const Reading& r : readings) page << "<th>" << html(r.title) << "</th>";
   page << "</tr>\n";
-  std::vector<int> reproduced(readings.size()), run(readings.size());
   for (const EvaluatedClaim& e : claims) {
+    if (e.claim->kind != ClaimKind::learning_curve) continue;
     page << "<tr><td>" << html(e.claim->figure) << "</td><td>" << html(e.claim->claim) << "</td><td>"
-         << html(e.claim->paper) << "</td>";
-    for (size_t r = 0; r < readings.size(); ++r) {
-      const auto& o = e.outcomes[r];
-      if (!o) {
-        page << "<td class=\"na\">not run under this reading</td>";
-        continue;
-      }
-      ++run[r];
-      const bool ok = o->verdict == Verdict::reproduced;
-      reproduced[r] += ok ? 1 : 0;
-      const char* cls = ok ? "reproduced" : o->verdict == Verdict::not_reproduced ? "not" : "na";
-      page << "<td class=\"" << cls << "\">" << html(o->ours) << ": <b>" << html(verdict_text(*o)) << "</b></td>";
-    }
+         << html(e.claim->paper) << "</td><td>" << html(regions_text(*e.claim)) << "</td>";
+    for (size_t r = 0; r < readings.size(); ++r) verdict_cell(page, e.outcomes[r]);
     page << "</tr>\n";
   }
-  page << "<tr><th colspan=\"3\">claims reproduced</th>";
-  for (size_t r = 0; r < readings.size(); ++r) page << "<th>" << reproduced[r] << " of " << run[r] << "</th>";
-  page << "</tr>\n</table>\n";
+  page << "<tr><th colspan=\"4\">reproduced / inconclusive / not reproduced (of comparable)</th>";
+  for (size_t r = 0; r < readings.size(); ++r) {
+    const VerdictCounts& c = counts.all[r];
+    page << "<th>" << c.reproduced << " / " << c.inconclusive << " / " << c.not_reproduced << " of " << c.comparable()
+         << "</th>";
+  }
+  page << "</tr>\n</table>\n<h3>Checks and diagnostics (reading-independent, counted apart)</h3>\n<table>\n"
+          "<tr><th>figure</th><th>check</th><th>paper</th><th>region (decides)</th><th>verdict</th></tr>\n";
+  for (const EvaluatedClaim& e : claims) {
+    if (e.claim->kind == ClaimKind::learning_curve) continue;
+    page << "<tr><td>" << html(e.claim->figure) << "</td><td>"
+         << html((e.claim->kind == ClaimKind::diagnostic ? "diagnostic: " : "") + e.claim->claim) << "</td><td>"
+         << html(e.claim->paper) << "</td><td>" << html(regions_text(*e.claim)) << "</td>";
+    verdict_cell(page, e.outcomes[0]);
+    page << "</tr>\n";
+  }
+  page << "</table>\n";
 }
 
 void write_figure(std::ostream& page, const fs::path& out, const std::string& png) {

@@ -21,6 +21,10 @@ struct ReproduceProfile {
   bool ablations = true;       ///< run the OPEN-choice ablations
   int ablation_runs = 10;
   int ablation_episodes = 20;
+  bool sensitivity = true;     ///< run the sensitivity variants (paper/sensitivity.h)
+  int sensitivity_runs = 10;   ///< runs of a sensitivity row at the sensitivity scale
+  int sensitivity_episodes = 20;  ///< evaluation episodes of a sensitivity row at the sensitivity scale
+  int count_resamples = 100;   ///< bootstrap resamples of the runs behind the counts' uncertainty (0: none)
 
   /// Iterations of `task` under this profile.
   int task_iterations(const Task& task) const;

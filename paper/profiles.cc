@@ -1,5 +1,6 @@
 #include "paper/profiles.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "experiments/plot.h"
@@ -63,11 +64,12 @@ std::vector<std::string> write_performance_profiles(const ReportContext& ctx) {
       for (const char* a : kAlgorithms) {
         const std::vector<double> scores =
             metric_runs(find_job(ctx, v, p.task, "analytic", a), it, &IterationMetrics::mean_steps);
-        most = std::max(most, static_cast<int>(scores.size()));
+        most = std::max(most, static_cast<int>(std::count_if(scores.begin(), scores.end(),
+                                                             [](double x) { return std::isfinite(x); })));
         const std::vector<MeanInterval> prof = performance_profile(scores, taus, p.side);
         Series s;
         s.title = a;
-        for (size_t i = 0; i < taus.size() && !scores.empty(); ++i) {
+        for (size_t i = 0; i < taus.size() && std::isfinite(prof.empty() ? 0.0 : prof[0].mean); ++i) {
           s.x.push_back(taus[i]);
           s.y.push_back(prof[i].mean);
           s.lo.push_back(prof[i].low);
@@ -103,7 +105,7 @@ void write_profile_section(std::ostream& md, const ReportContext& ctx) {
         const std::vector<double> scores =
             metric_runs(find_job(ctx, v, p.task, "analytic", a), it, &IterationMetrics::mean_steps);
         md << " | "
-           << (scores.empty() ? std::string("n/a") : fmt_mi(performance_profile(scores, {p.paper}, p.side)[0], 2));
+           << fmt_mi(performance_profile(scores, {p.paper}, p.side)[0], 2);
       }
       md << " |\n";
     }

@@ -18,6 +18,13 @@ const std::vector<Reading>& paper_readings() {
        "beta_clock = iteration, eval_greedy = true",
        {{"beta_clock", "iteration"}, {"eval_greedy", "true"}},
        false},
+      // t restarts with the critic at every iteration (also admissible under eq. 10); with stochastic
+      // evaluation it is a row of the sensitivity section (the car), not a whole reading
+      {"restart-clock-greedy",
+       "restart clock (beta_t by sample since the iteration began), greedy evaluation",
+       "beta_clock = restart, eval_greedy = true",
+       {{"beta_clock", "restart"}, {"eval_greedy", "true"}},
+       false},
   };
   return readings;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The readings of the paper's unstated or garbled choices that change its headline results: the
-// actor's step-size clock (Alg. 1 counts beta_t by sample; eq. 30 is garbled) and the evaluation
-// policy (never stated). `cipg reproduce` runs the main experiments once per reading and REPORT.md
+// actor's step-size clock (Alg. 1 counts beta_t by sample; eq. 30 is garbled: by sample, by
+// iteration, or by sample restarted at every iteration) and the evaluation policy (never stated). `cipg reproduce` runs the main experiments once per reading and REPORT.md
 // gives every claim's number under each (docs/reading.md).
 
 #include <string>

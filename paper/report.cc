@@ -16,9 +16,12 @@
 #include "core/version.h"
 #include "paper/ablations.h"
 #include "paper/claims.h"
+#include "paper/counts.h"
+#include "paper/numbers.h"
 #include "paper/profiles.h"
 #include "paper/readings.h"
 #include "paper/report_data.h"
+#include "paper/sensitivity.h"
 
 namespace cipg {
 namespace {
@@ -88,94 +91,173 @@ void write_header(std::ostream& md, const ReportContext& ctx) {
      << " reused from an earlier interrupted invocation\n\n";
 }
 
-// "ours: verdict" for one reading's cell of the verdict table
-std::string cell(const std::optional<ClaimOutcome>& o) {
-  return o ? o->ours + ": **" + verdict_text(*o) + "**" : std::string("not run under this reading");
+std::string counts_text(const VerdictCounts& c) {
+  return std::to_string(c.reproduced) + " / " + std::to_string(c.inconclusive) + " / " +
+         std::to_string(c.not_reproduced) + " of " + std::to_string(c.comparable()) +
+         (c.not_comparable ? " (" + std::to_string(c.not_comparable) + " not comparable)" : "");
 }
 
-bool is_reproduced(const std::optional<ClaimOutcome>& o) { return o && o->verdict == Verdict::reproduced; }
-
-// How many claims each reading reproduces, over the claims every reading was run on (the greedy
-// readings skip the physics backends, so counting all claims would favour the others).
-struct ReadingCounts {
-  std::vector<int> reproduced, run;          ///< per reading: reproduced and evaluated, among the common claims
-  std::vector<int> reproduced_all, run_all;  ///< per reading, over every claim it was run on
-  int best = -1;                             ///< index of the reading with strictly the most reproduced, else -1
-};
-
-ReadingCounts count_readings(const std::vector<EvaluatedClaim>& claims) {
-  const size_t nr = paper_readings().size();
-  ReadingCounts c{std::vector<int>(nr), std::vector<int>(nr), std::vector<int>(nr), std::vector<int>(nr), -1};
-  for (const auto& e : claims) {
-    bool everywhere = true;
-    for (const auto& o : e.outcomes) everywhere = everywhere && o.has_value();
-    for (size_t r = 0; r < nr; ++r) {
-      if (!e.outcomes[r]) continue;
-      c.run_all[r]++;
-      c.reproduced_all[r] += is_reproduced(e.outcomes[r]) ? 1 : 0;
-      if (!everywhere) continue;
-      c.run[r]++;
-      c.reproduced[r] += is_reproduced(e.outcomes[r]) ? 1 : 0;
-    }
-  }
-  int top = -1, ties = 0;
-  for (size_t r = 0; r < nr; ++r) {
-    if (top < 0 || c.reproduced[r] > c.reproduced[static_cast<size_t>(top)]) {
-      top = static_cast<int>(r);
-      ties = 0;
-    } else if (c.reproduced[r] == c.reproduced[static_cast<size_t>(top)]) {
-      ++ties;
-    }
-  }
-  c.best = ties == 0 ? top : -1;
-  return c;
+// The quantiles of the resampled counts: "median [5%, 95%]"
+std::string resampled_text(std::vector<int> counts) {
+  if (counts.empty()) return "n/a";
+  std::sort(counts.begin(), counts.end());
+  auto at = [&](double q) { return counts[static_cast<size_t>(q * static_cast<double>(counts.size() - 1) + 0.5)]; };
+  return std::to_string(at(0.5)) + " [" + std::to_string(at(0.05)) + ", " + std::to_string(at(0.95)) + "]";
 }
 
-void write_verdicts(std::ostream& md, const std::vector<EvaluatedClaim>& claims, const ReportContext& ctx) {
+// the verdicts of every part of an outcome as numbers.md entries
+void record_outcome(GeneratedNumbers& numbers, const std::string& key, const std::string& what,
+                    const std::optional<ClaimOutcome>& o) {
+  if (!o) return;
+  numbers.add(key, verdict_text(*o), what + ": verdict");
+  for (const ClaimPart& p : o->parts) {
+    numbers.add(key + "." + key_of(p.label), fmt_mi(p.value), what + ": " + p.label);
+    numbers.add(key + "." + key_of(p.label) + ".mean", fmt(p.value.mean), what + ": " + p.label + " (mean)");
+  }
+}
+
+void write_verdicts(std::ostream& md, const std::vector<Claim>& table, const std::vector<EvaluatedClaim>& claims,
+                    const ReportContext& ctx, GeneratedNumbers& numbers) {
   const auto& readings = paper_readings();
   const ReadingCounts counts = count_readings(claims);
   md << "## Verdicts\n\n"
-        "The paper leaves two choices unstated or garbled that decide its results (docs/reading.md): the clock of the "
-        "actor's step size beta_t (Alg. 1 lines 6 and 10 count it by sample; eq. 30 is garbled) and whether the "
-        "learned policy is evaluated greedily. The main experiments run under each reading below with the same "
-        "protocol and seeds; every claim is judged under each. Rules: \"about x\" means within a factor 1.5 of x; "
-        "values are means over runs with 95% percentile-bootstrap intervals of the mean in brackets "
-        "(docs/statistics.md); diverged runs are excluded and listed below.\n\n"
-        "| reading | settings | claims reproduced (of those run under every reading) | over every claim it ran |\n"
-        "|---|---|---|---|\n";
-  for (size_t r = 0; r < readings.size(); ++r)
-    md << "| " << readings[r].id << " | " << readings[r].settings << " | " << counts.reproduced[r] << " of "
-       << counts.run[r] << " | " << counts.reproduced_all[r] << " of " << counts.run_all[r]
-       << (readings[r].physics || ctx.backend != "physics" ? "" : " (analytic only)") << " |\n";
-  // the two headline columns are the text as written and the iteration clock; a third names the
-  // reading that reproduces the most claims when that is neither
-  std::vector<size_t> columns = {0, 1};
-  if (counts.best > 1) columns.push_back(static_cast<size_t>(counts.best));
+        "The paper leaves choices unstated or garbled that decide its results (docs/reading.md): the clock of the "
+        "actor's step size beta_t (Alg. 1 lines 6 and 10 count it by sample; eq. 30 is garbled; counting iterations, "
+        "or samples since the iteration began, also meets eq. 10) and whether the learned policy is evaluated "
+        "greedily. The main experiments run under each reading below with the same protocol and seeds, and every "
+        "claim is judged under each.\n\n"
+        "**Rule.** Each claim names a statistic of our runs and the region of its values that supports the claim "
+        "(the region column of the tables below, the same data that decides). The statistic's 95% interval inside "
+        "the region: **reproduced**; no value in common with it: **not reproduced**; straddling its edge: "
+        "**inconclusive**. \"About x\" is the region [x / 1.5, 1.5 x]. Means over runs carry studentized bootstrap "
+        "intervals; comparisons of two algorithms are paired differences over the runs that share a seed "
+        "(docs/statistics.md has both and their coverage at 5, 10 and 20 runs). A claim of several statistics is "
+        "reproduced when all are, not reproduced when any is not. Claims whose profile ran too few iterations are "
+        "not comparable and count in no denominator. Diverged runs are excluded and listed below.\n\n"
+        "| reading | settings | learning-curve claims reproduced / inconclusive / not reproduced (run under every "
+        "reading) | over every claim it ran |\n|---|---|---|---|\n";
+  for (size_t r = 0; r < readings.size(); ++r) {
+    md << "| " << readings[r].id << " | " << readings[r].settings << " | " << counts_text(counts.common[r]) << " | "
+       << counts_text(counts.all[r]) << (readings[r].physics || ctx.backend != "physics" ? "" : " (analytic only)")
+       << " |\n";
+    const std::string key = "count." + readings[r].id;
+    numbers.add(key + ".reproduced", std::to_string(counts.common[r].reproduced),
+                readings[r].id + ": learning-curve claims reproduced");
+    numbers.add(key + ".inconclusive", std::to_string(counts.common[r].inconclusive),
+                readings[r].id + ": learning-curve claims inconclusive");
+    numbers.add(key + ".not-reproduced", std::to_string(counts.common[r].not_reproduced),
+                readings[r].id + ": learning-curve claims not reproduced");
+    numbers.add(key + ".comparable", std::to_string(counts.common[r].comparable()),
+                readings[r].id + ": learning-curve claims with a verdict (the denominator)");
+  }
   md << "\n";
-  if (counts.best >= 0)
-    md << "The reading that reproduces the most claims is **" << readings[static_cast<size_t>(counts.best)].id << "** ("
-       << readings[static_cast<size_t>(counts.best)].settings << ").";
+  std::string most;
+  for (size_t r : counts.most) most += (most.empty() ? "" : ", ") + readings[r].id;
+  if (counts.most.size() == 1)
+    md << "The reading that reproduces the most learning-curve claims is **" << most << "**.";
   else
-    md << "No single reading reproduces the most claims (a tie).";
-  md << " Claims on Fig. 2 do not depend on either choice (no actor, no evaluation), so their verdict is the same "
-        "under every reading.\n\n| figure | paper's claim | paper";
-  for (size_t r : columns)
-    md << " | " << (r == static_cast<size_t>(counts.best) && r > 1 ? "most claims: " : "") << readings[r].title;
-  md << " | reproduced under |\n|---|---|---";
-  for (size_t i = 0; i < columns.size(); ++i) md << "|---";
-  md << "|---|\n";
+    md << "No single reading reproduces the most learning-curve claims: **" << most << "** tie with "
+       << counts.common[counts.most.front()].reproduced << " each.";
+  numbers.add("count.most", most, "the reading(s) with the most reproduced learning-curve claims");
+  // the checks and the diagnostics are judged once, on the as-written experiments
+  VerdictCounts checks;
+  for (const auto& e : claims)
+    if (e.claim->kind == ClaimKind::check && e.outcomes[0]) checks.add(e.outcomes[0]->verdict);
+  md << " Apart from them, the reading-independent checks (Fig. 2's norms and crossing, Table I's costs; they "
+        "follow from the regularisation algebra and the O(n^3) against O(n^2) updates, so they can hardly fail): "
+     << counts_text(checks) << " reproduced / inconclusive / not reproduced.\n\n";
+  numbers.add("checks.counts", counts_text(checks), "checks: reproduced / inconclusive / not reproduced of comparable");
+
+  // uncertainty of the counts
+  const int resamples = ctx.profile.count_resamples;
+  if (resamples > 0) {
+    const CountUncertainty u = resample_counts(ctx, table, claims, resamples, ctx.seed, ctx.threads);
+    md << "### Uncertainty of the counts\n\nThe counts are themselves estimates from " << ctx.profile.runs
+       << " runs. On " << resamples
+       << " bootstrap resamples of the runs (drawn with replacement, the same run indices for every experiment, so "
+          "runs that share a seed stay paired), every learning-curve claim is judged again by the same rules:\n\n"
+          "| reading | reproduced on the runs | on the resamples: median [5%, 95%] |\n|---|---|---|\n";
+    for (size_t r = 0; r < readings.size(); ++r) {
+      md << "| " << readings[r].id << " | " << counts.common[r].reproduced << " | " << resampled_text(u.reproduced[r])
+         << " |\n";
+      numbers.add("count." + readings[r].id + ".reproduced.resampled", resampled_text(u.reproduced[r]),
+                  readings[r].id + ": reproduced on the bootstrap resamples, median [5%, 95%]");
+    }
+    md << "\n";
+    if (u.flips.empty()) {
+      md << "No claim's verdict changes on more than 10% of the resamples.\n\n";
+    } else {
+      md << "Claims whose verdict differs from the one on the runs themselves on more than 10% of the resamples "
+            "(they may flip under another master seed):\n\n| claim | reading | verdict on the runs | resamples "
+            "reproduced / inconclusive / not reproduced |\n|---|---|---|---|\n";
+      for (const auto& f : u.flips) {
+        md << "| " << f.claim->figure << ": " << f.claim->claim << " | " << readings[f.reading].id << " | "
+           << verdict_name(f.observed) << " | " << fmt(f.fraction[0], 2) << " / " << fmt(f.fraction[1], 2) << " / "
+           << fmt(f.fraction[2], 2) << " |\n";
+        numbers.add("flip." + f.claim->id + "." + readings[f.reading].id,
+                    fmt(f.fraction[0], 2) + " / " + fmt(f.fraction[1], 2) + " / " + fmt(f.fraction[2], 2),
+                    f.claim->id + " under " + readings[f.reading].id +
+                        ": share of resamples reproduced / inconclusive / not reproduced");
+      }
+      md << "\n";
+    }
+  }
+
+  // the verdict of every learning-curve claim under every reading
+  md << "### Learning-curve claims\n\n| figure | paper's claim | paper | region (decides)";
+  for (const Reading& r : readings) md << " | " << r.id;
+  md << " | reproduced under |\n|---|---|---|---";
+  for (size_t i = 0; i <= readings.size(); ++i) md << "|---";
+  md << "|\n";
   for (const auto& e : claims) {
-    md << "| " << e.claim->figure << " | " << e.claim->claim << " | " << e.claim->paper;
-    for (size_t r : columns)
-      md << " | " << (e.claim->reading_independent && r > 0 ? "as written" : cell(e.outcomes[r]));
+    if (e.claim->kind != ClaimKind::learning_curve) continue;
+    md << "| " << e.claim->figure << " | " << e.claim->claim << " | " << e.claim->paper << " | "
+       << regions_text(*e.claim);
     std::string under;
-    for (size_t r = 0; r < readings.size(); ++r)
-      if (is_reproduced(e.outcomes[r])) under += (under.empty() ? "" : ", ") + readings[r].id;
+    for (size_t r = 0; r < readings.size(); ++r) {
+      const auto& o = e.outcomes[r];
+      md << " | " << (o ? verdict_text(*o) : std::string("not run"));
+      if (o && o->verdict == Verdict::reproduced) under += (under.empty() ? "" : ", ") + readings[r].id;
+      record_outcome(numbers, "claim." + e.claim->id + "." + readings[r].id, e.claim->id + " under " + readings[r].id,
+                     o);
+    }
     md << " | " << (under.empty() ? "none" : under) << " |\n";
   }
-  md << "| **claims reproduced** | | |";
-  for (size_t r : columns) md << " **" << counts.reproduced_all[r] << " of " << counts.run_all[r] << "** |";
-  md << " |\n\n";
+  md << "| **reproduced / inconclusive / not reproduced** | | |";
+  for (size_t r = 0; r < readings.size(); ++r) md << " | **" << counts_text(counts.all[r]) << "**";
+  md << " | |\n\n";
+
+  md << "Our numbers behind each verdict (value [95% interval]; the paired notes are descriptive and do not "
+        "decide):\n\n";
+  for (size_t r = 0; r < readings.size(); ++r) {
+    md << "#### " << readings[r].title << " (" << readings[r].id << ")\n\n| figure | paper's claim | ours | verdict "
+          "|\n|---|---|---|---|\n";
+    for (const auto& e : claims) {
+      if (e.claim->kind != ClaimKind::learning_curve || !e.outcomes[r]) continue;
+      md << "| " << e.claim->figure << " | " << e.claim->claim << " | " << outcome_text(*e.outcomes[r]) << " | **"
+         << verdict_text(*e.outcomes[r]) << "** |\n";
+    }
+    md << "\n";
+  }
+
+  for (ClaimKind kind : {ClaimKind::check, ClaimKind::diagnostic}) {
+    const bool check = kind == ClaimKind::check;
+    md << (check ? "### Checks (reading-independent)\n\nJudged once, on the as-written experiments (Fig. 2 has no "
+                   "actor and no evaluation; the costs follow from the updates' complexity). Counted apart from the "
+                   "claims.\n\n"
+                 : "### Diagnostics (never counted)\n\nShown for what they explain, not as claims: they cannot hold by "
+                   "construction.\n\n")
+       << "| figure | " << (check ? "check" : "diagnostic") << " | paper | region (decides) | ours | verdict "
+       << "|\n|---|---|---|---|---|---|\n";
+    for (const auto& e : claims) {
+      if (e.claim->kind != kind) continue;
+      md << "| " << e.claim->figure << " | " << e.claim->claim << " | " << e.claim->paper << " | "
+         << regions_text(*e.claim) << " | " << (e.outcomes[0] ? outcome_text(*e.outcomes[0]) : "not run") << " | **"
+         << (e.outcomes[0] ? verdict_text(*e.outcomes[0]) : "not run") << "** |\n";
+      record_outcome(numbers, (check ? "check." : "diagnostic.") + e.claim->id, e.claim->id, e.outcomes[0]);
+    }
+    md << "\n";
+  }
 }
 
 // The evaluation policy is the paper's silence too: per task, the success rate at the paper's
@@ -309,20 +391,74 @@ void write_fig2_numbers(std::ostream& md, const ReportContext& ctx) {
 
 void write_open_choices(std::ostream& md) {
   md << "## OPEN choices used (docs/reading.md)\n\n"
-        "| choice | value here |\n|---|---|\n"
-        "| chain reward timing | entered (r_{t+1} = r(s_{t+1})) |\n"
-        "| chain feature width sigma | 4 |\n"
-        "| FRRC weight per update | 2n xi, the paper's Fig. 2 argument (Fig. 2 and an ablation also show literal xi) "
-        "|\n"
-        "| psi policy | the actor's current u |\n"
-        "| actor step-size clock (eq. 30 garbled) | every reading above: t = global sample count (as written) or "
-        "completed iterations |\n"
-        "| evaluation policy | every reading above: stochastic Gibbs policy or greedy |\n"
-        "| critic xi on the pendulum and the car (the paper gives xi for Figs. 2-4 only) | 1e-4 (CIPG, c-PG), 1 "
-        "(RLSTD-PG); the car's CIPG critics also with 1e-6 (ablation) |\n"
-        "| mountain-car gamma | 0.99 |\n"
-        "| Fig. 2 policy | uniform random |\n"
-        "| TD(0) step size | alpha0 0.1, alpha_c 1000 |\n\n";
+        "Every OPEN choice is a parameter (`cipg run --list-params`); the sensitivity section varies the ones that "
+        "move claims.\n\n"
+        "| choice | value here | varied in |\n|---|---|---|\n"
+        "| chain reward timing | entered (r_{t+1} = r(s_{t+1})) | ablation chain-reward-left |\n"
+        "| chain feature width sigma (`chain_sigma`; the OCR reads 7) | 4 | sensitivity: 2, 3, 5, 7 |\n"
+        "| FRRC weight per update (`critic_frrc_weight`) | 2n xi, the paper's Fig. 2 argument | Fig. 2 (literal xi: "
+        "diagnostic), ablation chain-frrc-literal |\n"
+        "| psi policy (`psi_policy`) | the actor's current u | sensitivity: behaviour u_b (chain, pendulum, car) |\n"
+        "| actor step-size clock (`beta_clock`; eq. 30 garbled) | every reading: samples (as written), iterations, "
+        "samples since the iteration began (restart) | readings; sensitivity: restart, stochastic (car) |\n"
+        "| step-size form beta0 beta_c / (beta_c + t) | the paper's two constants; any exponent of t in (1/2, 1] "
+        "meets eq. 10 as well (a choice) | not varied |\n"
+        "| evaluation policy (`eval_greedy`) | every reading: stochastic Gibbs policy or greedy | readings |\n"
+        "| critic xi on the pendulum and the car (`critic_xi`; the paper gives xi for Figs. 2-4 only) | 1e-4 (CIPG, "
+        "c-PG), 1 (RLSTD-PG) | sensitivity: pendulum 0.01 and 1, car 1e-6 (CIPG) |\n"
+        "| mountain-car gamma (`gamma`) | 0.99 | sensitivity: 0.95 |\n"
+        "| mountain-car position normalisation (`car_position_offset`, `car_position_scale`) | raw x (0, 1); the "
+        "paper says it normalises x to [-1, 1] | sensitivity: -0.35, 0.85 |\n"
+        "| Fig. 2 policy | uniform random | not varied |\n"
+        "| TD(0) step size | alpha0 0.1, alpha_c 1000 | not varied |\n\n";
+}
+
+// Per main reading, the numbers docs/reproduction.md tabulates: each algorithm's mean metrics at
+// the iterations the claims read and after the last iteration, with their studentized intervals.
+void record_metrics(GeneratedNumbers& numbers, const ReportContext& ctx) {
+  struct Probe {
+    const char* task;
+    std::vector<int> iterations;
+    std::vector<std::pair<const char*, double IterationMetrics::*>> metrics;
+  };
+  const Probe probes[] = {
+      {"chain", {4, 6, 20}, {{"mse", &IterationMetrics::mse_vstar}}},
+      {"pendulum", {15, 30}, {{"steps", &IterationMetrics::mean_steps}, {"success", &IterationMetrics::success_rate}}},
+      {"mountain_car",
+       {2, 3, 7, 20},
+       {{"steps", &IterationMetrics::mean_steps}, {"success", &IterationMetrics::success_rate}}},
+  };
+  for (const Reading& r : paper_readings())
+    for (const Probe& p : probes)
+      for (const char* backend : kBackends)
+        for (const char* a : kAlgorithms) {
+          const JobRuns j = find_job(ctx, reading_variant(r), p.task, backend, a);
+          if (!j) continue;
+          for (int it : p.iterations) {
+            if (it > j->spec.iterations) continue;
+            for (const auto& [name, field] : p.metrics) {
+              const Bounds b = std::string(name) == "steps" ? Bounds{0, episode_step_cap(j)}
+                               : std::string(name) == "success" ? Bounds{0, 1}
+                                                                : Bounds{0, std::numeric_limits<double>::infinity()};
+              const std::string key = "metric." + r.id + "." + p.task + (std::string(backend) == "analytic" ? "" : "." + std::string(backend)) +
+                                      "." + a + "." + name + "." + std::to_string(it);
+              const MeanInterval m = studentized_mean_interval(metric_runs(j, it, field), b);
+              numbers.add(key, fmt_mi(m, 4), std::string(a) + " on " + p.task + " (" + backend + "), " + r.id + ": mean " +
+                                                 name + " after " + std::to_string(it) + " [95% studentized interval]");
+              numbers.add(key + ".mean", fmt(m.mean, 4), std::string(a) + " on " + p.task + ", " + r.id + ": mean " +
+                                                             name + " after " + std::to_string(it));
+            }
+          }
+        }
+  // Table I ratios as measured
+  for (const PaperTime& pt : paper_table1())
+    for (const char* backend : kBackends) {
+      const JobRuns rrc = find_job(ctx, "", pt.env, backend, "cipg-rrc"), frrc = find_job(ctx, "", pt.env, backend, "cipg-frrc");
+      if (!rrc || !frrc) continue;
+      numbers.add(std::string("table1.") + pt.env + "." + backend + ".rrc-over-frrc",
+                  fmt(mean_train_seconds(rrc) / mean_train_seconds(frrc)),
+                  std::string("Table I, ") + pt.env + " (" + backend + "): CIPG-RRC / CIPG-FRRC training CPU time");
+    }
 }
 
 void write_diverged(std::ostream& md, const ReportContext& ctx) {
@@ -351,13 +487,16 @@ void write_warnings(std::ostream& md, const ReportContext& ctx) {
 
 void write_report(const ReportContext& ctx) {
   const std::vector<Claim> table = paper_claims();
-  const std::vector<EvaluatedClaim> claims = evaluate_claims(table, ctx);
+  std::vector<std::string> variants;
+  for (const Reading& r : paper_readings()) variants.push_back(reading_variant(r));
+  const std::vector<EvaluatedClaim> claims = evaluate_claims(table, ctx, variants);
   const Table1 table1 = measured_table1(ctx);
   write_file_atomic(ctx.out / "table1.csv", table1.csv);
 
+  GeneratedNumbers numbers;
   std::ostringstream md;
   write_header(md, ctx);
-  write_verdicts(md, claims, ctx);
+  write_verdicts(md, table, claims, ctx, numbers);
   write_evaluation_policy(md, ctx);
   write_table1(md, table1);
   write_figures(md, ctx);
@@ -365,10 +504,19 @@ void write_report(const ReportContext& ctx) {
   write_costs(md, ctx);
   write_fig2_numbers(md, ctx);
   write_open_choices(md);
+  if (ctx.profile.sensitivity) write_sensitivity(md, ctx, numbers);
   if (ctx.profile.ablations) write_ablation_tables(md, ctx);
   write_diverged(md, ctx);
   write_warnings(md, ctx);
+  record_metrics(numbers, ctx);
   write_file_atomic(ctx.out / "REPORT.md", md.str());
+  write_file_atomic(ctx.out / "numbers.md",
+                    numbers.markdown("# Numbers of a reproduction (generated)\n\nWritten by `cipg reproduce` (cipg " +
+                                     std::string(version()) + ", commit " + git_commit() + "): `" +
+                                     ctx.command_line + "`; profile " + ctx.profile.name + ", backend " + ctx.backend +
+                                     ", master seed " + std::to_string(ctx.seed) +
+                                     ". Every number REPORT.md decides with, under a stable key; README.md and docs/ "
+                                     "quote the copies in docs/generated/ (regenerate: scripts/generate_docs.sh)."));
 }
 
 }  // namespace cipg

@@ -4,6 +4,7 @@
 // here, the OPEN choices used, the ablations and every diverged run.
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,9 +33,10 @@ struct AblationVariant {
   std::string baseline_reading;  ///< the reading (paper/readings.h) its rows compare with; "" = as written
 };
 
-/// The ablations `cipg reproduce` runs (chain sigma, reward timing, FRRC weight; the car's critic
-/// xi under both step-size clocks). The step-size clock and the evaluation policy are readings
-/// (paper/readings.h), run at full scale beside the main experiments.
+/// The ablations `cipg reproduce` runs (the chain's reward timing and the literal FRRC weight). The
+/// step-size clock and the evaluation policy are readings (paper/readings.h), run at full scale beside
+/// the main experiments; the OPEN settings that move claims are varied in the sensitivity section
+/// (paper/sensitivity.h).
 std::vector<AblationVariant> ablation_variants();
 
 /// The paper's four algorithms in its order of presentation: c-pg, rlstd-pg, cipg-rrc, cipg-frrc.
@@ -54,11 +56,19 @@ struct ReportContext {
   size_t computed = 0, reused = 0;
   std::vector<std::string> warnings;
   std::vector<std::pair<std::string, std::string>> videos;  ///< (title, relative path)
+  int threads = 0;                ///< worker threads for the report's own bootstrap (0 = all cores)
+  /// Variants that did not rerun every algorithm read the missing ones from another variant
+  /// (sensitivity rows that change only CIPG's settings: paper/sensitivity.h).
+  std::map<std::string, std::string> fallback;
+  /// A bootstrap resample of the runs: per run count, the run indices to read (paper/counts.h);
+  /// nullptr = every run in order.
+  const std::map<size_t, std::vector<int>>* resample = nullptr;
 };
 
 /// Draws figures/fig3, fig4-*, fig6, fig7, fig9, fig10 (PNG and SVG); returns warnings.
 std::vector<std::string> write_paper_figures(const ReportContext& ctx);
-/// Writes REPORT.md and table1.csv into ctx.out.
+/// Writes REPORT.md, numbers.md (every quotable number under a stable key: paper/numbers.h) and
+/// table1.csv into ctx.out.
 void write_report(const ReportContext& ctx);
 
 }  // namespace cipg

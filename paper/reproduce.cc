@@ -26,6 +26,7 @@
 #include "paper/profiles.h"
 #include "paper/readings.h"
 #include "paper/report.h"
+#include "paper/sensitivity.h"
 
 namespace cipg {
 namespace fs = std::filesystem;
@@ -50,6 +51,9 @@ ReproduceProfile reproduce_profile(const std::string& name) {
     p.fig2_runs = 10;
     p.ablation_runs = 3;
     p.ablation_episodes = 10;
+    p.sensitivity_runs = 3;
+    p.sensitivity_episodes = 10;
+    p.count_resamples = 50;
     return p;
   }
   if (name == "tiny") {
@@ -61,6 +65,9 @@ ReproduceProfile reproduce_profile(const std::string& name) {
     p.fig2_samples = 500;
     p.ablation_runs = 1;
     p.ablation_episodes = 2;
+    p.sensitivity_runs = 2;
+    p.sensitivity_episodes = 2;
+    p.count_resamples = 10;
     return p;
   }
   throw InputError("unknown profile '" + name + "'; valid profiles: " + join_names(reproduce_profile_names()));
@@ -94,7 +101,8 @@ std::string reproduce_config_text(const ReproduceOptions& o, const ReproduceProf
   }
   s << "fig2_runs = " << p.fig2_runs << "\nfig2_samples = " << p.fig2_samples
     << "\nablations = " << (p.ablations ? "true" : "false") << "\nablation_runs = " << p.ablation_runs
-    << "\nablation_episodes = " << p.ablation_episodes << '\n';
+    << "\nablation_episodes = " << p.ablation_episodes << "\nsensitivity = " << (p.sensitivity ? "true" : "false")
+    << "\nsensitivity_runs = " << p.sensitivity_runs << "\nsensitivity_episodes = " << p.sensitivity_episodes << '\n';
   return s.str();
 }
 
@@ -142,6 +150,22 @@ int reproduce(const ReproduceOptions& o) {
     for (const auto& v : ablation_variants()) {
       for (const auto& alg : v.algorithms)
         add(v.id, out / "ablations" / v.id, v.env, "analytic", alg, v.env_params, v.params, true);
+    }
+  }
+  std::map<std::string, std::string> fallback;  // sensitivity rows read the algorithms they do not rerun
+  if (profile.sensitivity) {
+    for (const SensitivityVariant& v : sensitivity_variants()) {
+      ParamMap params;
+      for (const Reading& r : paper_readings())
+        if (r.id == v.reading) params = r.params;
+      for (const auto& [k, value] : v.params) params[k] = value;
+      const SensitivityScale scale = sensitivity_scale(v, profile);
+      params["runs"] = std::to_string(scale.runs);
+      params["eval_episodes"] = std::to_string(scale.episodes);
+      params["iterations"] = std::to_string(scale.iterations);
+      const std::string variant = sensitivity_variant(v);
+      for (const auto& alg : v.algorithms) add(variant, out / variant, v.task, "analytic", alg, {}, params, false);
+      fallback[variant] = sensitivity_baseline(v);
     }
   }
   Fig2Params fig2;
@@ -237,6 +261,8 @@ int reproduce(const ReproduceOptions& o) {
     ctx.jobs = &report_jobs;
     ctx.computed = outcome.computed;
     ctx.reused = outcome.reused;
+    ctx.threads = o.threads;
+    ctx.fallback = fallback;
     {
       Progress figures("reproduce: figures", 2, "steps", progress_options(o.progress));
       figures.update(0, "the paper's figures");

@@ -31,6 +31,8 @@ cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_stat
 cipg_test(test_batch SOURCES test_batch_envs.cc test_batch_evaluation.cc alloc_counter.cc LIBS cipg_tasks hwy::hwy)
 cipg_test(test_stats SOURCES test_stats.cc LIBS cipg_experiments)
 cipg_test(test_plot SOURCES test_plot.cc LIBS cipg_experiments)
+# REPORT.md's verdict rules and claim table; every number the documentation quotes against docs/generated/.
+cipg_test(test_report SOURCES test_verdict.cc test_quoted_numbers.cc LIBS cipg_paper)
 cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_paper)
 add_dependencies(test_experiments cipg)
 cipg_test(test_gallery SOURCES test_gallery.cc cli_harness.cc LIBS cipg_core)

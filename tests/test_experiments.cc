@@ -2,6 +2,8 @@
 // the tiny reproduction and policy files, through the library and the real executable.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -201,8 +203,9 @@ TEST(Reproduce, TinyProfileWritesEveryArtefact) {
                         "figures/fig6.png", "figures/fig7.svg", "figures/fig9.png", "figures/fig10.png",
                         "chain-analytic-cipg-rrc/raw.csv", "pendulum-analytic-c-pg/summary.csv",
                         "mountain_car-analytic-rlstd-pg/policies/run_001.json",
-                        "ablations/chain-sigma3/chain-analytic-cipg-frrc/raw.csv",
-                        "ablations/car-xi1e-6-iteration/mountain_car-analytic-cipg-frrc/raw.csv",
+                        "ablations/chain-reward-left/chain-analytic-cipg-frrc/raw.csv",
+                        "sensitivity/chain-sigma3/chain-analytic-cipg-frrc/raw.csv",
+                        "sensitivity/car-xi1e-6/mountain_car-analytic-cipg-frrc/raw.csv", "numbers.md",
                         "readings/iteration-clock/pendulum-analytic-cipg-rrc/raw.csv",
                         "readings/iteration-clock-greedy/mountain_car-analytic-c-pg/summary.csv",
                         "videos/chain-analytic-cipg-rrc.mp4",
@@ -210,16 +213,19 @@ TEST(Reproduce, TinyProfileWritesEveryArtefact) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string report = read_text(out / "REPORT.md");
   for (const char* needle :
-       {"## Verdicts", "| figure | paper's claim | paper | as written (beta_t by sample, stochastic evaluation) | "
-                       "iteration clock (beta_t by iteration)",
-        "reproduced under |", "### Greedy or stochastic evaluation", ", commit ", "Fig. 2", "Fig. 3", "Fig. 4",
-        "Fig. 6", "Fig. 7", "Figs. 9-10", "## Table I", "## OPEN choices used", "## Ablations", "## Diverged runs",
-        "Videos of final policies"})
+       {"## Verdicts", "| figure | paper's claim | paper | region (decides) | as-written | iteration-clock | greedy | "
+                       "iteration-clock-greedy | restart-clock-greedy | reproduced under |",
+        "### Uncertainty of the counts", "### Checks (reading-independent)", "### Diagnostics (never counted)",
+        "### Greedy or stochastic evaluation", ", commit ", "Fig. 2", "Fig. 3", "Fig. 4", "Fig. 6", "Fig. 7",
+        "Figs. 9-10", "## Table I", "## OPEN choices used", "## Sensitivity to the OPEN settings", "## Ablations",
+        "## Diverged runs", "Videos of final policies"})
     EXPECT_NE(report.find(needle), std::string::npos) << needle;
-  // The verdict table's bottom row counts the "reproduced" cells of each reading's column.
+  // The learning-curve table's bottom row counts its cells: per reading, "R / I / N of C" with C the
+  // claims that have a verdict (not comparable ones stay out of the denominator).
   std::istringstream lines(report);
   std::string line;
-  std::vector<int> counted(2, 0);
+  const size_t readings = 5;
+  std::vector<std::array<int, 4>> counted(readings, {0, 0, 0, 0});  // reproduced, inconclusive, not, not comparable
   std::vector<std::string> stated;
   auto cells = [](const std::string& row) {  // a markdown row's cells, trimmed
     std::vector<std::string> trimmed;
@@ -230,28 +236,33 @@ TEST(Reproduce, TinyProfileWritesEveryArtefact) {
     }
     return trimmed;
   };
-  bool in_table = false;  // between the verdict table's header and its bottom row
+  bool in_table = false;  // between the learning-curve table's header and its bottom row
   while (std::getline(lines, line)) {
-    if (line.find("| reproduced under |") != std::string::npos) in_table = true;
-    if (in_table && (line.rfind("| Fig", 0) == 0 || line.rfind("| Table I", 0) == 0)) {
+    if (line.find("| region (decides) | as-written |") != std::string::npos) in_table = true;
+    if (in_table && (line.rfind("| Fig", 0) == 0)) {
       const auto c = cells(line);
-      ASSERT_GE(c.size(), 5u) << line;
-      for (size_t k = 0; k < 2; ++k) {
-        const std::string& v = c[3 + k] == "as written" ? c[3] : c[3 + k];  // Fig. 2 repeats the first column
-        const std::string mark = ": **reproduced**";
-        counted[k] += v.size() >= mark.size() && v.compare(v.size() - mark.size(), mark.size(), mark) == 0 ? 1 : 0;
+      ASSERT_GE(c.size(), 4 + readings) << line;
+      for (size_t k = 0; k < readings; ++k) {
+        const std::string& v = c[4 + k];
+        const int which = v == "reproduced" ? 0 : v == "inconclusive" ? 1 : v == "not reproduced" ? 2 : 3;
+        counted[k][static_cast<size_t>(which)]++;
       }
     }
-    if (in_table && line.rfind("| **claims reproduced**", 0) == 0) {
+    if (in_table && line.rfind("| **reproduced / inconclusive / not reproduced**", 0) == 0) {
       const auto c = cells(line);
-      ASSERT_GE(c.size(), 5u) << line;
-      stated = {c[3], c[4]};
+      ASSERT_GE(c.size(), 4 + readings) << line;
+      for (size_t k = 0; k < readings; ++k) stated.push_back(c[4 + k]);
       in_table = false;
     }
   }
-  ASSERT_EQ(stated.size(), 2u) << "no 'claims reproduced' row";
-  for (size_t k = 0; k < 2; ++k)
-    EXPECT_EQ(stated[k].substr(2, stated[k].find(" of ") - 2), std::to_string(counted[k])) << "column " << k;
+  ASSERT_EQ(stated.size(), readings) << "no counts row";
+  for (size_t k = 0; k < readings; ++k) {
+    const auto& n = counted[k];
+    std::string expected = "**" + std::to_string(n[0]) + " / " + std::to_string(n[1]) + " / " + std::to_string(n[2]) +
+                           " of " + std::to_string(n[0] + n[1] + n[2]);
+    if (n[3] > 0) expected += " (" + std::to_string(n[3]) + " not comparable)";
+    EXPECT_EQ(stated[k], expected + "**") << "reading " << k;
+  }
   EXPECT_EQ(read_text(out / "STATUS"), "complete\n");
   fs::remove_all(dir);
 }

@@ -68,9 +68,13 @@ TEST_F(Gallery, ShowsEveryFigureVideoAndClaim) {
   const std::set<std::string> mp4 = files_with(out, "videos", ".mp4");
   EXPECT_GE(mp4.size(), 3u);
   EXPECT_EQ(std::set<std::string>(videos.begin(), videos.end()), mp4);
-  // one table row per claim of REPORT.md's verdict table (rows starting "| Fig." or "| Table")
+  // one table row per learning-curve claim of REPORT.md's verdict table and per check and diagnostic
   const std::string report = read_text(out / "REPORT.md");
-  const std::string verdicts = report.substr(0, report.find("### Greedy or stochastic evaluation"));
+  const size_t table_start = report.find("### Learning-curve claims");
+  const std::string curves = report.substr(table_start, report.find("Our numbers behind each verdict") - table_start);
+  const size_t checks_start = report.find("### Checks (reading-independent)");
+  const std::string verdicts =
+      curves + report.substr(checks_start, report.find("### Greedy or stochastic evaluation") - checks_start);
   const std::regex claim_row("\n\\| (Fig\\.|Table I)[^|]*\\|");
   const auto claims = std::distance(std::sregex_iterator(verdicts.begin(), verdicts.end(), claim_row), {});
   const std::regex page_row("<tr><td>(Fig\\.|Table I)");

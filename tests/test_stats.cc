@@ -243,5 +243,137 @@ TEST(Stats, PerformanceProfileCountsRunsAboveEachThreshold) {
   EXPECT_NEAR(profile[30].high, direct.high, 0.1);
 }
 
+// --- the intervals that decide verdicts -----------------------------------------------------------
+
+// Pairs x = {10, 21, 35}, y = {10, 20, 30}: the differences d = {0, 1, 5}, mean 2, s = sqrt(7),
+// se = s / sqrt(3) = 1.5275. A paired bootstrap resamples the three pairs together, so its
+// distribution is that of the mean of 3 draws from d: 27 equally likely ordered resamples. By hand:
+// - the percentile interval of the mean: P(mean* = 0) = P(mean* = 5) = 1/27 > 2.5%, so the 2.5% and
+//   97.5% quantiles are 0 and 5 exactly;
+// - the studentized interval: t* = (mean* - 2) / se*, se* the resample's own (the sample's se when
+//   the resample repeats one pair). Its atoms and their mass: -5 (3/27: the resamples {0,0,1}),
+//   -4, ..., 1.25, and (5 - 2) / se = 1.964 (1/27: {5,5,5}) at the top. The 2.5% quantile is -5,
+//   the 97.5% quantile the top atom (its mass covers 96.3%..100%), so the interval is
+//   [2 - 1.964 se, 2 + 5 se] = [-1, 2 + 5 se] = [-1, 9.638].
+TEST(Stats, PairedBootstrapOfAHandComputedCase) {
+  const std::vector<double> x = {10, 21, 35}, y = {10, 20, 30};
+  EXPECT_EQ(paired_differences(x, y), (std::vector<double>{0, 1, 5}));
+  const MeanInterval pct = percentile_bootstrap(3, [&](const std::vector<double>& w) {
+    const std::vector<double> d = paired_differences(x, y);
+    double sum = 0, weight = 0;
+    for (size_t i = 0; i < d.size(); ++i) {
+      sum += w[i] * d[i];
+      weight += w[i];
+    }
+    return sum / weight;
+  });
+  EXPECT_DOUBLE_EQ(pct.mean, 2);
+  EXPECT_DOUBLE_EQ(pct.low, 0);
+  EXPECT_DOUBLE_EQ(pct.high, 5);
+  const MeanInterval st = paired_difference_interval(x, y);
+  const double se = std::sqrt(7.0) / std::sqrt(3.0);
+  EXPECT_EQ(st.n, 3);
+  EXPECT_DOUBLE_EQ(st.mean, 2);
+  EXPECT_NEAR(st.low, -1, 1e-12);
+  EXPECT_NEAR(st.high, 2 + 5 * se, 1e-12);
+  // the unpaired view of the same runs: the two means' intervals taken apart are far wider
+  const MeanInterval mx = mean_interval(x), my = mean_interval(y);
+  EXPECT_GT((mx.high - my.low) - (mx.low - my.high), 2 * (pct.high - pct.low));
+}
+
+// Runs that share a seed move together: x = y + 1 + small noise with y spread over [0, 100]. The
+// paired difference sees the 1; the spread of y, which the unpaired comparison carries, cancels.
+TEST(Stats, PairedDifferencesCancelWhatTheRunsShare) {
+  pcg32 rng(31);
+  std::vector<double> y = normal_sample(rng, 20, 50, 30), noise = normal_sample(rng, 20, 0, 0.1), x;
+  for (size_t i = 0; i < y.size(); ++i) x.push_back(y[i] + 1 + noise[i]);
+  const MeanInterval d = paired_difference_interval(x, y);
+  EXPECT_GT(d.low, 0.9);
+  EXPECT_LT(d.high, 1.1);
+  // a NaN in either run drops that pair only, keeping the others paired by index
+  x[3] = std::nan("");
+  y[7] = std::nan("");
+  EXPECT_EQ(paired_differences(x, y).size(), 18u);
+  EXPECT_EQ(paired_difference_interval(x, y).n, 18);
+  // exact ties in every pair: the difference is 0 with no spread
+  const MeanInterval tie = paired_difference_interval(y, y);
+  EXPECT_EQ(tie.low, 0);
+  EXPECT_EQ(tie.high, 0);
+}
+
+// x - y = {2, 0, 2, -3, 4}: 3 wins, 1 tie (half), 1 loss: k = 3.5 of n = 5, p = 0.7; the Wilson
+// score interval (k + z^2/2) / (n + z^2) -+ z sqrt(k (n - k) / n + z^2 / 4) / (n + z^2) with
+// z = 1.959964 is [0.29879, 0.92742] (computed by hand).
+TEST(Stats, PairedProbabilityOfImprovementIsAWilsonIntervalOfTheWins) {
+  const MeanInterval p = paired_improvement_interval({3, 2, 5, 1, 4}, {1, 2, 3, 4, 0});
+  EXPECT_EQ(p.n, 5);
+  EXPECT_DOUBLE_EQ(p.mean, 0.7);
+  EXPECT_NEAR(p.low, 0.29879105, 1e-8);
+  EXPECT_NEAR(p.high, 0.92741596, 1e-8);
+  const MeanInterval all = paired_improvement_interval({2, 3, 4, 5, 6}, {1, 2, 3, 4, 5});
+  EXPECT_EQ(all.mean, 1);
+  EXPECT_EQ(all.high, 1);
+  EXPECT_NEAR(all.low, 5 / (5 + 1.959964 * 1.959964), 1e-12);  // k = n: centre - half = n / (n + z^2)
+  EXPECT_TRUE(std::isnan(paired_improvement_interval({}, {}).mean));
+}
+
+TEST(Stats, StudentizedIntervalOfTheMean) {
+  pcg32 rng(12);
+  // large n: close to mean -+ 1.96 s / sqrt(n)
+  const auto big = normal_sample(rng, 400, 0, 1);
+  const MeanInterval b = studentized_mean_interval(big);
+  EXPECT_NEAR(b.high - b.low, 2 * 1.96 / 20, 0.02);
+  EXPECT_LT(b.low, b.mean);
+  EXPECT_GT(b.high, b.mean);
+  // order does not matter, bit for bit
+  auto x = normal_sample(rng, 7, 3, 1);
+  const MeanInterval m = studentized_mean_interval(x);
+  std::reverse(x.begin(), x.end());
+  EXPECT_TRUE(same_bits(studentized_mean_interval(x), m));
+  // wider than the percentile interval at 5 runs (the percentile one is too narrow there)
+  const auto five = normal_sample(rng, 5, 0, 1);
+  const MeanInterval s5 = studentized_mean_interval(five), p5 = mean_interval(five);
+  EXPECT_GT(s5.high - s5.low, p5.high - p5.low);
+  // clamped to the values the statistic can take
+  const MeanInterval rate = studentized_mean_interval({1, 1, 0.2, 1, 0.9}, {0, 1});
+  EXPECT_GE(rate.low, 0);
+  EXPECT_LE(rate.high, 1);
+  EXPECT_EQ(rate.high, 1);
+  // 19 failures and one success: resamples without the success repeat one value; their variance
+  // is rounding, and they are studentized by the sample's se (t = -1), so the interval is
+  // [0, 0.05 + 0.05] by hand (the upper end from t*_2.5% = -1, P(no success drawn) = 0.95^20 = 36%)
+  std::vector<double> one(20, 0.0);
+  one[4] = 1;
+  const MeanInterval rare = studentized_mean_interval(one, {0, 1});
+  EXPECT_DOUBLE_EQ(rare.mean, 0.05);
+  EXPECT_EQ(rare.low, 0);
+  EXPECT_NEAR(rare.high, 0.1, 1e-12);
+  // one value, or all equal: the point
+  const MeanInterval same = studentized_mean_interval(std::vector<double>(5, 0.25));
+  EXPECT_EQ(same.low, 0.25);
+  EXPECT_EQ(same.high, 0.25);
+  EXPECT_EQ(studentized_mean_interval({3.0}).low, 3.0);
+  EXPECT_EQ(studentized_mean_interval({std::nan("")}).n, 0);
+}
+
+// The studentized interval keeps its 95% at 5 runs, where the percentile one covers about 84%
+// (docs/statistics.md; docs/generated/coverage.md has every distribution and size). 2000 samples
+// of 5 normal runs: the studentized coverage is measured 0.95 (sd 0.005); the bound 0.93 sits 4 sd
+// below; the percentile interval's is about 0.84, far below it.
+TEST(Stats, StudentizedCoverageAtFiveRuns) {
+  pcg32 rng(2022);
+  int studentized = 0, percentile = 0;
+  const int trials = 2000;
+  for (int t = 0; t < trials; ++t) {
+    const auto x = normal_sample(rng, 5, 1.0, 2.0);
+    const MeanInterval s = studentized_mean_interval(x), p = mean_interval(x);
+    studentized += s.low <= 1.0 && 1.0 <= s.high;
+    percentile += p.low <= 1.0 && 1.0 <= p.high;
+  }
+  EXPECT_GE(studentized, 0.93 * trials);
+  EXPECT_LE(studentized, 0.97 * trials);
+  EXPECT_LE(percentile, 0.88 * trials);
+}
+
 }  // namespace
 }  // namespace cipg

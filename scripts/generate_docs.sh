@@ -1,0 +1,34 @@
+#!/bin/sh
+# Regenerates docs/generated/: the files every result number in README.md and docs/ is quoted from
+# (tests/test_quoted_numbers.cc fails when a quoted number differs from them).
+#
+#   scripts/generate_docs.sh [BUILD_DIR]      (default: build, the Release build of
+#                                              `cmake --workflow --preset build`)
+#
+# It runs `cipg reproduce` on the paper profile (analytic models, no videos) at master seeds 1 and 2
+# and the coverage simulation of the intervals, and copies their numbers into docs/generated/
+# (paper-seed1.md, paper-seed2.md, coverage.md). About 10 minutes on 2 quiet cores. Run it on a
+# clean checkout: each file names the commit that wrote it. Afterwards, update the quotes whose
+# numbers moved (the test names each one) and commit docs/generated/ with them.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-"$root/build"}
+for exe in cipg cipg_stats_coverage; do
+  if [ ! -x "$build/bin/$exe" ]; then
+    echo "generate_docs: $build/bin/$exe not found; build first (cmake --workflow --preset build)" >&2
+    exit 2
+  fi
+done
+if [ -n "$(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null)" ]; then
+  echo "generate_docs: warning: the checkout has uncommitted changes; the files will name a -dirty commit" >&2
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT INT TERM
+for seed in 1 2; do
+  "$build/bin/cipg" reproduce --profile paper --no-videos --seed "$seed" -o "$work/seed$seed" -q
+  cp "$work/seed$seed/numbers.md" "$root/docs/generated/paper-seed$seed.md"
+done
+"$build/bin/cipg_stats_coverage" --out "$work/coverage" > /dev/null
+cp "$work/coverage/coverage.md" "$root/docs/generated/coverage.md"
+echo "generate_docs: wrote docs/generated/paper-seed1.md, paper-seed2.md and coverage.md; now run" \
+     "ctest --test-dir $build -R QuotedNumbers" >&2

@@ -1,0 +1,112 @@
+// Every result number README.md and docs/ quote comes from a generated file: a quoted number is a
+// link to its key in a file under docs/generated/ (written by `cipg reproduce` or
+// cipg_stats_coverage at a stated commit, copied by scripts/generate_docs.sh), and its text must be
+// the generated value. A number that went stale when the code changed fails here once the
+// generated files are regenerated.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+namespace {
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// key -> value of a generated numbers file ("| <a id="key"></a>`key` | value | what |" rows)
+std::map<std::string, std::string> generated_values(const fs::path& file) {
+  std::map<std::string, std::string> values;
+  const std::string text = read(file);
+  const std::regex row("\\| <a id=\"([^\"]+)\"></a>`[^`]*` \\| ([^|]*) \\|");
+  for (std::sregex_iterator it(text.begin(), text.end(), row), end; it != end; ++it) {
+    std::string v = (*it)[2];
+    while (!v.empty() && v.back() == ' ') v.pop_back();
+    values.emplace((*it)[1], v);
+  }
+  return values;
+}
+
+struct Quote {
+  fs::path file;
+  std::string text, target, key;
+};
+
+// Markdown links into generated/*.md#key; the link text may hold one level of brackets ("0.2 [0.1, 0.3]").
+std::vector<Quote> quotes_in(const fs::path& file) {
+  std::vector<Quote> quotes;
+  const std::string text = read(file);
+  const std::regex link("\\[((?:[^\\[\\]]|\\[[^\\[\\]]*\\])*)\\]\\(([^)#\\s]*generated/[^)#\\s]+\\.md)#([^)\\s]+)\\)");
+  for (std::sregex_iterator it(text.begin(), text.end(), link), end; it != end; ++it)
+    quotes.push_back({file, (*it)[1], (*it)[2], (*it)[3]});
+  return quotes;
+}
+
+std::vector<fs::path> documentation() {
+  const fs::path root(CIPG_SOURCE_DIR);
+  std::vector<fs::path> files = {root / "README.md"};
+  for (const auto& e : fs::directory_iterator(root / "docs"))
+    if (e.path().extension() == ".md") files.push_back(e.path());
+  return files;
+}
+
+TEST(QuotedNumbers, EveryQuotedNumberIsTheGeneratedOne) {
+  std::map<fs::path, std::map<std::string, std::string>> generated;
+  int checked = 0;
+  for (const fs::path& doc : documentation()) {
+    for (const Quote& q : quotes_in(doc)) {
+      const fs::path target = fs::weakly_canonical(doc.parent_path() / q.target);
+      ASSERT_TRUE(fs::exists(target)) << doc.filename() << " quotes " << q.target << ", which does not exist";
+      if (!generated.count(target)) generated[target] = generated_values(target);
+      const auto& values = generated[target];
+      const auto it = values.find(q.key);
+      ASSERT_NE(it, values.end()) << doc.filename() << " quotes key " << q.key << ", absent from " << q.target;
+      EXPECT_EQ(q.text, it->second) << doc.filename() << " quotes '" << q.text << "' for " << q.key << "; "
+                                    << q.target << " says '" << it->second << "'";
+      ++checked;
+    }
+  }
+  // the documentation does quote results this way (the test cannot pass on no quotes at all)
+  EXPECT_GE(checked, 30);
+}
+
+// Each generated file says what wrote it and at which commit.
+TEST(QuotedNumbers, GeneratedFilesNameTheirCommit) {
+  const fs::path dir = fs::path(CIPG_SOURCE_DIR) / "docs" / "generated";
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".md" || e.path().filename() == "README.md") continue;
+    const std::string text = read(e.path());
+    EXPECT_NE(text.find(", commit "), std::string::npos) << e.path().filename();
+    EXPECT_FALSE(generated_values(e.path()).empty()) << e.path().filename();
+    ++files;
+  }
+  EXPECT_GE(files, 2);
+}
+
+// The checker itself: a wrong quote is found, brackets inside the link text are read whole.
+TEST(QuotedNumbers, TheCheckerReadsLinksAndRows) {
+  const fs::path dir = fs::temp_directory_path() / ("cipg_quotes_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "generated");
+  std::ofstream(dir / "generated" / "n.md") << "# x, commit abc\n\n| key | value | what |\n|---|---|---|\n"
+                                             << "| <a id=\"a.b\"></a>`a.b` | 0.2 [0.1, 0.3] | thing |\n";
+  std::ofstream(dir / "doc.md") << "we get [0.2 [0.1, 0.3]](generated/n.md#a.b) and [0.25](generated/n.md#a.b).\n";
+  const auto values = generated_values(dir / "generated" / "n.md");
+  ASSERT_EQ(values.count("a.b"), 1u);
+  EXPECT_EQ(values.at("a.b"), "0.2 [0.1, 0.3]");
+  const auto quotes = quotes_in(dir / "doc.md");
+  ASSERT_EQ(quotes.size(), 2u);
+  EXPECT_EQ(quotes[0].text, values.at("a.b"));
+  EXPECT_NE(quotes[1].text, values.at("a.b"));  // the stale quote
+  fs::remove_all(dir);
+}
+
+}  // namespace
