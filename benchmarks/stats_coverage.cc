@@ -221,8 +221,10 @@ int main(int argc, char** argv) {
     csv << c.family << ',' << c.method << ',' << c.distribution << ',' << c.n << ',' << fixed(c.coverage, 3) << ','
         << general(c.median_width) << ',' << trials << '\n';
     md << "| <a id=\"" << key << "\"></a>`" << key << "` | " << fixed(c.coverage, 3) << " | coverage of the " << c.method
-       << " interval (" << c.family << "), " << c.what << ", n = " << c.n << "; median width " << general(c.median_width)
-       << " |\n";
+       << " interval (" << c.family << "), " << c.what << ", n = " << c.n << " |\n";
+    const std::string width_key = "width-" + key.substr(std::strlen("coverage-"));
+    md << "| <a id=\"" << width_key << "\"></a>`" << width_key << "` | " << general(c.median_width)
+       << " | median width of the same intervals |\n";
   }
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "paper/report_data.h"
@@ -91,6 +92,35 @@ std::string paired_improvement_note(const std::string& a, const std::vector<doub
   return "P(" + a + " > " + b + ", paired) " + fmt_mi(paired_improvement_interval(x, y), 2);
 }
 
+// The first of `algorithms` minus each of the others, paired by seed, on each run's value that
+// `read(job, iteration)` returns at `at(iterations)` (the claim needs at least `needed` iterations);
+// `what` names the statistic in the labels. The paired probability of improvement is a note.
+template <size_t N>
+std::optional<ClaimOutcome> first_minus_others(const ReportContext& ctx, const std::string& v, const Claim& c,
+                                               const char* const (&algorithms)[N], int needed,
+                                               const std::function<int(int iterations)>& at,
+                                               const std::function<std::vector<double>(const JobRuns&, int)>& read,
+                                               const std::string& what) {
+  const auto jobs = jobs_of(ctx, v, c, algorithms);
+  if (!jobs) return std::nullopt;
+  const int its = fewest_iterations(*jobs);
+  if (its < needed) return too_few(its);
+  const int it = at(its);
+  const std::vector<double> first = read((*jobs)[0], it);
+  Outcome o;
+  for (size_t i = 1; i < N; ++i) {
+    const std::vector<double> other = read((*jobs)[i], it);
+    o.add(std::string(algorithms[0]) + " - " + algorithms[i] + ": " + what + after(it),
+          paired_difference_interval(first, other), c.regions[0].region);
+    o.note(paired_improvement_note(algorithms[0], first, algorithms[i], other));
+  }
+  return o.all();
+}
+
+std::function<std::vector<double>(const JobRuns&, int)> metric(double IterationMetrics::*field) {
+  return [field](const JobRuns& j, int it) { return metric_runs(j, it, field); };
+}
+
 // --- Fig. 2: norms of the critics' weights under a uniform random policy (checks) -----------------
 // Each run's ratio of its norm at the end to its norm at a tenth of the samples.
 std::vector<double> norm_ratios(const ReportContext& ctx, const std::string& critic) {
@@ -150,18 +180,8 @@ std::optional<ClaimOutcome> chain_cpg_mse_after_20(const ReportContext& ctx, con
 // at the last iteration: c-PG's MSE minus each LS-based algorithm's, on the runs that share a seed
 std::optional<ClaimOutcome> chain_ls_below_cpg(const ReportContext& ctx, const std::string& v, const Claim& c) {
   const char* const algorithms[] = {"c-pg", "rlstd-pg", "cipg-rrc", "cipg-frrc"};
-  const auto jobs = jobs_of(ctx, v, c, algorithms);
-  if (!jobs) return std::nullopt;
-  const int its = fewest_iterations(*jobs);
-  const std::vector<double> cpg = metric_runs((*jobs)[0], its, &IterationMetrics::mse_vstar);
-  Outcome o;
-  for (size_t i = 1; i < jobs->size(); ++i) {
-    const std::vector<double> ls = metric_runs((*jobs)[i], its, &IterationMetrics::mse_vstar);
-    o.add("c-pg - " + std::string(algorithms[i]) + ": mean MSE difference" + after(its),
-          paired_difference_interval(cpg, ls), c.regions[0].region);
-    o.note(paired_improvement_note("c-pg", cpg, algorithms[i], ls));
-  }
-  return o.all();
+  return first_minus_others(ctx, v, c, algorithms, 1, [](int its) { return its; }, metric(&IterationMetrics::mse_vstar),
+                            "mean MSE difference");
 }
 
 // per state: mean over runs of P(optimal action | s) after 6; the claim needs 90% of the states
@@ -193,18 +213,9 @@ std::optional<ClaimOutcome> chain_rrc_near_optimal_after_6(const ReportContext& 
 // after 2: CIPG-RRC's mean over states of P(optimal action) minus each other's, paired
 std::optional<ClaimOutcome> chain_rrc_best_after_2(const ReportContext& ctx, const std::string& v, const Claim& c) {
   const char* const algorithms[] = {"cipg-rrc", "rlstd-pg", "c-pg"};
-  const auto jobs = jobs_of(ctx, v, c, algorithms);
-  if (!jobs) return std::nullopt;
-  if (fewest_iterations(*jobs) < 2) return too_few(fewest_iterations(*jobs));
-  const std::vector<double> rrc = optimal_action_runs((*jobs)[0], 2);
-  Outcome o;
-  for (size_t i = 1; i < jobs->size(); ++i) {
-    const std::vector<double> other = optimal_action_runs((*jobs)[i], 2);
-    o.add("cipg-rrc - " + std::string(algorithms[i]) + ": mean P(optimal) difference" + after(2),
-          paired_difference_interval(rrc, other), c.regions[0].region);
-    o.note(paired_improvement_note("cipg-rrc", rrc, algorithms[i], other));
-  }
-  return o.all();
+  return first_minus_others(ctx, v, c, algorithms, 2, [](int) { return 2; },
+                            [](const JobRuns& j, int it) { return optimal_action_runs(j, it); },
+                            "mean P(optimal) difference");
 }
 
 // --- Figs. 6-7: inverted pendulum ----------------------------------------------------------------------
@@ -232,19 +243,8 @@ std::optional<ClaimOutcome> pendulum_rrc_success_30(const ReportContext& ctx, co
 // at min(30, last): CIPG-RRC's success rate minus each other's, paired
 std::optional<ClaimOutcome> pendulum_rrc_highest(const ReportContext& ctx, const std::string& v, const Claim& c) {
   const char* const algorithms[] = {"cipg-rrc", "c-pg", "rlstd-pg", "cipg-frrc"};
-  const auto jobs = jobs_of(ctx, v, c, algorithms);
-  if (!jobs) return std::nullopt;
-  const int its = fewest_iterations(*jobs);
-  if (its < 30) return too_few(its);
-  const std::vector<double> rrc = metric_runs((*jobs)[0], 30, &IterationMetrics::success_rate);
-  Outcome o;
-  for (size_t i = 1; i < jobs->size(); ++i) {
-    const std::vector<double> other = metric_runs((*jobs)[i], 30, &IterationMetrics::success_rate);
-    o.add("cipg-rrc - " + std::string(algorithms[i]) + ": mean success difference" + after(30),
-          paired_difference_interval(rrc, other), c.regions[0].region);
-    o.note(paired_improvement_note("cipg-rrc", rrc, algorithms[i], other));
-  }
-  return o.all();
+  return first_minus_others(ctx, v, c, algorithms, 30, [](int) { return 30; }, metric(&IterationMetrics::success_rate),
+                            "mean success difference");
 }
 
 // each run's mean steps over iterations 15..last: CIPG-FRRC (and c-PG) minus 1.1 x RLSTD-PG, paired
@@ -380,7 +380,7 @@ std::vector<Claim> mountain_car_claims(const std::string& backend) {
 
 std::string outcome_text(const ClaimOutcome& o) {
   std::string text;
-  for (const ClaimPart& p : o.parts) text += (text.empty() ? "" : "; ") + p.label + " " + fmt_mi(p.value);
+  for (const ClaimPart& p : o.parts) text += (text.empty() ? "" : "; ") + p.label + " " + fmt_mi(p.value, 4);
   if (!o.notes.empty()) text += (text.empty() ? "" : "; ") + o.notes;
   return text.empty() ? "n/a" : text;
 }

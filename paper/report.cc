@@ -111,8 +111,8 @@ void record_outcome(GeneratedNumbers& numbers, const std::string& key, const std
   if (!o) return;
   numbers.add(key, verdict_text(*o), what + ": verdict");
   for (const ClaimPart& p : o->parts) {
-    numbers.add(key + "." + key_of(p.label), fmt_mi(p.value), what + ": " + p.label);
-    numbers.add(key + "." + key_of(p.label) + ".mean", fmt(p.value.mean), what + ": " + p.label + " (mean)");
+    numbers.add(key + "." + key_of(p.label), fmt_mi(p.value, 4), what + ": " + p.label);
+    numbers.add(key + "." + key_of(p.label) + ".mean", fmt(p.value.mean, 4), what + ": " + p.label + " (mean)");
   }
 }
 

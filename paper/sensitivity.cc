@@ -137,7 +137,7 @@ void write_sensitivity(std::ostream& md, const ReportContext& ctx, GeneratedNumb
         counts[2] += o->verdict == Verdict::not_reproduced ? 1 : 0;
         numbers.add(key + "." + c->id, verdict_text(*o), "sensitivity row " + variant + ": verdict of " + c->id);
         for (const ClaimPart& p : o->parts)
-          numbers.add(key + "." + c->id + "." + key_of(p.label), fmt_mi(p.value),
+          numbers.add(key + "." + c->id + "." + key_of(p.label), fmt_mi(p.value, 4),
                       "sensitivity row " + variant + ": " + p.label);
       }
       md << " | " << counts[0] << " / " << counts[1] << " / " << counts[2] << " |\n";
