@@ -9,7 +9,10 @@ namespace cipg {
 
 std::vector<AblationVariant> ablation_variants() {
   const std::vector<std::string> all = paper_algorithms();
+  const std::vector<std::string> cipg = {"cipg-rrc", "cipg-frrc"};
   return {
+      {"chain-sigma3", "chain feature width sigma = 3 (default 4)", "chain", all, {}, {{"chain_sigma", "3"}}, ""},
+      {"chain-sigma5", "chain feature width sigma = 5 (default 4)", "chain", all, {}, {{"chain_sigma", "5"}}, ""},
       {"chain-reward-left",
        "chain reward of the state left (default: entered)",
        "chain",
@@ -24,6 +27,20 @@ std::vector<AblationVariant> ablation_variants() {
        {},
        {{"critic_frrc_weight", "literal"}},
        ""},
+      {"car-xi1e-6",
+       "mountain car, CIPG critics with xi = 1e-6 (default 1e-4; OPEN for this task)",
+       "mountain_car",
+       cipg,
+       {},
+       {{"critic_xi", "1e-06"}},
+       ""},
+      {"car-xi1e-6-iteration",
+       "mountain car, xi = 1e-6 with the iteration clock",
+       "mountain_car",
+       cipg,
+       {},
+       {{"critic_xi", "1e-06"}, {"beta_clock", "iteration"}},
+       "iteration-clock"},
   };
 }
 
@@ -97,11 +114,7 @@ void write_ablation_tables(std::ostream& md, const ReportContext& ctx) {
      << " evaluation episodes); the rows marked \"reading\" are the main experiments of that reading ("
      << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes << " episodes).\n\n";
   write_chain_table(md, ctx);
-  for (const auto& v : ablation_variants())  // an episodic task's table when it has variants
-    if (v.env != "chain") {
-      write_episodic_table(md, ctx, v.env, find_task(v.env).title, 3);
-      break;
-    }
+  write_episodic_table(md, ctx, "mountain_car", "Mountain car", 3);  // Figs. 9-10 read after 3 iterations
   md << "\n";
 }
 

@@ -72,7 +72,7 @@ TEST(Budget, TheExecutableRefusesBeforeWritingAndForceOverrides) {
   const auto sweep = testing::run_cipg({"reproduce", "--profile", "tiny", "--no-videos", "--no-progress", "--force",
                                         "-o", dir + "/f"});
   EXPECT_EQ(sweep.exit_code, 0) << sweep.err;
-  EXPECT_NE(sweep.err.find("reproduce: the estimate is 113 runs"), std::string::npos) << sweep.err;
+  EXPECT_NE(sweep.err.find("reproduce: the estimate is 229 runs"), std::string::npos) << sweep.err;
   EXPECT_NE(sweep.err.find("(--force: no bound applies)"), std::string::npos) << sweep.err;
   const auto car = testing::run_cipg({"run", "--env", "mountain_car", "--algorithm", "c-pg", "-s",
                                       "eval_episodes=10000000", "-o", dir + "/c"});

@@ -134,10 +134,10 @@ TEST(CliProgress, ReproduceReportsEveryPhaseAndEndsWithTheHeadline) {
   const std::string out = dir + "/out";
   const auto r = run_cipg({"reproduce", "--profile", "tiny", "-j", "2", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* phase : {"reproduce: Fig. 2: 2/2 runs (100%)", "reproduce: runs: 113/113 runs (100%)",
+  for (const char* phase : {"reproduce: Fig. 2: 2/2 runs (100%)", "reproduce: runs: 229/229 runs (100%)",
                             "reproduce: figures: 2/2 steps (100%)", "reproduce: videos: 4/4 videos (100%)"})
     EXPECT_NE(r.err.find(std::string("\n") + phase), std::string::npos) << phase << "\n" << r.err;
-  for (const char* start : {"reproduce: Fig. 2: 0/2 runs", "reproduce: runs: 0/113 runs", "reproduce: videos: 0/4 videos"})
+  for (const char* start : {"reproduce: Fig. 2: 0/2 runs", "reproduce: runs: 0/229 runs", "reproduce: videos: 0/4 videos"})
     EXPECT_NE(r.err.find(start), std::string::npos) << start;
   // the headline: one line per main experiment of the as-written reading, values from its summary
   const auto headline = lines_starting(r.out, "  ");

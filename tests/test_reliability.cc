@@ -87,22 +87,35 @@ TEST(Determinism, PinnedHashOfATinyReproduction) {
   const std::string dir = make_temp_dir("pinned");
   const char* threads[3] = {"1", "2", "4"};
   std::string hashes[3];
+  uint64_t added_hashes[3] = {};
   for (int attempt = 0; attempt < 3; ++attempt) {
     const std::string out = dir + "/r" + std::to_string(attempt);
     const auto r = run_cipg(
         {"reproduce", "--profile", "tiny", "--no-progress", "--no-videos", "-j", threads[attempt], "-o", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::vector<fs::path> files;
+    // pinned: the files the pin was taken on; added: the sensitivity rows and the restart-clock reading
+    // (issue 27), whose results only have to agree across thread counts
+    std::vector<fs::path> files, added;
     for (const auto& e : fs::recursive_directory_iterator(out))
-      if (e.path().filename() == "raw.csv" || e.path().filename() == "norms.csv") files.push_back(e.path());
+      if (e.path().filename() == "raw.csv" || e.path().filename() == "norms.csv") {
+        const std::string rel = fs::relative(e.path(), out).string();
+        const bool is_added = rel.rfind("sensitivity/", 0) == 0 || rel.rfind("readings/restart-clock-greedy/", 0) == 0;
+        (is_added ? added : files).push_back(e.path());
+      }
     std::sort(files.begin(), files.end());
+    std::sort(added.begin(), added.end());
     EXPECT_EQ(files.size(), 66u);  // 12 main experiments x 4 readings + 17 ablation experiments + Fig. 2
-    uint64_t h = 1469598103934665603ULL;
+    EXPECT_EQ(added.size(), 58u);  // 12 of the restart-clock reading + 46 sensitivity experiments
+    uint64_t h = 1469598103934665603ULL, h_added = h;
     for (const auto& f : files) h = fnv1a(fs::relative(f, out).string() + "\n" + read_text(f), h);
+    for (const auto& f : added) h_added = fnv1a(fs::relative(f, out).string() + "\n" + read_text(f), h_added);
     std::ostringstream hex;
     hex << std::hex << h;
     hashes[attempt] = hex.str();
+    added_hashes[attempt] = h_added;
   }
+  EXPECT_EQ(added_hashes[0], added_hashes[1]) << "1 and 2 threads disagree on the added experiments";
+  EXPECT_EQ(added_hashes[0], added_hashes[2]) << "1 and 4 threads disagree on the added experiments";
   EXPECT_EQ(hashes[0], hashes[1]) << "1 and 2 threads disagree";
   EXPECT_EQ(hashes[0], hashes[2]) << "1 and 4 threads disagree";
 #if defined(CIPG_ISA_X86_64_V3)
