@@ -8,8 +8,9 @@
 # It runs `cipg reproduce` on the paper profile (analytic models, no videos) at master seeds 1 and 2
 # and the coverage simulation of the intervals, and copies their numbers into docs/generated/
 # (paper-seed1.md, paper-seed2.md, coverage.md). About 10 minutes on 2 quiet cores. Run it on a
-# clean checkout: each file names the commit that wrote it. Afterwards, update the quotes whose
-# numbers moved (the test names each one) and commit docs/generated/ with them.
+# clean checkout: each file names the commit that wrote it. Afterwards scripts/fill_quotes.py rewrites
+# every quoted number from the new files and prints those that moved: reread the sentences around them
+# (a verdict may have changed) and commit docs/generated/ with the documentation.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$root/build"}
@@ -30,5 +31,7 @@ for seed in 1 2; do
 done
 "$build/bin/cipg_stats_coverage" --out "$work/coverage" > /dev/null
 cp "$work/coverage/coverage.md" "$root/docs/generated/coverage.md"
-echo "generate_docs: wrote docs/generated/paper-seed1.md, paper-seed2.md and coverage.md; now run" \
-     "ctest --test-dir $build -R QuotedNumbers" >&2
+# every quoted number of README.md and docs/ rewritten from the new files
+python3 "$root/scripts/fill_quotes.py"
+echo "generate_docs: wrote docs/generated/paper-seed1.md, paper-seed2.md and coverage.md and rewrote the quotes" \
+     "above; reread the sentences around each changed number, then ctest --test-dir $build -R QuotedNumbers" >&2
