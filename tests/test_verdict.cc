@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "paper/claims.h"
+#include "paper/counts.h"
+#include "paper/readings.h"
 #include "paper/verdict.h"
 
 namespace cipg::report {
@@ -102,6 +104,51 @@ TEST(Verdict, TheClaimTablePrintsTheRegionsItDecidesWith) {
   EXPECT_EQ(curves, 12);      // Figs. 3-4 (5), 6-7 (4), 9-10 (3) on the analytic models
   EXPECT_EQ(checks, 6);       // Fig. 2 (3) and Table I (3)
   EXPECT_EQ(diagnostics, 1);  // the literal FRRC weight
+}
+
+// The counts per reading: learning-curve claims only, "not comparable" in no denominator, claims
+// not run under every reading only in that reading's "all" count, a tie reported as a tie.
+TEST(Verdict, CountsLeaveChecksAndNotComparableOutAndStateTies) {
+  const size_t nr = paper_readings().size();
+  ASSERT_GE(nr, 2u);
+  auto claim = [](const char* id, ClaimKind kind) {
+    return Claim(id, "Fig. x", id, "", kind, {{"s", Region::above(0)}}, "", nullptr);
+  };
+  const Claim a = claim("a", ClaimKind::learning_curve), b = claim("b", ClaimKind::learning_curve),
+              c = claim("c", ClaimKind::learning_curve), d = claim("d", ClaimKind::check),
+              e = claim("e", ClaimKind::learning_curve);
+  auto outcome = [](Verdict v) {
+    ClaimOutcome o;
+    o.verdict = v;
+    return std::optional<ClaimOutcome>(o);
+  };
+  // a: reproduced under reading 0, not under the others; b: reproduced under reading 1 only;
+  // c: not comparable everywhere; d: a check, reproduced everywhere; e: run under reading 0 only
+  std::vector<EvaluatedClaim> claims = {{&a, {}}, {&b, {}}, {&c, {}}, {&d, {}}, {&e, {}}};
+  for (size_t r = 0; r < nr; ++r) {
+    claims[0].outcomes.push_back(outcome(r == 0 ? Verdict::reproduced : Verdict::not_reproduced));
+    claims[1].outcomes.push_back(outcome(r == 1 ? Verdict::reproduced : Verdict::inconclusive));
+    claims[2].outcomes.push_back(outcome(Verdict::not_comparable));
+    claims[3].outcomes.push_back(outcome(Verdict::reproduced));
+    claims[4].outcomes.push_back(r == 0 ? outcome(Verdict::reproduced) : std::nullopt);
+  }
+  const ReadingCounts counts = count_readings(claims);
+  ASSERT_EQ(counts.common.size(), nr);
+  // reading 0: a reproduced, b inconclusive, c not comparable (left out of the denominator)
+  EXPECT_EQ(counts.common[0].reproduced, 1);
+  EXPECT_EQ(counts.common[0].inconclusive, 1);
+  EXPECT_EQ(counts.common[0].not_reproduced, 0);
+  EXPECT_EQ(counts.common[0].not_comparable, 1);
+  EXPECT_EQ(counts.common[0].comparable(), 2);
+  // e counts only in reading 0's count over every claim it ran
+  EXPECT_EQ(counts.all[0].reproduced, 2);
+  EXPECT_EQ(counts.all[0].comparable(), 3);
+  EXPECT_EQ(counts.all[1].comparable(), 2);
+  EXPECT_EQ(counts.common[1].reproduced, 1);
+  EXPECT_EQ(counts.common[1].not_reproduced, 1);
+  // readings 0 and 1 tie with one reproduced claim each; the check d is not counted anywhere
+  EXPECT_EQ(counts.most, (std::vector<size_t>{0, 1}));
+  for (size_t r = 2; r < nr; ++r) EXPECT_EQ(counts.common[r].reproduced, 0);
 }
 
 }  // namespace
