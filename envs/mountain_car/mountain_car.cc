@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "envs/mountain_car/gym_mountain_car.h"
 #include "envs/simd_batch.h"
 
 namespace cipg {
@@ -115,6 +116,8 @@ void register_mountain_car(std::vector<EnvironmentEntry>& entries) {
   e.make_batch = simd_batch<MountainCarRules, MountainCarEq33>(mountain_car_batch_step);
   e.batch_is_simd = true;
   entries.push_back(std::move(e));
+  entries.push_back(environment_entry<GymMountainCarParams, GymMountainCar>(
+      "gym_mountain_car", "analytic", "Gymnasium MountainCar-v0 (200 steps, reward -1 per step)", {}));
 }
 
 }  // namespace cipg
