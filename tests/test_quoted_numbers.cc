@@ -41,12 +41,38 @@ struct Quote {
 };
 
 // Markdown links into generated/*.md#key; the link text may hold one level of brackets ("0.2 [0.1, 0.3]").
+// Scanned by hand: std::regex's recursive matcher overflows the stack on long documents.
 std::vector<Quote> quotes_in(const fs::path& file) {
   std::vector<Quote> quotes;
   const std::string text = read(file);
-  const std::regex link("\\[((?:[^\\[\\]]|\\[[^\\[\\]]*\\])*)\\]\\(([^)#\\s]*generated/[^)#\\s]+\\.md)#([^)\\s]+)\\)");
-  for (std::sregex_iterator it(text.begin(), text.end(), link), end; it != end; ++it)
-    quotes.push_back({file, (*it)[1], (*it)[2], (*it)[3]});
+  for (size_t p = text.find("]("); p != std::string::npos; p = text.find("](", p + 2)) {
+    const size_t close = text.find(')', p + 2);
+    if (close == std::string::npos) break;
+    const std::string target = text.substr(p + 2, close - p - 2);
+    const size_t hash = target.find('#');
+    if (hash == std::string::npos || target.find_first_of(" \t\n") != std::string::npos) continue;
+    const std::string path = target.substr(0, hash), key = target.substr(hash + 1);
+    const size_t g = path.find("generated/");
+    if (g == std::string::npos || path.size() < 3 || path.compare(path.size() - 3, 3, ".md") != 0 || key.empty() ||
+        path.size() == g + std::string("generated/").size() + 3)
+      continue;
+    // the link text: back from p to the '[' that opens it, one nested pair allowed
+    int depth = 0;
+    size_t open = std::string::npos;
+    for (size_t i = p; i-- > 0;) {
+      if (text[i] == ']') ++depth;
+      if (text[i] == '[') {
+        if (depth == 0) {
+          open = i;
+          break;
+        }
+        --depth;
+      }
+      if (text[i] == '\n' && i > 0 && text[i - 1] == '\n') break;  // a link does not span paragraphs
+    }
+    if (open == std::string::npos) continue;
+    quotes.push_back({file, text.substr(open + 1, p - open - 1), path, key});
+  }
   return quotes;
 }
 

@@ -62,9 +62,11 @@ Stopped signal_and_wait(const testing::BackgroundRun& bg, int sig) {
   return s;
 }
 
-// Waits until `path` exists (the command is working), at most 60 s.
+// Waits until `path` exists (the command is working), at most 180 s.
 bool wait_for(const fs::path& path) {
-  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  // 180 s: the tiny reproduction reaches its video phase after 229 runs (issue 27's sensitivity
+  // rows and fifth reading); on 2 cores at load 18 that took over 60 s
+  const auto deadline = Clock::now() + std::chrono::seconds(180);
   std::error_code ec;
   while (!fs::exists(path, ec)) {
     if (Clock::now() > deadline) return false;
