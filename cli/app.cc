@@ -9,6 +9,7 @@
 
 #include "cli/cli.h"
 #include "cli/commands.h"
+#include "cli/plugins.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "core/progress.h"
@@ -133,6 +134,17 @@ void add_algorithms(CLI::App& app, cipg::cli::AlgorithmsOptions& o) {
   cmd->add_option("--algorithm", o.algorithm, "Only this algorithm");
   cmd->add_flag("--markdown", o.markdown, "Print Markdown tables");
   cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_algorithms(o)}; });
+}
+
+void add_compare(CLI::App& app, cipg::cli::CompareCliOptions& o) {
+  auto* cmd = app.add_subcommand(
+      "compare", "Compare result folders of one task: learning curves, final table (mean, IQM), improvement, profile");
+  cmd->add_option("dirs", o.dirs, "Result folders of cipg run (or experiment folders of reproduce or a sweep)")->required();
+  cmd->add_option("-o,--out", o.out, "Output folder (default results/compare-<time>)");
+  cmd->add_option("--metric", o.metric,
+                  "Metric of the final table, improvement and profile (default: mean_return, else success_rate, ...)");
+  cmd->add_flag("!--no-figures", o.figures, "Do not draw figures (gnuplot)");
+  cmd->callback([&o] { throw cipg::cli::RunResult{cipg::cli::run_compare(o)}; });
 }
 
 void add_rollout(CLI::App& app, cipg::cli::RolloutOptions& o) {
@@ -260,8 +272,14 @@ void add_render(CLI::App& app, cipg::cli::RenderOptions& o) {
 int cipg::cli::main(int argc, char** argv) {
   cipg::register_bullet_environments();  // idempotent: a program may have registered them already
   cipg::register_box2d_environments();
-  std::string command_line;  // as typed (REPORT.md records it)
+  std::string command_line;  // as typed, plug-ins included (REPORT.md records it)
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  try {  // plug-ins register before the command line is built: its help lists what they add
+    for (const std::string& path : take_plugin_options(argc, argv)) load_plugin(path);
+  } catch (const cipg::InputError& e) {
+    std::cerr << "cipg: error: " << e.what() << '\n';
+    return 2;
+  }
   cipg::use_checked_standard_output();  // write errors on stdout keep their reason (checked at the end)
   CLI::App app{"cipg: critic-iteration policy gradient benchmark suite (Li & Li, TNNLS)", "cipg"};
   app.formatter(std::make_shared<HelpFormatter>());
@@ -269,6 +287,10 @@ int cipg::cli::main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cipg ") + cipg::version() + " (" + cipg::git_commit() + ")");
   // listed in --help in this order: the main job first
+  std::string plugin_help;  // listed in --help only: the leading --plugin options were taken above
+  app.add_option("--plugin", plugin_help,
+                 "Load a plug-in (a shared library registering environments, tasks, algorithms, policy kinds) before "
+                 "the subcommand; repeatable; also the colon-separated list CIPG_PLUGINS (docs/extending.md)");
   cipg::cli::ReproduceCliOptions reproduce;
   reproduce.command_line = command_line;
   add_reproduce(app, reproduce);
@@ -277,6 +299,8 @@ int cipg::cli::main(int argc, char** argv) {
   cipg::cli::SweepCliOptions sweep;
   cipg::cli::SweepMergeOptions sweep_merge;
   add_sweep(app, sweep, sweep_merge);
+  cipg::cli::CompareCliOptions compare;
+  add_compare(app, compare);
   cipg::cli::FigureOptions figure;
   add_figure(app, figure);
   cipg::cli::RenderOptions render;

@@ -36,6 +36,15 @@ struct AlgorithmsOptions {
 };
 int run_algorithms(const AlgorithmsOptions& o);
 
+/// `cipg compare DIR...`: result folders of one task side by side (experiments/compare.h).
+struct CompareCliOptions {
+  std::vector<std::string> dirs;  ///< result folders
+  std::string out;                ///< output folder (default results/compare-<time>)
+  std::string metric;             ///< the metric of the final table, improvement and profile ("" = the task's)
+  bool figures = true;
+};
+int run_compare(const CompareCliOptions& o);
+
 /// `cipg rollout`: one episode to a CSV trajectory.
 struct RolloutOptions {
   std::string env;

@@ -17,7 +17,9 @@ set(cipg_component_targets_algorithms cipg_algorithms)
 set(cipg_component_targets_tasks cipg_tasks)
 set(cipg_component_targets_experiments cipg_experiments)
 set(cipg_component_targets_render cipg_render)
-foreach(component core envs envs_bullet envs_box2d algorithms tasks experiments render)
+set(cipg_component_targets_cli cipg_cli cipg_paper cipg_sweep)  # the command line (paper, sweeps: internal)
+set(cipg_component_targets_plugin cipg_plugin)                  # headers only: what a plug-in builds against
+foreach(component core envs envs_bullet envs_box2d algorithms tasks experiments render cli plugin)
   install(TARGETS ${cipg_component_targets_${component}} EXPORT cipg-${component}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
           FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cipg COMPONENT Development)

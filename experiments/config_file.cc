@@ -153,6 +153,36 @@ std::string read_input_file(const fs::path& path, const std::string& what, std::
   return text;
 }
 
+ExperimentSpec load_experiment_protocol(const fs::path& file) {
+  const std::string origin = file.string();
+  const toml::table table = parse_toml_text(read_input_file(file, "config file"), origin);
+  auto text_of = [&](const char* key, const std::string& fallback) {
+    const toml::node* node = table.get(key);
+    return node && node->is_string() ? node->as_string()->get() : fallback;
+  };
+  ExperimentEntries entries;
+  entries.environment = &find_environment(text_of("env", ""), text_of("backend", "analytic"));
+  entries.task = &find_task(entries.environment->id);
+  ExperimentSpec spec = default_experiment(entries);
+  spec.algorithm = text_of("algorithm", "");
+  require_input(!spec.algorithm.empty(), origin + ": key 'algorithm' is required");
+  ParamList list;
+  spec.bind(list);
+  const auto specs = list.specs();
+  for (const auto& [k, node] : table) {
+    const std::string key(k.str());
+    if (key == "env_params") {
+      if (const toml::table* t = node.as_table())
+        for (const auto& [ek, enode] : *t) spec.env_params[std::string(ek.str())] = scalar_text(enode, std::string(ek.str()), nullptr, origin);
+      continue;
+    }
+    for (const auto& s : specs)
+      if (s.name == key) list.set(key, scalar_text(node, key, &s, origin), origin);  // others: the algorithm's own
+  }
+  entries.environment->resolve(spec.env_params);  // validates them
+  return spec;
+}
+
 ExperimentSpec load_experiment_config(const fs::path& file, const ParamMap& env_overrides, const ParamMap& overrides) {
   return parse_experiment_config(read_input_file(file, "config file"), file.string(), env_overrides, overrides);
 }

@@ -26,6 +26,11 @@ std::string experiment_config_toml(const ExperimentSpec& spec);
 /// integer or, for any value (needed from 2^63 up), a string of its decimal digits.
 ExperimentSpec load_experiment_config(const std::filesystem::path& file, const ParamMap& env_overrides = {},
                                       const ParamMap& overrides = {});
+/// The experiment of a configuration file as far as it is known without its algorithm: env,
+/// backend, runs, seed, the protocol, features and evaluation, and the algorithm's name (its own
+/// parameters are skipped, and entries.algorithm is null). For reading results of an algorithm
+/// not registered in this process, such as a Python agent's (`cipg compare`).
+ExperimentSpec load_experiment_protocol(const std::filesystem::path& file);
 /// Parses configuration text (as load_experiment_config; `origin` names it in errors).
 ExperimentSpec parse_experiment_config(const std::string& text, const std::string& origin,
                                        const ParamMap& env_overrides = {}, const ParamMap& overrides = {});

@@ -44,6 +44,32 @@ endif()
 cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments)
 # Policy kinds beyond the Gibbs policy: rebuilt from data, policy files, evaluation lane by lane.
 cipg_test(test_policy_kinds SOURCES test_policy_kinds.cc cli_harness.cc LIBS cipg_experiments)
+# Plug-ins built in the tree: the example of examples/plugin/ (its <cipg/...> includes resolve
+# through a link to the source tree, as they do in an installed prefix) and the bad ones of
+# tests/plugins/; test_plugins loads them into the real executable.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/generated/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated/include/cipg SYMBOLIC)
+function(cipg_test_plugin name source)
+  add_library(${name} MODULE ${source})
+  target_link_libraries(${name} PRIVATE cipg_plugin cipg_options)
+  target_include_directories(${name} PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
+endfunction()
+cipg_test_plugin(cipg_example_plugin ${PROJECT_SOURCE_DIR}/examples/plugin/plugin.cc)
+cipg_test_plugin(cipg_test_plugin_no_entry plugins/no_entry.cc)
+cipg_test_plugin(cipg_test_plugin_throwing plugins/throwing.cc)
+cipg_test_plugin(cipg_test_plugin_duplicate plugins/duplicate.cc)
+cipg_test_plugin(cipg_test_plugin_other_version plugins/other_version.cc)
+cipg_test(test_plugins SOURCES test_plugins.cc cli_harness.cc LIBS cipg_core)
+target_compile_definitions(test_plugins PRIVATE CIPG_PLUGIN_EXAMPLE="$<TARGET_FILE:cipg_example_plugin>"
+                           CIPG_PLUGIN_NO_ENTRY="$<TARGET_FILE:cipg_test_plugin_no_entry>"
+                           CIPG_PLUGIN_THROWING="$<TARGET_FILE:cipg_test_plugin_throwing>"
+                           CIPG_PLUGIN_DUPLICATE="$<TARGET_FILE:cipg_test_plugin_duplicate>"
+                           CIPG_PLUGIN_OTHER_VERSION="$<TARGET_FILE:cipg_test_plugin_other_version>")
+add_dependencies(test_plugins cipg cipg_example_plugin cipg_test_plugin_no_entry cipg_test_plugin_throwing
+                 cipg_test_plugin_duplicate cipg_test_plugin_other_version)
+# cipg compare against hand-computed statistics, and its refusals.
+cipg_test(test_compare SOURCES test_compare.cc cli_harness.cc LIBS cipg_experiments)
+add_dependencies(test_compare cipg)
 cipg_test(test_budget SOURCES test_budget.cc cli_harness.cc LIBS cipg_experiments)
 add_dependencies(test_budget cipg)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)
@@ -87,4 +113,10 @@ if(NOT CIPG_SANITIZE AND NOT CIPG_FUZZ)
                    -DCXX=${CMAKE_CXX_COMPILER} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake")
   set_tests_properties(Consumer.InstalledPackage PROPERTIES LABELS consumer TIMEOUT 600 RUN_SERIAL FALSE)
+  # examples/plugin/ built against the installed package and run by the installed cipg --plugin
+  add_test(NAME Consumer.PluginExample
+           COMMAND "${CMAKE_COMMAND}" -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_consumer -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX=${CMAKE_CXX_COMPILER} -P "${CMAKE_CURRENT_SOURCE_DIR}/plugin_consumer.cmake")
+  set_tests_properties(Consumer.PluginExample PROPERTIES LABELS consumer TIMEOUT 600)
 endif()

@@ -9,6 +9,7 @@ arrays. docs/python.md describes it.
 """
 
 from cipg import critics, features
+from cipg.benchmark import benchmark
 from cipg._core import __version__, Rng, environment_backends, environment_ids, environment_params, environment_summary
 from cipg._gymnasium import gymnasium
 from cipg.envs import Env, EnvSpec, ResetNeeded, make
@@ -22,7 +23,7 @@ HAS_GYMNASIUM = gymnasium is not None
 register_with_gymnasium()
 
 __all__ = [
-    "Env", "EnvSpec", "HAS_GYMNASIUM", "ResetNeeded", "Rng", "VectorEnv", "critics", "environment_backends",
+    "Env", "EnvSpec", "HAS_GYMNASIUM", "ResetNeeded", "Rng", "VectorEnv", "benchmark", "critics", "environment_backends",
     "environment_ids", "environment_params", "environment_summary", "features", "gym_id", "gym_ids", "make",
     "register_with_gymnasium",
 ]

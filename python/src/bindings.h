@@ -71,5 +71,7 @@ void bind_vector_env(py::module_& m);
 void bind_critics(py::module_& m);
 /// The feature maps.
 void bind_features(py::module_& m);
+/// cipg.benchmark: a Python agent through a task's protocol (bind_benchmark.cc).
+void bind_benchmark(py::module_& m);
 
 }  // namespace cipg::python

@@ -27,4 +27,5 @@ PYBIND11_MODULE(_core, m) {
   cipg::python::bind_vector_env(m);
   cipg::python::bind_critics(m);
   cipg::python::bind_features(m);
+  cipg::python::bind_benchmark(m);
 }
