@@ -1,7 +1,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "envs/chain_walk.h"
+#include "envs/chain_walk/chain_walk.h"
 #include "tasks/task_table.h"
 
 namespace cipg {
