@@ -37,8 +37,8 @@ if(CIPG_CONSUMER_ISA_FLAGS)  # Eigen's alignment must match the executable's (cl
 endif()
 add_dependencies(cipg_plugin cipg_plugin_abi)
 # installed: the entry points cli/cli.h (cipg::cli::main) and cli/plugin.h with its generated header
-target_sources(cipg_plugin INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated
-               FILES cli.h plugin.h ${cipg_plugin_abi_h})
+target_sources(cipg_plugin INTERFACE FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES cli.h plugin.h)
+install(FILES ${cipg_plugin_abi_h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cipg/cli COMPONENT Development)
 
 # The executable exports its symbols (ENABLE_EXPORTS: -rdynamic) and holds every object of the
 # libraries a plug-in builds on (--whole-archive), so a plug-in's references to cipg resolve

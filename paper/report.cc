@@ -254,17 +254,11 @@ void write_table1(std::ostream& md, const Table1& table1) {
 // The episode return (the standard metric beside the paper's steps and success) at each paper
 // task's last iteration, per backend and algorithm, over the runs of the main reading.
 void write_returns(std::ostream& md, const ReportContext& ctx) {
-  md << "## Episode return at the last iteration
-
-Mean undiscounted return of the evaluation episodes "
+  md << "## Episode return at the last iteration\n\nMean undiscounted return of the evaluation episodes "
         "(mean [95% interval] over the runs; `mean_return` in raw.csv and summary.csv). The paper reports steps and "
-        "success only.
-
-| task | backend | iteration";
+        "success only.\n\n| task | backend | iteration";
   for (const char* a : kAlgorithms) md << " | " << a;
-  md << " |
-|---|---|---|---|---|---|---|
-";
+  md << " |\n|---|---|---|---|---|---|---|\n";
   for (const auto& id : paper_task_ids()) {
     if (!find_task(id).reports("mean_return")) continue;
     const int it = task_iterations(ctx, id);
@@ -273,12 +267,10 @@ Mean undiscounted return of the evaluation episodes "
       md << "| " << id << " | " << backend << " | " << it;
       for (const char* a : kAlgorithms)
         md << " | " << fmt_mi(metric_at(find_job(ctx, "", id, backend, a), it, &IterationMetrics::mean_return));
-      md << " |
-";
+      md << " |\n";
     }
   }
-  md << "
-";
+  md << "\n";
 }
 
 void write_costs(std::ostream& md, const ReportContext& ctx) {

@@ -35,6 +35,7 @@
 #include "core/interrupt.h"
 #include "core/io.h"
 #include "core/output_folder.h"
+#include "experiments/config_file.h"
 #include "experiments/headline.h"
 #include "experiments/jobs.h"
 #include "python/src/arrays.h"
