@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadPlugin{"throwing", CIPG_PLUGIN_THROWING, "registration failed: the registration failed on purpose"},
                       BadPlugin{"duplicate", CIPG_PLUGIN_DUPLICATE, "register_algorithm: 'cipg-rrc' is already registered"},
                       BadPlugin{"other_version", CIPG_PLUGIN_OTHER_VERSION, "was built against cipg 0.0.1"}),
-    [](const auto& info) { return info.param.name; });
+    [](const auto& test) { return test.param.name; });
 
 TEST(Plugins, ThePluginOptionGoesBeforeTheSubcommand) {
   auto r = run_cipg({"algorithms", "--plugin", kExample});

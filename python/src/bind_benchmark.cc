@@ -276,12 +276,15 @@ class AgentAlgorithm final : public Algorithm {
     py::dict p;
     for (const auto& [k, v] : params.values) p[py::str(k)] = v;
     info["params"] = p;
-    agent_ = std::make_shared<py::object>(f->factory(info));
-    if (!py::hasattr(*agent_, "train_iteration"))
+    // checked before the member holds it: a throwing constructor destroys its members after the
+    // GIL guard above, so the agent must be released here, under the GIL
+    py::object agent = f->factory(info);
+    if (!py::hasattr(agent, "train_iteration"))
       throw InputError("agent " + name + " has no train_iteration(sampler)");
-    uses_kind_ = py::hasattr(*agent_, "policy");
-    if (!uses_kind_ && !py::hasattr(*agent_, "act"))
+    uses_kind_ = py::hasattr(agent, "policy");
+    if (!uses_kind_ && !py::hasattr(agent, "act"))
       throw InputError("agent " + name + " has neither act(obs, u) nor policy()");
+    agent_ = std::make_shared<py::object>(std::move(agent));
     policy_ = std::make_unique<AgentPolicy>(agent_, name, setup.shape.num_actions, setup.shape.observation_dim);
     refresh_policy();
   }

@@ -15,6 +15,8 @@ import cipg
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
 SMALL = {"samples_per_iteration": 300, "eval_episodes": 5, "eval_max_steps": 300}
+# enough samples for the grid agent to reach the goal within 6 iterations (about 1 s)
+LEARNING = {"samples_per_iteration": 1000, "eval_episodes": 5, "eval_max_steps": 500}
 
 
 def raw_rows(folder):
@@ -30,7 +32,7 @@ def test_the_example_agent_writes_a_run_folder_and_learns(tmp_path):
         sys.path.pop(0)
     out = tmp_path / "gridq"
     result = cipg.benchmark("mountain_car", GridQ, runs=2, seed=3, out=str(out), name="grid-q",
-                            params={"cells": 12, "sweeps": 30}, iterations=4, overrides=SMALL)
+                            params={"cells": 12, "sweeps": 30}, iterations=6, overrides=LEARNING)
     assert result["complete"] and result["computed"] == 2 and result["algorithm"] == "py-grid-q"
     for name in ("config.toml", "raw.csv", "runs.csv", "summary.csv", "metrics.jsonl", "runs/run_001.json",
                  "policies/run_000.json", "STATUS"):
@@ -38,19 +40,19 @@ def test_the_example_agent_writes_a_run_folder_and_learns(tmp_path):
     config = (out / "config.toml").read_text()
     assert 'algorithm = "py-grid-q"' in config and "cells = 12" in config and "eval_episodes = 5" in config
     rows = raw_rows(out)
-    assert [r["iteration"] for r in rows] == ["0", "1", "2", "3", "4"] * 2
+    assert [r["iteration"] for r in rows] == [str(i) for i in range(7)] * 2
     assert all(r["mean_return"] != "" for r in rows)
     # the greedy grid policy reaches the goal more often than the untrained one (always action 0)
-    last = [float(r["success_rate"]) for r in rows if r["iteration"] == "4"]
+    last = [float(r["success_rate"]) for r in rows if r["iteration"] == "6"]
     first = [float(r["success_rate"]) for r in rows if r["iteration"] == "0"]
     assert np.mean(last) > np.mean(first)
-    assert "mountain_car-analytic-py-grid-q after 4 iterations" in result["headline"]
+    assert "mountain_car-analytic-py-grid-q after 6 iterations" in result["headline"]
     # the same folder again without resume is refused; with resume nothing is recomputed
     with pytest.raises(ValueError, match="already holds results"):
         cipg.benchmark("mountain_car", GridQ, runs=2, seed=3, out=str(out), name="grid-q",
-                       params={"cells": 12, "sweeps": 30}, iterations=4, overrides=SMALL)
+                       params={"cells": 12, "sweeps": 30}, iterations=6, overrides=LEARNING)
     again = cipg.benchmark("mountain_car", GridQ, runs=2, seed=3, out=str(out), name="grid-q",
-                           params={"cells": 12, "sweeps": 30}, iterations=4, overrides=SMALL, resume=True)
+                           params={"cells": 12, "sweeps": 30}, iterations=6, overrides=LEARNING, resume=True)
     assert again["reused"] == 2 and again["computed"] == 0
 
 
@@ -116,7 +118,7 @@ class OutOfRange(NoTraining):
         return np.full(len(obs), 7)
 
 
-class Overspending(OutOfRange):
+class Overspending(NoTraining):  # valid actions (iteration 0 is evaluated before any training)
     def train_iteration(self, sampler):
         sampler.draw()
         for _ in range(sampler.remaining + 1):
