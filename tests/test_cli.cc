@@ -107,7 +107,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"bad_repeat", {"rollout", "--env", "chain", "--actions", "0*x"}, "repeat count must be an integer"},
         BadInput{"unwritable_output", {"rollout", "--env", "chain", "--actions", "0", "-o", "/nonexistent/dir/t.csv"}, "folder '/nonexistent/dir' does not exist"},
         BadInput{"missing_env", {"rollout", "--actions", "0"}, "--env is required"},
-        BadInput{"unknown_command", {"frobnicate"}, "unknown command 'frobnicate'; valid commands: reproduce, run, sweep, figure, render, rollout, envs"}),
+        BadInput{"unknown_command", {"frobnicate"}, "unknown command 'frobnicate'; valid commands: reproduce, run, sweep, compare, figure, render, rollout, envs, algorithms"}),
     [](const ::testing::TestParamInfo<BadInput>& param_info) { return param_info.param.name; });
 
 TEST(CliEnvs, ListsEveryEnvironmentWithDefaults) {

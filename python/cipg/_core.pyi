@@ -155,3 +155,26 @@ def rbf_features(axis_centers: Sequence[Sequence[float]], scale: _Array, sigma: 
 
 def task_features(env: RawEnvironment) -> FeatureMap:
     """The default feature map of the environment's task (tasks/, docs/tasks.md)."""
+
+class Sampler:
+    """The protocol's training samples of one iteration (cipg.benchmark)."""
+
+    @property
+    def remaining(self) -> int:
+        """Samples left in this iteration."""
+    @property
+    def used(self) -> int:
+        """Samples taken in this iteration."""
+    def draw(self) -> npt.NDArray[np.float64]:
+        """A training state drawn i.i.d. (the paper's samples); its observation."""
+    def reset(self) -> npt.NDArray[np.float64]:
+        """A start state of an episode; its observation."""
+    def step(self, action: int) -> tuple[float, npt.NDArray[np.float64], bool, bool]:
+        """One sample from the current state: (reward, next observation, terminated, truncated)."""
+    @property
+    def rng(self) -> Rng:
+        """The run's training generator (cipg.Rng), seeded from the run's seed."""
+
+def run_agent(task: str, backend: str, name: str, factory: Any, params: dict[str, float], overrides: dict[str, Any],
+              out: str, resume: bool, threads: int, progress: bool, figures: bool) -> dict[str, Any]:
+    """Runs a Python agent through a task's protocol into a result folder (see cipg.benchmark)."""
