@@ -1,10 +1,12 @@
 #include "envs/batch_env.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "core/error.h"
+#include "core/thread_pool.h"
 #include "envs/registry.h"
 
 namespace cipg {
@@ -13,36 +15,45 @@ namespace {
 
 int padded(int capacity) { return (capacity + 15) / 16 * 16; }
 
-// B scalar environments behind the batch interface: the fallback for every environment without a
-// SIMD batch. Lane i is environment envs_[i]; its observation is scattered into the block.
+// B scalar environments behind the batch interface: the fallback for every pair without a batch of
+// its own. Lane i is environment envs_[i]; its observation is scattered into the block. The lanes
+// are stepped in contiguous blocks on the pool's threads (each lane only touches its own
+// environment and its own column of the block).
 class ScalarBatch final : public BatchEnvironment {
  public:
-  ScalarBatch(std::vector<std::unique_ptr<Environment>> envs, int capacity)
+  ScalarBatch(std::vector<std::unique_ptr<Environment>> envs, int capacity, int threads)
       : BatchEnvironment(envs.front()->spec(), capacity),
         envs_(std::move(envs)),
         obs_dim_(spec().observation.dim()),
         obs_(static_cast<size_t>(obs_dim_) * static_cast<size_t>(stride())),
-        lane_obs_(static_cast<size_t>(obs_dim_)) {}
+        pool_(std::clamp(threads, 1, capacity)),
+        step_body_([this](int begin, int end) { step_block(begin, end); }) {
+    if (obs_dim_ > kMaxObservation) throw std::logic_error("scalar batch: observation dimension above 64");
+  }
 
   void get_lane_state(int lane, std::span<double> state) const override { envs_[idx(lane)]->get_state(state); }
+  std::string_view kind() const override { return "scalar"; }
 
  protected:
   void start_lane(int lane, uint64_t seed) override {
-    envs_[idx(lane)]->reset(seed, lane_obs_);
-    scatter(lane);
+    envs_[idx(lane)]->seed(seed);
+    continue_lane(lane);
+  }
+  void continue_lane(int lane) override {
+    double obs[kMaxObservation];
+    envs_[idx(lane)]->reset(std::span<double>(obs, static_cast<size_t>(obs_dim_)));
+    scatter(lane, obs);
   }
   void write_lane(int lane, std::span<const double> state) override {
+    double obs[kMaxObservation];
     envs_[idx(lane)]->set_state(state);
-    envs_[idx(lane)]->observe(lane_obs_);
-    scatter(lane);
+    envs_[idx(lane)]->observe(std::span<double>(obs, static_cast<size_t>(obs_dim_)));
+    scatter(lane, obs);
   }
-  void advance(int count, std::span<const int> actions) override {
-    for (int i = 0; i < count; ++i) {
-      const StepResult r = envs_[idx(i)]->step(actions[idx(i)], lane_obs_);
-      reward_[idx(i)] = r.reward;
-      terminated_[idx(i)] = r.terminated ? 1 : 0;
-      scatter(i);
-    }
+  void advance(int count, std::span<const int> actions, const uint8_t* restart) override {
+    actions_ = actions;
+    restart_ = restart;
+    pool_.run(count, step_body_);
   }
   void swap_model_lanes(int a, int b) override {
     std::swap(envs_[idx(a)], envs_[idx(b)]);
@@ -51,18 +62,33 @@ class ScalarBatch final : public BatchEnvironment {
   const double* observation_row(int component) const override { return &obs_[at(component, 0)]; }
 
  private:
+  static constexpr int kMaxObservation = 64;
   static size_t idx(int lane) { return static_cast<size_t>(lane); }
   size_t at(int component, int lane) const {
     return static_cast<size_t>(component) * static_cast<size_t>(stride()) + idx(lane);
   }
-  void scatter(int lane) {
-    for (int c = 0; c < obs_dim_; ++c) obs_[at(c, lane)] = lane_obs_[idx(c)];
+  void scatter(int lane, const double* obs) {
+    for (int c = 0; c < obs_dim_; ++c) obs_[at(c, lane)] = obs[c];
+  }
+  void step_block(int begin, int end) {
+    double obs[kMaxObservation];
+    const std::span<double> o(obs, static_cast<size_t>(obs_dim_));
+    for (int i = begin; i < end; ++i) {
+      if (restart_ && restart_[i]) continue;
+      const StepResult r = envs_[idx(i)]->step(actions_[idx(i)], o);
+      reward_[idx(i)] = r.reward;
+      terminated_[idx(i)] = r.terminated ? 1 : 0;
+      scatter(i, obs);
+    }
   }
 
   std::vector<std::unique_ptr<Environment>> envs_;
   int obs_dim_;
   std::vector<double> obs_;
-  std::vector<double> lane_obs_;
+  WorkerPool pool_;
+  std::span<const int> actions_;
+  const uint8_t* restart_ = nullptr;
+  std::function<void(int, int)> step_body_;
 };
 
 void require_capacity(int capacity) {
@@ -103,22 +129,53 @@ void BatchEnvironment::set_lane_state(int lane, std::span<const double> state) {
   terminated_[i] = truncated_[i] = 0;
 }
 
-void BatchEnvironment::step(int count, std::span<const int> actions) {
+void BatchEnvironment::step(int count, std::span<const int> actions) { step(count, actions, {}); }
+
+void BatchEnvironment::step(int count, std::span<const int> actions, std::span<const uint8_t> restart) {
   if (count < 0 || count > capacity_ || static_cast<int>(actions.size()) < count)
     throw InputError(spec_.id + " batch: cannot step " + std::to_string(count) + " lanes with " +
                      std::to_string(actions.size()) + " actions; expected 0.." + std::to_string(capacity_) +
                      " lanes and one action each");
+  if (!restart.empty() && static_cast<int>(restart.size()) < count)
+    throw InputError(spec_.id + " batch: " + std::to_string(restart.size()) + " restart flags for " +
+                     std::to_string(count) + " lanes");
+  const uint8_t* again = restart.empty() ? nullptr : restart.data();
   const int m = spec_.num_actions();
-  for (int i = 0; i < count; ++i)
-    if (actions[static_cast<size_t>(i)] < 0 || actions[static_cast<size_t>(i)] >= m)
-      throw InputError(spec_.id + " batch: action " + std::to_string(actions[static_cast<size_t>(i)]) + " of lane " +
-                       std::to_string(i) + " is out of range; expected 0.." + std::to_string(m - 1));
-  advance(count, actions);
-  const int limit = spec_.max_episode_steps;
-  for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
-    ++elapsed_[i];
-    truncated_[i] = terminated_[i] == 0 && elapsed_[i] >= limit ? 1 : 0;
+  // the checks and counters are branch-free loops over restrict-qualified locals (a byte store
+  // could alias any pointer, which would keep the loops scalar); the error path finds the lane
+  const int* __restrict a = actions.data();
+  unsigned bad = 0;
+  if (again) {
+    for (int i = 0; i < count; ++i) bad |= static_cast<unsigned>(a[i]) >= static_cast<unsigned>(m) && again[i] == 0;
+  } else {
+    for (int i = 0; i < count; ++i) bad |= static_cast<unsigned>(a[i]) >= static_cast<unsigned>(m);
   }
+  if (bad)
+    for (int i = 0; i < count; ++i)
+      if ((a[i] < 0 || a[i] >= m) && !(again && again[i]))
+        throw InputError(spec_.id + " batch: action " + std::to_string(a[i]) + " of lane " + std::to_string(i) +
+                         " is out of range; expected 0.." + std::to_string(m - 1));
+  advance(count, actions, again);
+  const int limit = spec_.max_episode_steps;
+  int* __restrict elapsed = elapsed_.data();
+  uint8_t* __restrict truncated = truncated_.data();
+  const uint8_t* __restrict terminated = terminated_.data();
+  for (int i = 0; i < count; ++i) {
+    const int e = elapsed[i] + 1;
+    elapsed[i] = e;
+    truncated[i] = static_cast<uint8_t>(terminated[i] == 0 && e >= limit);
+  }
+  if (again)
+    for (int i = 0; i < count; ++i)
+      if (again[i]) restart_lane(i);
+}
+
+void BatchEnvironment::restart_lane(int lane) {
+  continue_lane(lane);
+  const auto i = static_cast<size_t>(lane);
+  elapsed_[i] = 0;
+  reward_[i] = 0;
+  terminated_[i] = truncated_[i] = 0;
 }
 
 void BatchEnvironment::swap_lanes(int a, int b) {
@@ -132,12 +189,12 @@ void BatchEnvironment::swap_lanes(int a, int b) {
 }
 
 std::unique_ptr<BatchEnvironment> make_scalar_batch(const std::function<std::unique_ptr<Environment>()>& make,
-                                                    int capacity) {
+                                                    int capacity, int threads) {
   require_capacity(capacity);
   std::vector<std::unique_ptr<Environment>> envs;
   envs.reserve(static_cast<size_t>(capacity));
   for (int i = 0; i < capacity; ++i) envs.push_back(make());
-  return std::make_unique<ScalarBatch>(std::move(envs), capacity);
+  return std::make_unique<ScalarBatch>(std::move(envs), capacity, threads);
 }
 
 std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, std::string_view backend,
@@ -146,10 +203,11 @@ std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, st
   require_capacity(capacity);
   const EnvironmentEntry& entry = find_environment(id, backend);
   std::unique_ptr<Environment> first = entry.make(params);
-  if (entry.make_batch)
+  if (entry.make_batch && options.registered)
     if (auto batch = entry.make_batch(*first, capacity, options)) return batch;
   return make_scalar_batch(
-      [&]() -> std::unique_ptr<Environment> { return first ? std::move(first) : entry.make(params); }, capacity);
+      [&]() -> std::unique_ptr<Environment> { return first ? std::move(first) : entry.make(params); }, capacity,
+      options.threads);
 }
 
 std::unique_ptr<BatchEnvironment> make_simd_batch(const Environment& env, int capacity) {

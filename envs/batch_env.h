@@ -6,8 +6,11 @@
 // Environment::reset(seed) reseeds a scalar environment, so lane i of a batch and a scalar
 // environment reset with the same seed draw the same numbers. step(count, actions) advances lanes
 // [0, count) together; lanes at or past `count` are left alone (callers compact the active
-// episodes to the front with swap_lanes). Every lane's arithmetic is element-wise, so a lane's
-// result does not depend on the batch size, on its lane index or on the other lanes.
+// episodes to the front with swap_lanes). step(count, actions, restart) starts a new episode in
+// the lanes flagged by `restart` instead of stepping them, from their own continuing stream as
+// Environment::reset() does (Gymnasium's next-step autoreset; envs/vector_env.h builds on it).
+// Every lane's arithmetic is element-wise, so a lane's result does not depend on the batch size,
+// on its lane index, on the other lanes or on the number of threads.
 //
 // Observations are a structure-of-arrays block: component c of lane i is observation(c)[i]; rows
 // are padded to stride() lanes (a multiple of every SIMD width).
@@ -43,6 +46,9 @@ class BatchEnvironment {
   int capacity() const { return capacity_; }
   /// Row length of the observation block (capacity rounded up to a multiple of 16).
   int stride() const { return stride_; }
+  /// How the lanes are computed: "simd" (a SIMD kernel, a few ulp from the scalar model), "engine"
+  /// (an engine's shared worlds) or "scalar" (one scalar environment per lane, bit for bit).
+  virtual std::string_view kind() const = 0;
 
   /// Reseeds lane `lane`'s RNG with `seed`, draws a start state from it and restarts its step counter.
   void reset_lane(int lane, uint64_t seed);
@@ -53,6 +59,12 @@ class BatchEnvironment {
 
   /// Advances lanes [0, count) one control step under actions[i] (count values in [0, num_actions)).
   void step(int count, std::span<const int> actions);
+  /// Like step(count, actions), except that each lane i with restart[i] != 0 (restart has count
+  /// values) is not stepped but starts a new episode like restart_lane(i); its action is ignored.
+  void step(int count, std::span<const int> actions, std::span<const uint8_t> restart);
+  /// Draws a new start state for `lane` from its own continuing stream (no reseed, like
+  /// Environment::reset()), restarts its step counter and clears its reward and flags.
+  void restart_lane(int lane);
   /// Exchanges two lanes entirely (state, step counter, RNG stream).
   void swap_lanes(int a, int b);
 
@@ -66,16 +78,26 @@ class BatchEnvironment {
   bool truncated(int lane) const { return truncated_[static_cast<size_t>(lane)] != 0; }
   /// Steps lane `lane` has taken since its last reset or set_lane_state.
   int elapsed_steps(int lane) const { return elapsed_[static_cast<size_t>(lane)]; }
+  /// Every lane's reward of its last step (capacity() values).
+  const double* rewards() const { return reward_.data(); }
+  /// Every lane's terminated flag of its last step (capacity() values, 0 or 1).
+  const uint8_t* terminated_flags() const { return terminated_.data(); }
+  /// Every lane's truncated flag of its last step (capacity() values, 0 or 1).
+  const uint8_t* truncated_flags() const { return truncated_.data(); }
 
  protected:
   BatchEnvironment(EnvSpec spec, int capacity);
 
   /// Reseeds `lane`'s RNG with `seed`, draws a start state from it and writes it.
   virtual void start_lane(int lane, uint64_t seed) = 0;
+  /// Draws a start state from `lane`'s continuing stream and writes it.
+  virtual void continue_lane(int lane) = 0;
   /// Writes a validated state into `lane`.
   virtual void write_lane(int lane, std::span<const double> state) = 0;
   /// Advances lanes [0, count): writes reward_ and terminated_ of each (actions range-checked).
-  virtual void advance(int count, std::span<const int> actions) = 0;
+  /// Lanes with restart[i] != 0 (restart may be null) must not draw from their stream; their state
+  /// may change, as the base restarts them (continue_lane) right after.
+  virtual void advance(int count, std::span<const int> actions, const uint8_t* restart) = 0;
   /// Exchanges the model data of two lanes (the base swaps counters, rewards and flags).
   virtual void swap_model_lanes(int a, int b) = 0;
   /// Row `component` of the observation block.
@@ -96,7 +118,10 @@ class BatchEnvironment {
 
 /// How a batch is built (none of it changes which numbers a lane draws).
 struct BatchOptions {
-  int threads = 1;  ///< threads that step the lanes of a batch of scalar environments
+  int threads = 1;  ///< threads that step the lanes of a batch of scalar environments or engine worlds
+  /// Use the pair's registered batch (EnvironmentEntry::make_batch) where it has one; false steps one
+  /// scalar environment per lane, bit for bit the scalar environments.
+  bool registered = true;
 };
 
 /// Builds a batch of `capacity` lanes of environment `id` on `backend` with `params` over the
@@ -111,9 +136,10 @@ std::unique_ptr<BatchEnvironment> make_batch_environment(std::string_view id, st
 /// (EnvironmentEntry::batch_is_simd) and `env` is of the kind the kernel batches, or nullptr.
 std::unique_ptr<BatchEnvironment> make_simd_batch(const Environment& env, int capacity);
 
-/// A batch of `capacity` scalar environments, each built by `make` (all of one kind).
+/// A batch of `capacity` scalar environments, each built by `make` (all of one kind), stepped on
+/// `threads` threads (contiguous blocks of lanes; results do not depend on the number).
 std::unique_ptr<BatchEnvironment> make_scalar_batch(const std::function<std::unique_ptr<Environment>()>& make,
-                                                    int capacity);
+                                                    int capacity, int threads = 1);
 
 /// The SIMD instruction set the batch kernels dispatch to on this machine (e.g. "AVX2").
 std::string_view batch_simd_target();

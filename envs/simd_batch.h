@@ -59,10 +59,14 @@ class SimdBatch final : public BatchEnvironment {
   void get_lane_state(int lane, std::span<double> state) const override {
     for (int c = 0; c < dim_; ++c) state[static_cast<size_t>(c)] = rows_[at(c, lane)];
   }
+  std::string_view kind() const override { return "simd"; }
 
  protected:
   void start_lane(int lane, uint64_t seed) override {
     rngs_[static_cast<size_t>(lane)].reseed(seed);
+    continue_lane(lane);
+  }
+  void continue_lane(int lane) override {
     double state[kMaxStateDim] = {};
     const std::span<double> s(state, static_cast<size_t>(dim_));
     Rules::start_state(p_, rngs_[static_cast<size_t>(lane)], s);
@@ -72,8 +76,13 @@ class SimdBatch final : public BatchEnvironment {
     for (int c = 0; c < dim_; ++c) rows_[at(c, lane)] = state[static_cast<size_t>(c)];
     if (!prefix_) observe_lane(lane);
   }
-  void advance(int count, std::span<const int> actions) override {
-    for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = Rules::input(p_, actions[i], rngs_[i]);
+  void advance(int count, std::span<const int> actions, const uint8_t* restart) override {
+    if (restart) {
+      for (size_t i = 0; i < static_cast<size_t>(count); ++i)
+        input_[i] = restart[i] ? 0.0 : Rules::input(p_, actions[i], rngs_[i]);  // a restarting lane draws nothing
+    } else {
+      for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = Rules::input(p_, actions[i], rngs_[i]);
+    }
     kernel_(p_, row_ptrs_.data(), input_.data(), done_.data(), count);
     for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
       terminated_[i] = done_[i] != 0 ? 1 : 0;

@@ -3,7 +3,7 @@
 #   PYTHONPATH=<build>/python python3 -c "import cipg"
 # works from the build tree; cmake --install puts the same folder into site-packages
 # (cmake/CipgInstall.cmake). The pytest suite (tests/python/) is registered in tests/CMakeLists.txt.
-pybind11_add_module(cipg_python MODULE src/module.cc src/arrays.cc src/environments.cc src/vector_env.cc
+pybind11_add_module(cipg_python MODULE src/module.cc src/arrays.cc src/environments.cc
                                        src/bind_vector.cc src/bind_critics.cc src/bind_features.cc)
 set(CIPG_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/cipg)
 set_target_properties(cipg_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${CIPG_PYTHON_PACKAGE_DIR})

@@ -37,7 +37,8 @@ add_dependencies(test_cli_output cipg)
 cipg_test(test_algorithms SOURCES test_critics.cc test_actor_critic.cc test_statistical_parity.cc test_features.cc LIBS cipg_experiments)
 # The batched environments, features, policy and evaluation engine against their scalar forms; the
 # per-instruction-set checks drive Highway's dispatch directly; alloc_counter.cc counts allocations.
-cipg_test(test_batch SOURCES test_batch_envs.cc test_batch_evaluation.cc alloc_counter.cc LIBS cipg_tasks hwy::hwy)
+cipg_test(test_batch SOURCES test_batch_envs.cc test_vector_env.cc test_batch_evaluation.cc alloc_counter.cc
+          LIBS cipg_tasks hwy::hwy)
 cipg_test(test_stats SOURCES test_stats.cc LIBS cipg_experiments)
 cipg_test(test_plot SOURCES test_plot.cc LIBS cipg_experiments)
 cipg_test(test_experiments SOURCES test_experiments.cc cli_harness.cc LIBS cipg_paper)
@@ -49,8 +50,30 @@ add_dependencies(test_gallery cipg)
 if(CIPG_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(test_cli_output.cc test_gallery.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-# The user's view: a toy environment, task and algorithm registered from outside the library.
-cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments)
+# The user's view: a toy environment, task and algorithm registered from outside the library, and a
+# problem with its own SIMD kernel (tests/user_problem.h; Highway, statically dispatched).
+cipg_test(test_user_view SOURCES test_user_view.cc cli_harness.cc LIBS cipg_experiments hwy::hwy)
+# ... and that problem from Python: the extension module's sources compiled into an executable that
+# embeds the interpreter (libpython, python3-dev), so that one registry serves C++ and Python.
+if(TARGET cipg_python)
+  find_package(Python3 COMPONENTS Interpreter Development.Embed QUIET)
+  if(TARGET Python3::Python)
+    get_target_property(cipg_python_sources cipg_python SOURCES)
+    set(cipg_python_objects "")
+    foreach(source ${cipg_python_sources})
+      if(NOT IS_ABSOLUTE "${source}")
+        set(source "${PROJECT_SOURCE_DIR}/python/${source}")
+      endif()
+      list(APPEND cipg_python_objects "${source}")
+    endforeach()
+    get_target_property(cipg_python_libs cipg_python LINK_LIBRARIES)
+    list(FILTER cipg_python_libs EXCLUDE REGEX "^pybind11::")
+    cipg_test(test_user_view_python SOURCES test_user_view_python.cc ${cipg_python_objects}
+              LIBS ${cipg_python_libs} pybind11::pybind11 Python3::Python hwy::hwy)
+    target_compile_definitions(test_user_view_python PRIVATE CIPG_PYTHON_PACKAGE_DIR="${PROJECT_BINARY_DIR}/python")
+    add_dependencies(test_user_view_python cipg_python)  # the package's .py files sit beside the module
+  endif()
+endif()
 cipg_test(test_budget SOURCES test_budget.cc cli_harness.cc LIBS cipg_experiments)
 add_dependencies(test_budget cipg)
 cipg_test(test_reliability SOURCES test_reliability.cc cli_harness.cc LIBS cipg_core)

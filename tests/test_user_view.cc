@@ -1,16 +1,22 @@
 // The suite as a user extends it: a toy environment, its task entry and a toy algorithm are
 // registered from this file, outside the library, and run through cipg's own runner, evaluation,
-// records and tables. Nothing in envs/, algorithms/, tasks/ or experiments/ names them.
+// records and tables; a user's problem with its own SIMD kernel (tests/user_problem.h) runs through
+// the batch engine. Nothing in envs/, algorithms/, tasks/ or experiments/ names them.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "algorithms/algorithm.h"
+#include "envs/batch_env.h"
 #include "envs/registry.h"
+#include "envs/vector_env.h"
 #include "experiments/jobs.h"
 #include "tasks/task.h"
 #include "tests/cli_harness.h"
+#include "tests/user_problem.h"
 
 namespace {
 
@@ -162,6 +168,54 @@ TEST(UserView, DuplicateRegistrationsAreRefused) {
   EXPECT_THROW(register_task(find_task("corridor")), std::invalid_argument);
   EXPECT_THROW(register_algorithm(find_algorithm("reward-chaser")), std::invalid_argument);
   EXPECT_THROW(register_environment(find_environment("corridor", "analytic")), std::invalid_argument);
+}
+
+// The user's kernel is the pair's batch for every consumer of the batch engine: the batch, the vector
+// environment with Gymnasium's autoreset, and the evaluation engine's make_simd_batch. Its lanes
+// equal N scalar environments bit for bit (the kernel repeats DriftEuler's operations).
+TEST(UserView, AUsersProblemRunsItsOwnSimdKernelThroughTheBatchEngine) {
+  user_problem::register_drift();
+  constexpr int kEnvs = 37;
+  const ParamMap params{{"max_episode_steps", "25"}};
+  auto v = make_vector_environment("user_drift", "analytic", params, kEnvs);
+  EXPECT_EQ(v->kind(), "simd");
+  EXPECT_EQ(make_batch_environment("user_drift", "analytic", {}, 8)->kind(), "simd");
+  EXPECT_NE(make_simd_batch(*make_environment("user_drift"), 8), nullptr);
+  std::vector<std::unique_ptr<Environment>> envs;
+  std::vector<std::optional<uint64_t>> seeds;
+  std::vector<double> obs(2);
+  for (int i = 0; i < kEnvs; ++i) {
+    envs.push_back(make_environment("user_drift", "analytic", params));
+    envs.back()->reset(static_cast<uint64_t>(40 + i), obs);
+    seeds.emplace_back(40 + i);
+  }
+  v->reset(seeds);
+  std::vector<bool> pending(kEnvs, false);
+  std::vector<int64_t> actions(kEnvs);
+  Rng draw(3);
+  int ended = 0;
+  for (int t = 0; t < 120; ++t) {
+    for (auto& a : actions) a = static_cast<int64_t>(draw.uniform_int(3));
+    v->step(actions);
+    for (int i = 0; i < kEnvs; ++i) {
+      const auto k = static_cast<size_t>(i);
+      StepResult r;
+      if (pending[k]) {
+        envs[k]->reset(obs);  // next-step autoreset
+        pending[k] = false;
+      } else {
+        r = envs[k]->step(static_cast<int>(actions[k]), obs);
+        pending[k] = r.done();
+        ended += r.done();
+      }
+      ASSERT_EQ(v->observations()[2 * k], obs[0]) << "step " << t << " env " << i;
+      ASSERT_EQ(v->observations()[2 * k + 1], obs[1]) << "step " << t << " env " << i;
+      ASSERT_EQ(v->rewards()[k], r.reward);
+      ASSERT_EQ(v->terminated()[k] != 0, r.terminated);
+      ASSERT_EQ(v->truncated()[k] != 0, r.truncated);
+    }
+  }
+  EXPECT_GT(ended, kEnvs);  // episodes ended (both ways) and were restarted
 }
 
 }  // namespace

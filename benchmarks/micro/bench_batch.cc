@@ -5,12 +5,14 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "algorithms/evaluation.h"
 #include "envs/batch_env.h"
 #include "envs/registry.h"
+#include "envs/vector_env.h"
 #include "tasks/task.h"
 
 namespace cipg {
@@ -47,6 +49,28 @@ void BM_Batch_Step(benchmark::State& state, std::string id) {
   }
   state.counters["steps/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * lanes, benchmark::Counter::kIsRate);
+}
+
+// One step of the batch engine's vector environment (envs/vector_env.h: the batch plus Gymnasium's
+// next-step autoreset, the work under cipg.VectorEnv) over N environments under fixed random actions;
+// steps/s counts environment steps. Arg 1 is the thread count.
+void BM_Vector_Step(benchmark::State& state, std::string id, std::string backend) {
+  const int n = static_cast<int>(state.range(0));
+  VectorOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  auto v = make_vector_environment(id, backend, {}, n, options);
+  std::vector<std::optional<uint64_t>> seeds;
+  for (int i = 0; i < n; ++i) seeds.emplace_back(i);
+  v->reset(seeds);
+  Rng rng(2);
+  std::vector<int64_t> actions(static_cast<size_t>(n));
+  for (auto& a : actions) a = rng.uniform_int(v->spec().num_actions());
+  for (auto _ : state) {
+    v->step(actions);
+    benchmark::DoNotOptimize(v->observations());
+  }
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * n, benchmark::Counter::kIsRate);
 }
 
 // The scalar step of the same model (BM_Env_Step's loop), for the ratio in the same run.
@@ -133,7 +157,7 @@ void BM_Batch_Evaluate(benchmark::State& state, std::string id) {
 void register_all() {
   for (const char* id : {"mountain_car", "pendulum", "cartpole"}) {
     benchmark::RegisterBenchmark((std::string("BM_Batch_Step/") + id).c_str(), BM_Batch_Step, id)
-        ->Arg(1)->Arg(8)->Arg(64)->Arg(1024);
+        ->Arg(1)->Arg(8)->Arg(64)->Arg(1024)->Arg(4096);
     benchmark::RegisterBenchmark((std::string("BM_Batch_ScalarStep/") + id).c_str(), BM_Batch_ScalarStep, id);
     benchmark::RegisterBenchmark((std::string("BM_Batch_EvalRollout/") + id).c_str(), BM_Batch_EvalRollout, id)
         ->Arg(1)->Arg(8)->Arg(64)->Arg(1024);
@@ -144,7 +168,16 @@ void register_all() {
   }
 }
 
-const bool registered = (register_all(), true);
+void register_vector() {
+  for (const char* id : {"mountain_car", "pendulum", "cartpole"})
+    benchmark::RegisterBenchmark((std::string("BM_Vector_Step/") + id + "/analytic").c_str(), BM_Vector_Step, id,
+                                 "analytic")
+        ->Args({1, 1})->Args({64, 1})->Args({1024, 1})->Args({4096, 1});
+  benchmark::RegisterBenchmark("BM_Vector_Step/mountain_car/box2d", BM_Vector_Step, "mountain_car", "box2d")
+      ->Args({64, 1})->Args({1024, 1})->Args({1024, 2})->Unit(benchmark::kMicrosecond);
+}
+
+const bool registered = (register_all(), register_vector(), true);
 
 }  // namespace
 }  // namespace cipg

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "envs/batch_env.h"
 #include "envs/registry.h"
 
 namespace cipg {
@@ -86,6 +87,27 @@ void BM_Env_Memory(benchmark::State& state, std::string id, std::string backend,
   }
 }
 
+// Memory per lane of a batch of 4096 lanes (envs/batch_env.h: the pair's registered batch, the Box2D
+// car's shared worlds, or one scalar environment per lane): built, every lane reset and 10 steps
+// taken, as BM_Env_Memory does per instance. Runs once; the figures are counters.
+void BM_Batch_Memory(benchmark::State& state, std::string id, std::string backend) {
+  constexpr int kLanes = 4096;
+  for (auto _ : state) {
+    const double heap0 = heap_bytes(), rss0 = rss_bytes();
+    auto batch = make_batch_environment(id, backend, {}, kLanes);
+    for (int i = 0; i < kLanes; ++i) batch->reset_lane(i, static_cast<uint64_t>(i));
+    std::vector<int> actions(kLanes);
+    for (int t = 0; t < 10; ++t) {
+      for (int i = 0; i < kLanes; ++i) actions[static_cast<size_t>(i)] = (t + i) % batch->spec().num_actions();
+      batch->step(kLanes, actions);
+    }
+    state.counters["heap_B_per_lane"] = (heap_bytes() - heap0) / kLanes;
+    state.counters["rss_B_per_lane"] = (rss_bytes() - rss0) / kLanes;
+    state.counters["rss_MB_4096_lanes"] = (rss_bytes() - rss0) / 1e6;
+    benchmark::DoNotOptimize(batch.get());
+  }
+}
+
 // Registers the three benchmarks of one configuration under "<id>/<label>".
 void register_configuration(const std::string& id, const std::string& backend, const std::string& label,
                             const ParamMap& params) {
@@ -104,6 +126,11 @@ const bool registered = [] {
     if (e.id == "mountain_car" && e.backend == "box2d")
       register_configuration(e.id, e.backend, "box2d_chain", {{"hill_shape", "chain"}, {"substeps", "4"}});
   }
+  for (const char* backend : {"box2d", "analytic"})
+    benchmark::RegisterBenchmark((std::string("BM_Batch_Memory/mountain_car/") + backend).c_str(), BM_Batch_Memory,
+                                 "mountain_car", backend)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
   return true;
 }();
 

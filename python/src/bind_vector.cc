@@ -1,18 +1,24 @@
-// cipg._core.RawVectorEnv: the batched environments of vector_env.h with NumPy views of their
-// buffers (no copy per step) and the GIL released while they step.
+// cipg._core.RawVectorEnv: a thin binding of the batch engine's VectorEnvironment (envs/vector_env.h)
+// with NumPy views of its buffers (no copy per step) and the GIL released while it steps.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "envs/registry.h"
+#include "envs/vector_env.h"
 #include "python/src/arrays.h"
 #include "python/src/bindings.h"
-#include "python/src/vector_env.h"
 
 namespace cipg::python {
 
 namespace {
+
+// The vector environment and the thread count it was built with.
+struct RawVectorEnv {
+  std::unique_ptr<VectorEnvironment> env;
+  int threads = 1;
+};
 
 AutoresetMode parse_mode(const std::string& mode) {
   if (mode == "next_step") return AutoresetMode::kNextStep;
@@ -20,9 +26,8 @@ AutoresetMode parse_mode(const std::string& mode) {
   throw InputError("autoreset_mode '" + mode + "' is not known; expected one of next_step, same_step");
 }
 
-std::unique_ptr<BatchedEnvironments> make_batch(const std::string& id, int num_envs, const std::string& backend,
-                                                const py::dict& params, bool noise, int num_threads,
-                                                const std::string& mode) {
+RawVectorEnv make_raw(const std::string& id, int num_envs, const std::string& backend, const py::dict& params,
+                      bool noise, int num_threads, const std::string& mode, bool registered_batch) {
   require_input(num_envs >= 1 && num_envs <= 1 << 20,
                 "num_envs = " + std::to_string(num_envs) + " is outside [1, 1048576]");
   require_input(num_threads >= 1 && num_threads <= 1024,
@@ -31,22 +36,29 @@ std::unique_ptr<BatchedEnvironments> make_batch(const std::string& id, int num_e
   ParamMap values = param_map(params);
   if (!noise)
     for (const auto& [k, v] : entry.noise_off) values[k] = v;
-  std::vector<std::unique_ptr<Environment>> envs;
-  envs.reserve(static_cast<size_t>(num_envs));
-  for (int i = 0; i < num_envs; ++i) envs.push_back(entry.make(values));
-  return std::make_unique<BatchedEnvironments>(std::move(envs), num_threads, parse_mode(mode));
+  VectorOptions options;
+  options.threads = num_threads;
+  options.autoreset = parse_mode(mode);
+  options.registered_batch = registered_batch;
+  RawVectorEnv raw;
+  {
+    py::gil_scoped_release release;  // building 10^5 physics worlds takes a while
+    raw.env = make_vector_environment(id, backend, values, num_envs, options);
+  }
+  raw.threads = num_threads;
+  return raw;
 }
 
 // A read-only NumPy view of a buffer owned by `owner` (kept alive by the view).
 template <class T>
-py::array view(const py::object& owner, T* data, std::vector<py::ssize_t> shape, const py::dtype& dtype) {
+py::array view(const py::object& owner, const T* data, std::vector<py::ssize_t> shape, const py::dtype& dtype) {
   std::vector<py::ssize_t> strides(shape.size());
   py::ssize_t stride = static_cast<py::ssize_t>(sizeof(T));
   for (size_t i = shape.size(); i-- > 0;) {
     strides[i] = stride;
     stride *= shape[i];
   }
-  py::array a(dtype, shape, strides, data, owner);
+  py::array a(dtype, shape, strides, const_cast<T*>(data), owner);
   a.attr("flags").attr("writeable") = false;
   return a;
 }
@@ -54,77 +66,84 @@ py::array view(const py::object& owner, T* data, std::vector<py::ssize_t> shape,
 }  // namespace
 
 void bind_vector_env(py::module_& m) {
-  py::class_<BatchedEnvironments>(m, "RawVectorEnv",
-                                  "N environments stepped in C++ with the GIL released (no Gymnasium layer).")
-      .def(py::init(&make_batch), py::arg("id"), py::arg("num_envs"), py::arg("backend") = "analytic",
+  py::class_<RawVectorEnv>(m, "RawVectorEnv",
+                           "N environments stepped in C++ by the batch engine with the GIL released (no Gymnasium layer).")
+      .def(py::init(&make_raw), py::arg("id"), py::arg("num_envs"), py::arg("backend") = "analytic",
            py::arg("params") = py::dict(), py::arg("noise") = true, py::arg("num_threads") = 1,
-           py::arg("autoreset_mode") = "next_step")
-      .def_property_readonly("num_envs", &BatchedEnvironments::size, "Number of environments N.")
-      .def_property_readonly("num_threads", &BatchedEnvironments::threads, "Threads that step them.")
+           py::arg("autoreset_mode") = "next_step", py::arg("registered_batch") = true)
+      .def_property_readonly("num_envs", [](const RawVectorEnv& r) { return r.env->size(); }, "Number of environments N.")
+      .def_property_readonly("num_threads", [](const RawVectorEnv& r) { return r.threads; }, "Threads that step them.")
       .def_property_readonly("autoreset_mode",
-                             [](const BatchedEnvironments& b) {
-                               return b.mode() == AutoresetMode::kNextStep ? "next_step" : "same_step";
+                             [](const RawVectorEnv& r) {
+                               return r.env->mode() == AutoresetMode::kNextStep ? "next_step" : "same_step";
                              },
                              "'next_step' or 'same_step'.")
+      .def_property_readonly("kind", [](const RawVectorEnv& r) { return std::string(r.env->kind()); },
+                             "How the lanes are computed: 'simd' (the problem's SIMD kernel, a few ulp from the scalar "
+                             "model), 'engine' (an engine's shared worlds) or 'scalar' (one environment per lane).")
       .def(
           "reset",
-          [](BatchedEnvironments& b, const py::object& seeds) {
+          [](RawVectorEnv& r, const py::object& seeds, const py::object& mask) {
+            const int n = r.env->size();
             std::vector<std::optional<uint64_t>> values;
             if (!seeds.is_none()) {
               for (const auto& s : seeds)
                 values.push_back(s.is_none() ? std::nullopt
                                              : std::optional<uint64_t>(seed_value(s, "seed of environment " +
                                                                                          std::to_string(values.size()))));
-              require_input(static_cast<int>(values.size()) == b.size(),
-                            "reset: got " + std::to_string(values.size()) + " seeds for " + std::to_string(b.size()) +
+              require_input(static_cast<int>(values.size()) == n,
+                            "reset: got " + std::to_string(values.size()) + " seeds for " + std::to_string(n) +
                                 " environments");
             }
+            std::vector<uint8_t> flags;
+            if (!mask.is_none()) {
+              for (const auto& f : mask) flags.push_back(py::cast<bool>(f) ? 1 : 0);
+              require_input(static_cast<int>(flags.size()) == n, "reset: got a mask of " +
+                                                                     std::to_string(flags.size()) + " flags for " +
+                                                                     std::to_string(n) + " environments");
+            }
             py::gil_scoped_release release;
-            b.reset(values);
+            r.env->reset(values, flags);
           },
-          py::arg("seeds") = py::none(),
-          "Resets every environment; seeds is None (continue every stream) or one int-or-None per environment.")
+          py::arg("seeds") = py::none(), py::arg("mask") = py::none(),
+          "Resets the environments flagged by mask (None: every one); seeds is None (continue every stream) or "
+          "one int-or-None per environment.")
       .def(
           "step",
-          [](BatchedEnvironments& b, const py::handle& actions) {
+          [](RawVectorEnv& r, const py::handle& actions) {
             const auto a = integer_array(actions, "actions");
-            if (a.ndim() != 1 || a.shape(0) != b.size())
-              throw py::value_error("actions must have shape (" + std::to_string(b.size()) + ",); got " +
+            const int n = r.env->size();
+            if (a.ndim() != 1 || a.shape(0) != n)
+              throw py::value_error("actions must have shape (" + std::to_string(n) + ",); got " +
                                     py::str(py::tuple(a.attr("shape"))).cast<std::string>());
-            const int64_t n = b.env(0).spec().num_actions();
-            const int64_t* data = a.data();
-            for (int i = 0; i < b.size(); ++i)
-              if (data[i] < 0 || data[i] >= n)
-                throw InputError(b.env(0).spec().id + ": action " + std::to_string(data[i]) + " of environment " +
-                                 std::to_string(i) + " is out of range; expected 0.." + std::to_string(n - 1));
             py::gil_scoped_release release;
-            b.step({data, static_cast<size_t>(b.size())});
+            r.env->step({a.data(), static_cast<size_t>(n)});
           },
           py::arg("actions"), "Steps every environment (one integer action each) and applies the autoreset rule.")
-      .def_property_readonly("id", [](BatchedEnvironments& b) { return b.env(0).spec().id; }, "The environment id.")
+      .def_property_readonly("id", [](const RawVectorEnv& r) { return r.env->spec().id; }, "The environment id.")
       .def(
           "views",
           [](py::object self) {
-            auto& b = self.cast<BatchedEnvironments&>();
-            const py::ssize_t n = b.size(), d = b.obs_dim();
+            const VectorEnvironment& v = *self.cast<RawVectorEnv&>().env;
+            const py::ssize_t n = v.size(), d = v.obs_dim();
             const py::dtype f64 = py::dtype::of<double>(), flag = py::dtype("bool");
-            py::dict v;
-            v["observations"] = view(self, b.observations(), {n, d}, f64);
-            v["rewards"] = view(self, b.rewards(), {n}, f64);
-            v["terminated"] = view(self, b.terminated(), {n}, flag);
-            v["truncated"] = view(self, b.truncated(), {n}, flag);
-            v["final_observations"] = view(self, b.final_observations(), {n, d}, f64);
-            v["ended"] = view(self, b.ended(), {n}, flag);
-            return v;
+            py::dict out;
+            out["observations"] = view(self, v.observations(), {n, d}, f64);
+            out["rewards"] = view(self, v.rewards(), {n}, f64);
+            out["terminated"] = view(self, v.terminated(), {n}, flag);
+            out["truncated"] = view(self, v.truncated(), {n}, flag);
+            out["final_observations"] = view(self, v.final_observations(), {n, d}, f64);
+            out["ended"] = view(self, v.ended(), {n}, flag);
+            return out;
           },
           "Read-only NumPy views of the output buffers, overwritten in place by every reset() and step().")
       .def(
           "get_state",
-          [](BatchedEnvironments& b, int i) {
-            require_input(i >= 0 && i < b.size(), "environment index " + std::to_string(i) + " is outside [0, " +
-                                                      std::to_string(b.size() - 1) + "]");
-            std::vector<double> s(static_cast<size_t>(b.env(i).spec().state.dim()));
-            b.env(i).get_state(s);
+          [](const RawVectorEnv& r, int i) {
+            require_input(i >= 0 && i < r.env->size(), "environment index " + std::to_string(i) + " is outside [0, " +
+                                                           std::to_string(r.env->size() - 1) + "]");
+            std::vector<double> s(static_cast<size_t>(r.env->spec().state.dim()));
+            r.env->get_state(i, s);
             return to_array(s);
           },
           py::arg("index"), "The full state of environment `index`.");

@@ -1,5 +1,8 @@
 """cipg.VectorEnv against N single environments stepped by hand with Gymnasium's autoreset rules,
-for every (environment, backend) pair; 1 and 2 threads identical; buffers shared, not copied."""
+for every (environment, backend) pair; 1 and 2 threads identical; buffers shared, not copied.
+Bit for bit, except where the batch engine runs the problem's SIMD kernel (kind "simd"), whose
+lanes agree with the scalar model to a few ulp per step (tests/test_vector_env.cc measures 6.9e-16
+relative over such episodes): there observations agree to 1e-14, rewards and flags exactly."""
 
 import numpy as np
 import pytest
@@ -8,6 +11,13 @@ import cipg
 
 N = 5
 STEPS = 80
+
+
+def same(a, b, kind):
+    """Equal bit for bit, or to 1e-14 of the scale for a SIMD batch's lanes."""
+    if kind != "simd":
+        return np.array_equal(a, b)
+    return a.shape == b.shape and np.allclose(a, b, rtol=1e-14, atol=1e-14)
 
 
 def reference(pair, seeds, actions, mode, **params):
@@ -52,17 +62,18 @@ def test_vector_env_equals_single_envs(pair, mode):
         venv = cipg.VectorEnv(pair[0], N, backend=pair[1], num_threads=threads, autoreset_mode=mode, **limit)
         obs, infos = venv.reset(seed=100)
         assert infos == {} and obs.shape == (N, probe.observation_space.shape[0]) and obs.dtype == np.float64
-        assert np.array_equal(obs, expected[0][0])
+        kind = venv._raw.kind
+        assert same(obs, expected[0][0], kind)
         for t in range(STEPS):
             obs, rew, term, trunc, infos = venv.step(actions[t])
             e_obs, e_rew, e_term, e_trunc, e_final = expected[t + 1]
-            assert np.array_equal(obs, e_obs), (threads, t)
+            assert same(obs, e_obs, kind), (threads, t)
             assert np.array_equal(rew, e_rew) and np.array_equal(term, e_term) and np.array_equal(trunc, e_trunc)
             if mode == "same_step" and e_final:
                 ended_somewhere = True
                 assert sorted(np.flatnonzero(infos["_final_obs"])) == sorted(e_final)
                 for i, f in e_final.items():
-                    assert np.array_equal(infos["final_obs"][i], f)
+                    assert same(infos["final_obs"][i], f, kind)
             elif mode == "same_step":
                 assert infos == {}
             ended_somewhere |= bool(np.any(term | trunc))
