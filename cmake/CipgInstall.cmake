@@ -25,13 +25,17 @@ foreach(component core envs envs_bullet envs_box2d algorithms tasks experiments 
           DESTINATION ${CIPG_INSTALL_CMAKEDIR} COMPONENT Development)
 endforeach()
 
+# the components' umbrella headers <cipg/envs.h>, <cipg/algorithms.h>, ... (cipg_library)
+get_property(cipg_umbrella_headers GLOBAL PROPERTY CIPG_UMBRELLA_HEADERS)
+install(FILES ${cipg_umbrella_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cipg COMPONENT Development)
+
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/cipgConfig.cmake.in ${PROJECT_BINARY_DIR}/cipgConfig.cmake
                               INSTALL_DESTINATION ${CIPG_INSTALL_CMAKEDIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/cipgConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cipgConfig.cmake ${PROJECT_BINARY_DIR}/cipgConfigVersion.cmake
         DESTINATION ${CIPG_INSTALL_CMAKEDIR} COMPONENT Development)
 
-# pkg-config: the analytic core (core, envs, algorithms), Eigen only.
+# pkg-config: the analytic core (core, envs, algorithms): Eigen, and Highway (libcipg_envs.a's SIMD kernels).
 # Relocatable: the prefix is found from the .pc file's own folder, so --prefix at install time works.
 list(JOIN CIPG_CONSUMER_ISA_FLAGS " " CIPG_PC_ISA_FLAGS)
 file(RELATIVE_PATH CIPG_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")

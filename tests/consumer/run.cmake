@@ -7,7 +7,9 @@
 # 4. configures and builds examples/ with CIPG_EXAMPLES_ANALYTIC_ONLY=ON (find_package(cipg
 #    COMPONENTS envs algorithms)) while pkg-config finds nothing (so no Bullet, OSMesa, FFmpeg)
 #    and find_package(box2d) and find_package(PNG) are disabled: a dependency of an engine or of the
-#    renderer leaking into cipg::envs or cipg::algorithms fails this configure.
+#    renderer leaking into cipg::envs or cipg::algorithms fails this configure;
+# 5. builds and runs examples/analytic_critic.cc through pkg-config alone (cipg.pc), as
+#    docs/library.md shows.
 foreach(v BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CXX)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "run.cmake needs -D${v}=...")
@@ -43,7 +45,7 @@ foreach(internal core/toml_text.h experiments/result_json.h envs/bullet/engines.
     message(FATAL_ERROR "consumer test: the internal header ${internal} is installed")
   endif()
 endforeach()
-foreach(f include/cipg/envs/environment.h lib/cmake/cipg/cipgConfig.cmake lib/cmake/cipg/cipgConfigVersion.cmake
+foreach(f include/cipg/envs/environment.h include/cipg/envs.h include/cipg/algorithms.h include/cipg/core.h lib/cmake/cipg/cipgConfig.cmake lib/cmake/cipg/cipgConfigVersion.cmake
           bin/cipg)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "consumer test: ${f} is not installed")
@@ -103,5 +105,12 @@ if(PKG_CONFIG_EXECUTABLE)
   if(has_include EQUAL -1 OR has_lib EQUAL -1)
     message(FATAL_ERROR "consumer test: pkg-config cipg gives '${step_output}'")
   endif()
+  # 5. docs/library.md's pkg-config command, no CMake: analytic_critic compiled, linked (the static
+  #    libraries' own dependencies, Highway included, must come from cipg.pc) and run
+  string(STRIP "${step_output}" pc_flags)
+  separate_arguments(pc_flags UNIX_COMMAND "${pc_flags}")
+  step("pkg-config build of analytic_critic"
+       COMMAND "${CXX}" -std=c++20 "${SOURCE_DIR}/examples/analytic_critic.cc" ${pc_flags} -o "${WORK_DIR}/pc_analytic_critic")
+  step("run pkg-config analytic_critic" COMMAND "${WORK_DIR}/pc_analytic_critic")
 endif()
 message(STATUS "consumer test: every step passed")

@@ -3,8 +3,8 @@
 # that is not installed, or needs an include path the exported targets do not give, fails here.
 cmake_minimum_required(VERSION 3.25)
 project(cipg_consumer_headers LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No CMAKE_CXX_STANDARD here: the exported targets carry cxx_std_20 (a header needing C++20 fails
+# here if they do not; GCC 12 defaults to C++17).
 find_package(cipg REQUIRED)
 get_filename_component(include_root "${cipg_DIR}/../../../include" ABSOLUTE)
 file(GLOB_RECURSE headers RELATIVE "${include_root}" "${include_root}/cipg/*.h")
