@@ -133,8 +133,11 @@ def main():
     load = os.getloadavg()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs; load average "
           f"{load[0]:.1f} (1 min) at the end; steps per CPU second, best of 3 timings of >= {args.seconds} CPU s")
-    print(f"command: PYTHONPATH={os.path.join(args.build, 'python')} /usr/bin/python3 benchmarks/peers/vector_env.py"
-          + (f" --gymnasium-src {args.gymnasium_src}" if args.gymnasium_src else ""))
+    pythonpath = os.environ.get("PYTHONPATH", "")
+    print(f"command: {'PYTHONPATH=' + pythonpath + ' ' if pythonpath else ''}/usr/bin/python3 benchmarks/peers/vector_env.py"
+          + (f" --gymnasium-src {args.gymnasium_src}" if args.gymnasium_src else "")
+          + f" (cipg from {os.path.join(args.build, 'python')}; Gymnasium "
+          + ("importable" if CartPoleVectorEnv else "not importable: its rows are n/a") + ")")
     if cpp_cmd:
         print(f"C++ reference: {cpp_cmd}")
     print()
@@ -142,7 +145,7 @@ def main():
     print("|---|---|---|---|---|")
     for name, ours, other, theirs in rows:
         ratio = ours / theirs if theirs == theirs and theirs > 0 else float("nan")
-        print(f"| {name} | {fmt(ours)} | {other} | {fmt(theirs)} | {ratio:.2f}x |")
+        print(f"| {name} | {fmt(ours)} | {other} | {fmt(theirs)} | {f'{ratio:.2f}x' if ratio == ratio else 'n/a'} |")
     print(f"\nresident memory of cipg.VectorEnv(\"mountain_car\", 4096, backend=\"box2d\") after reset and 10 steps: "
           f"{box2d_mb:.1f} MB ({box2d_mb * 1e6 / 4096:.0f} bytes per lane)")
     if args.json:
