@@ -34,7 +34,7 @@ struct DriftParams {
     p.real("push", push, "m/s^2", "acceleration of the actions", {0, 100});
     p.real("noise", noise, "m/s^2", "uniform noise on the acceleration", {0, 100});
     p.real("limit", limit, "m", "terminal beyond +-limit", {1e-3, 100});
-    p.integer("max_episode_steps", max_episode_steps, "steps", "truncation limit", {1, 100000});
+    p.integer("max_episode_steps", max_episode_steps, "steps", "truncation limit", {1, 100000000});
   }
 };
 
