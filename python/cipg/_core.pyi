@@ -71,7 +71,7 @@ class RawVectorEnv:
 
     def __init__(self, id: str, num_envs: int, backend: str = "analytic",
                  params: dict[str, Union[bool, int, float, str]] = ..., noise: bool = True, num_threads: int = 1,
-                 autoreset_mode: str = "next_step") -> None: ...
+                 autoreset_mode: str = "next_step", registered_batch: bool = True) -> None: ...
     @property
     def num_envs(self) -> int:
         """Number of environments N."""
@@ -82,10 +82,14 @@ class RawVectorEnv:
     def autoreset_mode(self) -> str:
         """'next_step' or 'same_step'."""
     @property
+    def kind(self) -> str:
+        """How the lanes are computed: 'simd' (the problem's SIMD kernel), 'engine' (an engine's shared worlds) or 'scalar'."""
+    @property
     def id(self) -> str:
         """The environment id."""
-    def reset(self, seeds: Optional[Sequence[Optional[_Seed]]] = None) -> None:
-        """Resets every environment; seeds is None (continue every stream) or one int-or-None per environment."""
+    def reset(self, seeds: Optional[Sequence[Optional[_Seed]]] = None,
+              mask: Optional[Sequence[bool]] = None) -> None:
+        """Resets the environments flagged by mask (None: every one); seeds is None (continue every stream) or one int-or-None per environment."""
     def step(self, actions: _Array) -> None:
         """Steps every environment (one integer action each) and applies the autoreset rule."""
     def views(self) -> dict[str, np.ndarray]:
