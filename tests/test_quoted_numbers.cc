@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 namespace {
@@ -22,15 +21,25 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-// key -> value of a generated numbers file ("| <a id="key"></a>`key` | value | what |" rows)
+// key -> value of a generated numbers file ("| <a id="key"></a>`key` | value | what |" rows), read by
+// hand (no std::regex: GCC 12 warns falsely inside <regex> under the sanitizers, and its recursive
+// matcher overflows the stack on long text)
 std::map<std::string, std::string> generated_values(const fs::path& file) {
   std::map<std::string, std::string> values;
-  const std::string text = read(file);
-  const std::regex row("\\| <a id=\"([^\"]+)\"></a>`[^`]*` \\| ([^|]*) \\|");
-  for (std::sregex_iterator it(text.begin(), text.end(), row), end; it != end; ++it) {
-    std::string v = (*it)[2];
+  std::istringstream text(read(file));
+  const std::string start = "| <a id=\"";
+  for (std::string line; std::getline(text, line);) {
+    if (line.rfind(start, 0) != 0) continue;
+    const size_t key_end = line.find('"', start.size());
+    if (key_end == std::string::npos) continue;
+    const size_t tick = line.find('`', key_end);
+    const size_t tick_end = tick == std::string::npos ? tick : line.find('`', tick + 1);
+    if (tick_end == std::string::npos || line.compare(tick_end + 1, 3, " | ") != 0) continue;
+    const size_t value_start = tick_end + 4, value_end = line.find(" |", value_start);
+    if (value_end == std::string::npos) continue;
+    std::string v = line.substr(value_start, value_end - value_start);
     while (!v.empty() && v.back() == ' ') v.pop_back();
-    values.emplace((*it)[1], v);
+    values.emplace(line.substr(start.size(), key_end - start.size()), v);
   }
   return values;
 }
