@@ -5,7 +5,7 @@
 # cipg-<version>.dist-info into the interpreter's site folder (cmake/CipgPython.cmake), and
 # pip install . (setup.py) builds the target and installs that component into a wheel. The pytest
 # suite (tests/python/) is registered in tests/CMakeLists.txt.
-pybind11_add_module(cipg_python MODULE src/module.cc src/arrays.cc src/environments.cc src/vector_env.cc
+pybind11_add_module(cipg_python MODULE src/module.cc src/arrays.cc src/environments.cc
                                        src/bind_vector.cc src/bind_critics.cc src/bind_features.cc src/bind_tasks.cc
                                        src/bind_benchmark.cc)
 set(CIPG_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/cipg)
