@@ -142,14 +142,11 @@ void BatchEnvironment::step(int count, std::span<const int> actions, std::span<c
   const uint8_t* again = restart.empty() ? nullptr : restart.data();
   const int m = spec_.num_actions();
   // the checks and counters are branch-free loops over restrict-qualified locals (a byte store
-  // could alias any pointer, which would keep the loops scalar); the error path finds the lane
+  // could alias any pointer, which would keep the loops scalar); only when an action is out of range
+  // does a second pass look for one that counts (a restarting lane ignores its action) and name it
   const int* __restrict a = actions.data();
   unsigned bad = 0;
-  if (again) {
-    for (int i = 0; i < count; ++i) bad |= static_cast<unsigned>(a[i]) >= static_cast<unsigned>(m) && again[i] == 0;
-  } else {
-    for (int i = 0; i < count; ++i) bad |= static_cast<unsigned>(a[i]) >= static_cast<unsigned>(m);
-  }
+  for (int i = 0; i < count; ++i) bad |= static_cast<unsigned>(a[i]) >= static_cast<unsigned>(m);
   if (bad)
     for (int i = 0; i < count; ++i)
       if ((a[i] < 0 || a[i] >= m) && !(again && again[i]))
@@ -163,11 +160,9 @@ void BatchEnvironment::step(int count, std::span<const int> actions, std::span<c
   for (int i = 0; i < count; ++i) {
     const int e = elapsed[i] + 1;
     elapsed[i] = e;
-    truncated[i] = static_cast<uint8_t>(terminated[i] == 0 && e >= limit);
+    truncated[i] = static_cast<uint8_t>(static_cast<unsigned>(terminated[i] == 0) & static_cast<unsigned>(e >= limit));
   }
-  if (again)
-    for (int i = 0; i < count; ++i)
-      if (again[i]) restart_lane(i);
+  if (again) for_each_flagged(again, count, [this](int i) { restart_lane(i); });
 }
 
 void BatchEnvironment::restart_lane(int lane) {

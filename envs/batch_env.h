@@ -22,6 +22,7 @@
 // backends) gets a batch of B scalar environments with the same interface.
 
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <span>
@@ -115,6 +116,22 @@ class BatchEnvironment {
   std::vector<uint8_t> truncated_;
   std::vector<int> elapsed_;
 };
+
+/// Calls f(i), in ascending order, for every i in [0, count) with flags[i] != 0, testing eight flags
+/// at a time (ended episodes are rare in a step, so most words are zero).
+template <class F>
+void for_each_flagged(const uint8_t* flags, int count, F&& f) {
+  int i = 0;
+  for (; i + 8 <= count; i += 8) {
+    uint64_t word;
+    std::memcpy(&word, flags + i, sizeof word);
+    if (word == 0) continue;
+    for (int j = i; j < i + 8; ++j)
+      if (flags[j]) f(j);
+  }
+  for (; i < count; ++i)
+    if (flags[i]) f(i);
+}
 
 /// How a batch is built (none of it changes which numbers a lane draws).
 struct BatchOptions {

@@ -77,16 +77,36 @@ class SimdBatch final : public BatchEnvironment {
     if (!prefix_) observe_lane(lane);
   }
   void advance(int count, std::span<const int> actions, const uint8_t* restart) override {
+    // restrict-qualified locals: without them a byte store may alias every member pointer, which
+    // keeps these per-lane loops scalar (they cost as much as the kernel for the car)
+    const int* __restrict a = actions.data();
+    double* __restrict input = input_.data();
+    Rng* __restrict rngs = rngs_.data();
+    const Params& p = p_;
+    const auto inputs = [a, input, rngs, &p](int begin, int end) {
+      for (int i = begin; i < end; ++i) input[i] = Rules::input(p, a[i], rngs[i]);
+    };
     if (restart) {
-      for (size_t i = 0; i < static_cast<size_t>(count); ++i)
-        input_[i] = restart[i] ? 0.0 : Rules::input(p_, actions[i], rngs_[i]);  // a restarting lane draws nothing
+      // a restarting lane draws nothing: the runs between restarting lanes are filled by the plain
+      // loop (a per-lane test would keep it scalar)
+      int begin = 0;
+      for_each_flagged(restart, count, [&](int r) {
+        inputs(begin, r);
+        input[r] = 0.0;
+        begin = r + 1;
+      });
+      inputs(begin, count);
     } else {
-      for (size_t i = 0; i < static_cast<size_t>(count); ++i) input_[i] = Rules::input(p_, actions[i], rngs_[i]);
+      inputs(0, count);
     }
-    kernel_(p_, row_ptrs_.data(), input_.data(), done_.data(), count);
-    for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
-      terminated_[i] = done_[i] != 0 ? 1 : 0;
-      reward_[i] = Rules::reward(p_, terminated_[i] != 0);
+    kernel_(p_, row_ptrs_.data(), input, done_.data(), count);
+    const double* __restrict done = done_.data();
+    uint8_t* __restrict terminated = terminated_.data();
+    double* __restrict reward = reward_.data();
+    for (int i = 0; i < count; ++i) {
+      const bool ended = done[i] != 0;
+      terminated[i] = static_cast<uint8_t>(ended);
+      reward[i] = Rules::reward(p, ended);
     }
     if (!prefix_)
       for (int i = 0; i < count; ++i) observe_lane(i);

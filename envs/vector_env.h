@@ -52,6 +52,12 @@ class VectorEnvironment {
   /// environment reset by this call (next-step mode) ignores its action. Throws InputError on a
   /// wrong count or an action outside [0, num_actions) of an environment that is stepped.
   void step(std::span<const int64_t> actions);
+  /// step(actions), except that the observations (N x d, row-major) go to `observations` (N * d
+  /// values, converted to its type) instead of observations(), which this call leaves as it was:
+  /// one pass fewer for a caller that copies them anyway. Throws InputError on a wrong size too.
+  void step_into(std::span<const int64_t> actions, std::span<double> observations);
+  /// step_into with single-precision observations.
+  void step_into(std::span<const int64_t> actions, std::span<float> observations);
 
   /// Number of environments N.
   int size() const { return batch_->capacity(); }
@@ -68,11 +74,11 @@ class VectorEnvironment {
   /// start observation of an environment that just ended).
   const double* observations() const { return obs_.data(); }
   /// Rewards (N).
-  const double* rewards() const { return rewards_.data(); }
+  const double* rewards() const { return rewards_out_; }
   /// Terminated flags (N, 0 or 1).
-  const uint8_t* terminated() const { return terminated_.data(); }
+  const uint8_t* terminated() const { return terminated_out_; }
   /// Truncated flags (N, 0 or 1).
-  const uint8_t* truncated() const { return truncated_.data(); }
+  const uint8_t* truncated() const { return truncated_out_; }
   /// Same-step mode: the last observation of each environment that ended in this step (N x d; rows
   /// of the others are stale), flagged by ended().
   const double* final_observations() const { return final_obs_.data(); }
@@ -86,16 +92,24 @@ class VectorEnvironment {
   const BatchEnvironment& batch() const { return *batch_; }
 
  private:
+  void advance(std::span<const int64_t> actions);  // step() without writing the observations
+  void require_observations(size_t values) const;
   void gather(int lane, double* out) const;
-  void gather_all();
+  template <class T>
+  void gather_all(T* out) const;
 
   std::unique_ptr<BatchEnvironment> batch_;
   AutoresetMode mode_;
   int obs_dim_;
   std::vector<const double*> rows_;  // the batch's observation rows
   std::vector<int> actions_;
+  // same-step mode keeps the step's rewards and flags here (restarting a lane clears the batch's);
+  // in next-step mode the outputs are the batch's own buffers (no copy per step)
   std::vector<double> obs_, rewards_, final_obs_;
   std::vector<uint8_t> terminated_, truncated_, ended_, pending_;
+  const double* rewards_out_;
+  const uint8_t* terminated_out_;
+  const uint8_t* truncated_out_;
 };
 
 /// N = `num_envs` environments of (id, backend) with `params` over the defaults, built like

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/rng.h"
 #include "envs/batch_env.h"
 #include "envs/registry.h"
 #include "envs/vector_env.h"
@@ -189,6 +190,68 @@ TEST(VectorEnvironment, ResetsByMaskAndRejectsBadInput) {
   EXPECT_THROW(v->step(std::vector<int64_t>{0, 1}), InputError);        // one short
   EXPECT_THROW(v->reset(std::vector<std::optional<uint64_t>>(2)), InputError);  // two seeds for three
   EXPECT_THROW(make_vector_environment("cartpole", "analytic", {}, 0), InputError);
+}
+
+// step_into writes the observations step() would write (converted to float where asked) and leaves
+// observations() alone; rewards and flags are the same. In next-step mode an environment that is
+// reset by a step ignores its action, even one out of range; any other out-of-range action throws,
+// naming its environment, also one that wraps to a valid int.
+TEST(VectorEnvironment, StepIntoWritesWhatStepWritesAndIgnoresTheActionsOfResettingEnvironments) {
+  for (const EnvironmentEntry& entry : environment_registry()) {
+    SCOPED_TRACE(entry.id + " (" + entry.backend + ")");
+    ParamMap params;
+    for (const ParamSpec& p : entry.params())
+      if (p.name == "max_episode_steps") params["max_episode_steps"] = "17";  // every lane ends several times
+    constexpr int n = 37;  // not a multiple of any vector width
+    auto a = make_vector_environment(entry.id, entry.backend, params, n),
+         b = make_vector_environment(entry.id, entry.backend, params, n),
+         c = make_vector_environment(entry.id, entry.backend, params, n);
+    std::vector<std::optional<uint64_t>> seeds;
+    for (int i = 0; i < n; ++i) seeds.emplace_back(40 + i);
+    a->reset(seeds);
+    b->reset(seeds);
+    c->reset(seeds);
+    const size_t values = static_cast<size_t>(n) * static_cast<size_t>(a->obs_dim());
+    std::vector<double> into(values), kept(b->observations(), b->observations() + values);
+    std::vector<float> into32(values);
+    Rng rng(9);
+    int resets = 0;
+    for (int t = 0; t < 60; ++t) {
+      std::vector<int64_t> act(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i)  // a resetting environment gets an action that would throw otherwise
+        act[static_cast<size_t>(i)] = a->pending_reset()[i] ? -1 - i : rng.uniform_int(a->spec().num_actions());
+      for (int i = 0; i < n; ++i) resets += a->pending_reset()[i];
+      a->step(act);
+      b->step_into(act, into);
+      c->step_into(act, into32);
+      for (size_t k = 0; k < values; ++k) {
+        ASSERT_EQ(into[k], a->observations()[k]) << "step " << t;
+        ASSERT_EQ(into32[k], static_cast<float>(a->observations()[k])) << "step " << t;
+        ASSERT_EQ(b->observations()[k], kept[k]);  // left as the reset wrote them
+      }
+      for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(b->rewards()[i], a->rewards()[i]);
+        ASSERT_EQ(c->terminated()[i], a->terminated()[i]);
+        ASSERT_EQ(b->truncated()[i], a->truncated()[i]);
+      }
+    }
+    EXPECT_GT(resets, 0);  // some environments were reset, so their odd actions were ignored
+    std::vector<double> short_of_room(values - 1);
+    EXPECT_THROW(b->step_into(std::vector<int64_t>(static_cast<size_t>(n), 0), short_of_room), InputError);
+    std::vector<int64_t> act(static_cast<size_t>(n), 0);
+    for (int i = 0; i < n; ++i)
+      if (a->pending_reset()[i]) act[static_cast<size_t>(i)] = 1;
+    int live = 0;
+    while (live < n && a->pending_reset()[live]) ++live;
+    ASSERT_LT(live, n);
+    act[static_cast<size_t>(live)] = (int64_t{1} << 32) + 1;  // an int of 1 after a narrowing cast
+    try {
+      a->step(act);
+      ADD_FAILURE() << "an out-of-range action was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("environment " + std::to_string(live)), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The Box2D batch's cars share worlds of 64 (here three, the last one partial): each lane follows

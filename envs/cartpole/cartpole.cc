@@ -41,10 +41,6 @@ CartPoleState read_gym_cartpole_state(std::span<const double> state) {
   return s;
 }
 
-double cartpole_force(const CartPoleParams& p, int action) {
-  return action == 1 ? p.force_magnitude : -p.force_magnitude;
-}
-
 CartPoleState cartpole_step(const CartPoleParams& p, const CartPoleState& s, double force) {
   // Gymnasium forms these two sums once, in this order, and every expression below keeps its
   // left-to-right evaluation so that the result matches it bit for bit

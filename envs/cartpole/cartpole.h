@@ -57,7 +57,9 @@ void write_gym_cartpole_state(const CartPoleState& s, std::span<double> state);
 CartPoleState read_gym_cartpole_state(std::span<const double> state);
 
 /// Force (N) of action 0 (push left, -F) or 1 (push right, +F).
-double cartpole_force(const CartPoleParams& p, int action);
+inline double cartpole_force(const CartPoleParams& p, int action) {
+  return action == 1 ? p.force_magnitude : -p.force_magnitude;
+}
 /// One control step of Gymnasium's cart-pole under `force` (N), with the kinematics of `p.integrator`.
 CartPoleState cartpole_step(const CartPoleParams& p, const CartPoleState& s, double force);
 /// True when `s` is beyond the position or angle threshold (Gymnasium's termination test).

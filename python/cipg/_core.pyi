@@ -92,6 +92,10 @@ class RawVectorEnv:
         """Resets the environments flagged by mask (None: every one); seeds is None (continue every stream) or one int-or-None per environment."""
     def step(self, actions: _Array) -> None:
         """Steps every environment (one integer action each) and applies the autoreset rule."""
+    def step_arrays(self, actions: _Array, float32: bool = False) -> tuple[npt.NDArray[np.floating[Any]],
+                                                                           npt.NDArray[np.float64], npt.NDArray[np.bool_],
+                                                                           npt.NDArray[np.bool_]]:
+        """step(actions) returning new arrays (observations, float32 when asked; rewards; terminated; truncated) in one call."""
     def views(self) -> dict[str, np.ndarray]:
         """Read-only NumPy views of the output buffers, overwritten in place by every reset() and step()."""
     def get_state(self, index: int) -> npt.NDArray[np.float64]:

@@ -141,8 +141,13 @@ class VectorEnv(_Base):
         (observations, rewards, terminations, truncations, infos)."""
         if not self._started:
             raise ResetNeeded(f"{self.id}: call reset() before step()")
-        self._raw.step(actions)
         v = self._views
+        if self.copy:  # one call steps and returns new arrays (no per-array copy in Python)
+            obs, rewards, terminations, truncations = self._raw.step_arrays(actions, self._dtype is np.float32)
+        else:
+            self._raw.step(actions)
+            obs, rewards, terminations, truncations = (self._out(v["observations"], observation=True), v["rewards"],
+                                                       v["terminated"], v["truncated"])
         infos = {}
         if self._mode == "same_step":
             ended = v["ended"]
@@ -151,8 +156,7 @@ class VectorEnv(_Base):
                 for i in np.flatnonzero(ended):
                     final[i] = v["final_observations"][i].astype(self._dtype)
                 infos = {"final_obs": final, "_final_obs": ended.copy()}
-        return (self._out(v["observations"], observation=True), self._out(v["rewards"]), self._out(v["terminated"]),
-                self._out(v["truncated"]), infos)
+        return obs, rewards, terminations, truncations, infos
 
     def get_state(self, index: int) -> np.ndarray:
         """The full state of environment `index`."""

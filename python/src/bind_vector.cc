@@ -1,5 +1,6 @@
 // cipg._core.RawVectorEnv: a thin binding of the batch engine's VectorEnvironment (envs/vector_env.h)
 // with NumPy views of its buffers (no copy per step) and the GIL released while it steps.
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +64,20 @@ py::array view(const py::object& owner, const T* data, std::vector<py::ssize_t> 
   return a;
 }
 
+// A new C-contiguous NumPy array of NumPy type number `type` and shape dims[0..ndim). Through the
+// NumPy C API table pybind11 holds: py::array(dtype, shape) costs about 40 ns more per array (shape
+// and stride vectors, a dtype object), which at four arrays a step is 5% of a 1024-car step.
+py::array new_array(int type, int ndim, Py_intptr_t* dims) {
+  auto& api = py::detail::npy_api::get();
+  PyObject* made =
+      api.PyArray_NewFromDescr_(api.PyArray_Type_, api.PyArray_DescrFromType_(type), ndim, dims, nullptr, nullptr, 0, nullptr);
+  if (!made) throw py::error_already_set();
+  return py::reinterpret_steal<py::array>(made);
+}
+
+// The data of an array made by new_array (writeable, owned by it).
+void* data_of(const py::array& a) { return py::detail::array_proxy(a.ptr())->data; }
+
 }  // namespace
 
 void bind_vector_env(py::module_& m) {
@@ -120,6 +135,42 @@ void bind_vector_env(py::module_& m) {
             r.env->step({a.data(), static_cast<size_t>(n)});
           },
           py::arg("actions"), "Steps every environment (one integer action each) and applies the autoreset rule.")
+      .def(
+          "step_arrays",
+          [](RawVectorEnv& r, const py::handle& actions, bool float32) {
+            const auto a = integer_array(actions, "actions");
+            const int n = r.env->size();
+            if (a.ndim() != 1 || a.shape(0) != n)
+              throw py::value_error("actions must have shape (" + std::to_string(n) + ",); got " +
+                                    py::str(py::tuple(a.attr("shape"))).cast<std::string>());
+            const py::ssize_t rows = n, d = r.env->obs_dim();
+            Py_intptr_t dims[2] = {rows, d};
+            using Npy = py::detail::npy_api;
+            const py::array obs = new_array(float32 ? Npy::NPY_FLOAT_ : Npy::NPY_DOUBLE_, 2, dims);
+            const py::array rewards = new_array(Npy::NPY_DOUBLE_, 1, dims);
+            const py::array terminated = new_array(Npy::NPY_BOOL_, 1, dims), truncated = new_array(Npy::NPY_BOOL_, 1, dims);
+            void* o = data_of(obs);
+            auto* rw = static_cast<double*>(data_of(rewards));
+            auto* te = static_cast<uint8_t*>(data_of(terminated));
+            auto* tr = static_cast<uint8_t*>(data_of(truncated));
+            {
+              py::gil_scoped_release release;
+              VectorEnvironment& v = *r.env;
+              const std::span<const int64_t> act(a.data(), static_cast<size_t>(n));
+              const size_t count = static_cast<size_t>(n), values = count * static_cast<size_t>(d);
+              if (float32)
+                v.step_into(act, {static_cast<float*>(o), values});
+              else
+                v.step_into(act, {static_cast<double*>(o), values});
+              std::memcpy(rw, v.rewards(), count * sizeof(double));
+              std::memcpy(te, v.terminated(), count);
+              std::memcpy(tr, v.truncated(), count);
+            }
+            return py::make_tuple(obs, rewards, terminated, truncated);
+          },
+          py::arg("actions"), py::arg("float32") = false,
+          "step(actions) returning new arrays (observations, float32 when asked; rewards; terminated; truncated) in "
+          "one call: the observations are written straight into theirs (views()['observations'] is left as it was).")
       .def_property_readonly("id", [](const RawVectorEnv& r) { return r.env->spec().id; }, "The environment id.")
       .def(
           "views",
