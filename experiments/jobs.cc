@@ -1,6 +1,7 @@
 #include "experiments/jobs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "core/error.h"
@@ -83,6 +84,8 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
       s.lo.push_back(mi.low);
       s.hi.push_back(mi.high);
     }
+    // A metric the algorithm does not measure (theta_norm without a critic: NaN in every run) gets no figure.
+    if (std::none_of(s.y.begin(), s.y.end(), [](double y) { return std::isfinite(y); })) continue;
     Figure f;
     if (std::string(m.name) == "success_rate") f.y_range = std::make_pair(-0.02, 1.02);
     f.title = job.spec.name() + ": " + m.label;

@@ -37,6 +37,10 @@ TEST(Plugins, EverySubcommandSeesWhatThePluginRegistered) {
                             "2", "--iterations", "3", "-q", "-o", run}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(read_text(run + "/config.toml").find("search_sigma = 0.3"), std::string::npos);
+  // an algorithm without a critic measures no theta_norm: that figure is left out, without a gnuplot warning
+  EXPECT_TRUE(fs::exists(fs::path(run) / "figures" / "mean_return.gp"));
+  EXPECT_FALSE(fs::exists(fs::path(run) / "figures" / "theta_norm.gp"));
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("puck-analytic-random-search after 3 iterations (2 runs): mean_steps"), std::string::npos)
       << r.out;
   // its non-Gibbs policy kind is saved, loaded and rendered, and drives a rollout
