@@ -6,7 +6,9 @@ one run, per CPU second (time.process_time: the figures hold under load on a sha
     (gymnasium.envs.classic_control.cartpole, NumPy), B = 1, 64, 1024, 4096, next-step autoreset,
     actions drawn beforehand so the timed loop is step() alone;
   - cipg.VectorEnv of the analytic car and pendulum beside the C++ batch step of the same B
-    (cipg_bench BM_Batch_Step, run by this script);
+    (cipg_bench BM_Batch_Step, run by this script), and where a step's time goes: the C++ batch
+    step, the C++ vector environment under cipg.VectorEnv (BM_Vector_Step) and cipg.VectorEnv;
+  - the same for VectorEnv(..., copy=False), which returns read-only views instead of new arrays;
   - the resident memory of cipg.VectorEnv("mountain_car", 4096, backend="box2d") after reset and
     10 steps (RSS growth of this process).
 Gymnasium comes from its source checkout when --gymnasium-src is given (or on PYTHONPATH); its
@@ -74,12 +76,14 @@ def cpp_batch_rates(build, seconds):
     exe = os.path.join(build, "bin", "cipg_bench")
     if not os.path.exists(exe):
         return {}, None
-    cmd = [exe, "--benchmark_filter=BM_Batch_Step/", f"--benchmark_min_time={seconds}", "--benchmark_format=json"]
+    cmd = [exe, "--benchmark_filter=BM_(Batch_Step/|Vector_Step/[a-z_]+/analytic/)", f"--benchmark_min_time={seconds}",
+           "--benchmark_format=json"]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     rates = {}
     for b in json.loads(out)["benchmarks"]:
         scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
-        lanes = int(b["name"].split("/")[2])
+        parts = b["name"].split("/")  # BM_Batch_Step/<env>/<B> or BM_Vector_Step/<env>/<backend>/<N>/<threads>
+        lanes = int(parts[2] if parts[0] == "BM_Batch_Step" else parts[3])
         rates[b["name"]] = lanes / (b["cpu_time"] * scale)  # lane steps per CPU second
     return rates, " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd)
 
@@ -105,8 +109,10 @@ def main():
     except ImportError:
         CartPoleVectorEnv = None
 
+    load_start = os.getloadavg()[0]
     figures = {}
     rows = []
+    breakdown = []
     for n in SIZES:
         ours = vector_rate(cipg.VectorEnv("cartpole", n), 2, n, args.seconds)
         theirs = vector_rate(CartPoleVectorEnv(num_envs=n), 2, n, args.seconds) if CartPoleVectorEnv else float("nan")
@@ -118,8 +124,14 @@ def main():
         for n in (1024, 4096):
             ours = vector_rate(cipg.VectorEnv(env, n), 3 if env != "cartpole" else 2, n, args.seconds)
             ref = cpp.get(f"BM_Batch_Step/{env}/{n}", float("nan"))
-            figures[f"{env}/{n}/vs_cpp"] = {"cipg": ours, "cpp_batch_step": ref}
+            vector = cpp.get(f"BM_Vector_Step/{env}/analytic/{n}/1", float("nan"))
+            figures[f"{env}/{n}/vs_cpp"] = {"cipg": ours, "cpp_batch_step": ref, "cpp_vector_step": vector}
             rows.append((f"{env}, B = {n}", ours, "C++ batch step (BM_Batch_Step)", ref))
+            breakdown.append((f"{env}, B = {n}", ref, vector, ours, n))
+            if env != "cartpole":  # the same without the new arrays (copy=False: read-only views of the buffers)
+                views = vector_rate(cipg.VectorEnv(env, n, copy=False), 3, n, args.seconds)
+                figures[f"{env}/{n}/vs_cpp"]["cipg_copy_false"] = views
+                rows.append((f"{env}, B = {n}, copy=False", views, "C++ batch step (BM_Batch_Step)", ref))
 
     before = rss_bytes()
     box = cipg.VectorEnv("mountain_car", 4096, backend="box2d")
@@ -132,7 +144,8 @@ def main():
 
     load = os.getloadavg()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs; load average "
-          f"{load[0]:.1f} (1 min) at the end; steps per CPU second, best of 3 timings of >= {args.seconds} CPU s")
+          f"{load_start:.1f} (1 min) at the start, {load[0]:.1f} at the end; steps per CPU second, best of 3 timings of "
+          f">= {args.seconds} CPU s")
     pythonpath = os.environ.get("PYTHONPATH", "")
     print(f"command: {'PYTHONPATH=' + pythonpath + ' ' if pythonpath else ''}/usr/bin/python3 benchmarks/peers/vector_env.py"
           + (f" --gymnasium-src {args.gymnasium_src}" if args.gymnasium_src else "")
@@ -146,6 +159,15 @@ def main():
     for name, ours, other, theirs in rows:
         ratio = ours / theirs if theirs == theirs and theirs > 0 else float("nan")
         print(f"| {name} | {fmt(ours)} | {other} | {fmt(theirs)} | {f'{ratio:.2f}x' if ratio == ratio else 'n/a'} |")
+    print("\nwhere a step's time goes (CPU microseconds per step() of all B lanes): the C++ batch step, the C++ vector "
+          "environment (envs/vector_env.h: the batch step plus autoreset and the row-major observations; "
+          "BM_Vector_Step), and cipg.VectorEnv from Python (that plus the call and the new arrays it returns)\n")
+    print("| | C++ batch step | C++ VectorEnvironment | cipg.VectorEnv | Python's share |")
+    print("|---|---|---|---|---|")
+    for name, ref, vector, ours, n in breakdown:
+        us = [n / r * 1e6 if r == r and r > 0 else float("nan") for r in (ref, vector, ours)]
+        share = (us[2] - us[1]) / us[2] if us[1] == us[1] else float("nan")
+        print(f"| {name} | {us[0]:.2f} | {us[1]:.2f} | {us[2]:.2f} | {share:.0%} |")
     print(f"\nresident memory of cipg.VectorEnv(\"mountain_car\", 4096, backend=\"box2d\") after reset and 10 steps: "
           f"{box2d_mb:.1f} MB ({box2d_mb * 1e6 / 4096:.0f} bytes per lane)")
     if args.json:
