@@ -85,7 +85,20 @@ def cpp_batch_rates(build, seconds):
         parts = b["name"].split("/")  # BM_Batch_Step/<env>/<B> or BM_Vector_Step/<env>/<backend>/<N>/<threads>
         lanes = int(parts[2] if parts[0] == "BM_Batch_Step" else parts[3])
         rates[b["name"]] = lanes / (b["cpu_time"] * scale)  # lane steps per CPU second
-    return rates, " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd)
+    return rates, " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT + os.sep) else
+                           ("<another build>/bin/cipg_bench" if c == exe else c) for c in cmd)
+
+
+def _commit():
+    """The repository's commit (short hash, '+changes' when the tree differs from it), or 'unknown'."""
+    try:
+        head = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                              check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return head + ("+changes" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
 
 
 def fmt(rate):
@@ -145,12 +158,19 @@ def main():
     load = os.getloadavg()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs; load average "
           f"{load_start:.1f} (1 min) at the start, {load[0]:.1f} at the end; steps per CPU second, best of 3 timings of "
-          f">= {args.seconds} CPU s")
+          f">= {args.seconds} CPU s; Python {platform.python_version()}, NumPy {np.__version__}, cipg.VectorEnv of commit "
+          f"{_commit()}")
+    def shown(path):  # a path inside the repository relative to it; one outside it by its role only
+        path = os.path.abspath(path)
+        return os.path.relpath(path, ROOT) if path.startswith(ROOT + os.sep) else "<outside the repository>"
+
     pythonpath = os.environ.get("PYTHONPATH", "")
-    print(f"command: {'PYTHONPATH=' + pythonpath + ' ' if pythonpath else ''}/usr/bin/python3 benchmarks/peers/vector_env.py"
-          + (f" --gymnasium-src {args.gymnasium_src}" if args.gymnasium_src else "")
-          + f" (cipg from {os.path.join(args.build, 'python')}; Gymnasium "
-          + ("importable" if CartPoleVectorEnv else "not importable: its rows are n/a") + ")")
+    gym_version = sys.modules["gymnasium"].__version__ if CartPoleVectorEnv else None
+    print(f"command: {'PYTHONPATH=<set> ' if pythonpath else ''}/usr/bin/python3 benchmarks/peers/vector_env.py"
+          + (" --gymnasium-src <a Gymnasium source checkout>" if args.gymnasium_src else "")
+          + (f" --build {shown(args.build)}" if os.path.abspath(args.build) != os.path.join(ROOT, "build") else "")
+          + f" (cipg from {shown(os.path.join(args.build, 'python'))}; Gymnasium "
+          + (f"{gym_version} importable" if CartPoleVectorEnv else "not importable: its rows are n/a") + ")")
     if cpp_cmd:
         print(f"C++ reference: {cpp_cmd}")
     print()
