@@ -101,6 +101,15 @@ def _commit():
         return "unknown"
 
 
+def _binaries(build):
+    """`cipg --version` of the build measured (the commit its binaries were built from), or 'unknown'."""
+    try:
+        return subprocess.run([os.path.join(build, "bin", "cipg"), "--version"], capture_output=True, text=True,
+                              check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
 def fmt(rate):
     return f"{rate:.3g}" if rate == rate else "n/a"
 
@@ -158,8 +167,8 @@ def main():
     load = os.getloadavg()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} logical CPUs; load average "
           f"{load_start:.1f} (1 min) at the start, {load[0]:.1f} at the end; steps per CPU second, best of 3 timings of "
-          f">= {args.seconds} CPU s; Python {platform.python_version()}, NumPy {np.__version__}, cipg.VectorEnv of commit "
-          f"{_commit()}")
+          f">= {args.seconds} CPU s; Python {platform.python_version()}, NumPy {np.__version__}; this script at commit "
+          f"{_commit()}, the binaries: {_binaries(args.build)}")
     def shown(path):  # a path inside the repository relative to it; one outside it by its role only
         path = os.path.abspath(path)
         return os.path.relpath(path, ROOT) if path.startswith(ROOT + os.sep) else "<outside the repository>"
