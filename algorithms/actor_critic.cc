@@ -93,6 +93,19 @@ bool ActorCritic::train_iteration(Environment& env, const FeatureMap& features, 
       action = GibbsPolicy::sample(probs_, rng);
     }
     const StepResult r = env.step(action, obs_);
+    if (r.fault) {  // the model overflowed (envs/environment.h): the run stops with the fault recorded
+      NumericalFault f;
+      f.kind = NumericalFault::Kind::kNonFinite;
+      f.sample = k;
+      f.step = "environment state after the step";
+      for (const double v : obs_)
+        if (!std::isfinite(v)) {
+          f.value = v;
+          break;
+        }
+      fault_ = {f, iterations_ + 1, "environment"};
+      return false;
+    }
     features.compute(obs_, phi_next_);
     const double discount = g * r.discount();
     if (trajectory && (r.done() || (params_.trajectory_length > 0 && env.elapsed_steps() >= params_.trajectory_length)))

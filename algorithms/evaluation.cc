@@ -30,6 +30,7 @@ PolicyEvaluator::~PolicyEvaluator() = default;
 
 bool PolicyEvaluator::success(const StepResult& r) const {
   const EnvSpec::Goal goal = env_.spec().goal;
+  if (r.fault) return false;  // a non-finite state is a failure, never a reached goal
   return (goal == EnvSpec::Goal::kSurvive && r.truncated) || (goal == EnvSpec::Goal::kReach && r.terminated);
 }
 
@@ -60,6 +61,7 @@ bool PolicyEvaluator::run_one_at_a_time(Environment& env, const GibbsPolicy& pol
       if (poll.poll()) return false;
     } while (!r.done());
     out.success = success(r);
+    out.fault = r.fault;
   }
   return true;
 }
@@ -110,7 +112,9 @@ bool PolicyEvaluator::run_batched(const GibbsPolicy& policy, int episodes, uint6
       StepResult r;
       r.terminated = batch.terminated(i);
       r.truncated = batch.truncated(i);
+      r.fault = batch.fault(i);
       out.success = success(r);
+      out.fault = r.fault;
       if (next < episodes) {
         start(i, next++);
       } else {
@@ -152,10 +156,15 @@ EpisodeStats PolicyEvaluator::evaluate(const GibbsPolicy& policy, int episodes, 
   long long total_steps = 0;
   int successes = 0;
   double total_return = 0;
-  for (const Outcome& o : outcomes_) {
+  for (size_t e = 0; e < outcomes_.size(); ++e) {
+    const Outcome& o = outcomes_[e];
     total_steps += o.steps;
     successes += o.success ? 1 : 0;
     total_return += o.ret;
+    if (o.fault && stats.faults++ == 0) {
+      stats.first_fault_episode = static_cast<int>(e);
+      stats.first_fault_step = o.steps;
+    }
   }
   stats.interrupted = !complete;
   stats.mean_steps = static_cast<double>(total_steps) / episodes;

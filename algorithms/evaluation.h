@@ -29,6 +29,9 @@ struct EpisodeStats {
   double success_rate = 0;  ///< fraction of successful episodes (see EnvSpec::goal)
   double mean_return = 0;   ///< mean undiscounted return
   bool interrupted = false; ///< stopped early by an interrupt (core/interrupt.h); the other fields are partial
+  int faults = 0;           ///< episodes ended by a non-finite observation (StepResult::fault), counted as failures
+  int first_fault_episode = -1;  ///< the first such episode (0-based), -1 if none
+  int first_fault_step = -1;     ///< its step (1-based) at which the observation became non-finite
 };
 
 /// How the episodes of an evaluation are run (none of it changes which numbers an episode draws).
@@ -57,6 +60,7 @@ class PolicyEvaluator {
   struct Outcome {
     int steps = 0;
     bool success = false;
+    bool fault = false;
     double ret = 0;
   };
   bool run_one_at_a_time(Environment& env, const GibbsPolicy& policy, int first, int stride, int episodes,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "algorithms/batch_kernels.h"
@@ -25,11 +26,19 @@ RbfFeatures::RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::V
     for (size_t i = 0; i < axis_centers_.size(); ++i) components_.push_back(static_cast<int>(i));
   if (components_.size() != axis_centers_.size())
     throw std::logic_error("RbfFeatures: one observation component per axis");
+  uint64_t count = 1;  // <= 64^6 = 2^36: no 64-bit overflow
+  std::string sizes;
   for (const auto& axis : axis_centers_) {
     if (axis.empty() || axis.size() > kMaxCentersPerAxis)
       throw std::logic_error("RbfFeatures: 1 to " + std::to_string(kMaxCentersPerAxis) + " centres per axis");
-    num_centers_ *= static_cast<int>(axis.size());
+    count *= axis.size();
+    sizes += (sizes.empty() ? "" : " x ") + std::to_string(axis.size());
   }
+  const uint64_t features = count + (constant_ ? 1 : 0);
+  if (features > static_cast<uint64_t>(kMaxFeatures))
+    throw InputError("RBF features: a grid of " + sizes + " centres has " + std::to_string(features) +
+                     " features; at most " + std::to_string(kMaxFeatures) + " are supported (fewer centres or axes)");
+  num_centers_ = static_cast<int>(count);
 }
 
 Eigen::MatrixXd RbfFeatures::centers() const {

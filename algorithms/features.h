@@ -42,9 +42,14 @@ class RbfFeatures final : public FeatureMap {
   static constexpr int kMaxCentersPerAxis = 64;
   /// Largest number of axes.
   static constexpr int kMaxAxes = 6;
+  /// Largest feature dimension (centres, plus the constant): a critic keeps n x n (RLSTD) or
+  /// 2n x 2n matrices, 512 MB at this size. The grid's size is a product of the axes' sizes (64^6
+  /// overflows an int), computed in 64 bits and checked against this before anything is built.
+  static constexpr int kMaxFeatures = 4096;
 
   /// Builds the map from per-axis centre lists (in scaled coordinates), scales (d each) and the
-  /// observation component of each axis (default: component i for axis i).
+  /// observation component of each axis (default: component i for axis i); throws InputError if
+  /// the grid has more than kMaxFeatures features.
   RbfFeatures(std::vector<std::vector<double>> axis_centers, Eigen::VectorXd scale, double sigma, bool constant,
               std::vector<int> components = {});
 

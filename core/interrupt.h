@@ -26,6 +26,13 @@ void request_interrupt();
 /// "a stop requested by the program"; "" when no stop was requested.
 std::string interrupt_cause();
 
+/// For the loops inside one control step (physics substeps, up to 1e6 of them): true when substep
+/// `i` should not run because a stop was requested; loads the flag at i = 0 and every 1024
+/// substeps, so after an interrupt a step costs at most 1024 substeps and the caller's own poll
+/// (every 1024 samples or steps) comes within a bounded time. The cut step belongs to a run the
+/// engine abandons (never recorded), so no result sees it.
+inline bool substep_interrupted(long long i) { return (i & 1023) == 0 && interrupt_requested(); }
+
 /// Polls interrupt_requested() every `Period` calls (a power of two) of poll(): for loops whose
 /// body is too cheap to load the flag every time.
 template <unsigned Period = 1024>

@@ -360,7 +360,7 @@ size_t remove_stale_temporaries(const fs::path& dir) {
   return removed;
 }
 
-int open_regular_file(const fs::path& path, int flags, const std::string& what, mode_t mode) {
+int open_regular_file(const fs::path& path, int flags, const std::string& what, mode_t mode, bool follow_links) {
   const std::string name = what + " '" + path.string() + "'";
   const auto refuse = [&](mode_t m) {
     const std::string kind = S_ISLNK(m)    ? "a symbolic link"
@@ -372,12 +372,14 @@ int open_regular_file(const fs::path& path, int flags, const std::string& what, 
                      " (remove it or choose another path)");
   };
   struct stat st {};
-  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) refuse(st.st_mode);
-  int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC, mode);
+  if ((follow_links ? ::stat(path.c_str(), &st) : ::lstat(path.c_str(), &st)) == 0 && !S_ISREG(st.st_mode))
+    refuse(st.st_mode);
+  int fd = ::open(path.c_str(), flags | (follow_links ? 0 : O_NOFOLLOW) | O_NONBLOCK | O_NOCTTY | O_CLOEXEC, mode);
   if (fd < 0) {
     const int e = errno;
     if (e == ELOOP || e == ENXIO) {  // replaced by a link, or a FIFO without reader, since the lstat
-      if (::lstat(path.c_str(), &st) == 0) refuse(st.st_mode);
+      if ((follow_links ? ::stat(path.c_str(), &st) : ::lstat(path.c_str(), &st)) == 0 && !S_ISREG(st.st_mode))
+        refuse(st.st_mode);
     }
     if (e == ENOENT || e == EACCES || e == EPERM || e == EROFS || e == ENOTDIR || e == EISDIR || e == ELOOP)
       throw InputError(name + " cannot be opened: " + error_reason(e));
@@ -399,12 +401,50 @@ int open_regular_file(const fs::path& path, int flags, const std::string& what, 
   return fd;
 }
 
-std::string read_file(const fs::path& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(what + " '" + path.string() + "' cannot be read (missing or not permitted)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string read_bounded(const fs::path& path, const std::string& what, std::uintmax_t max_bytes, bool regular_only) {
+  const std::string name = what + " '" + path.string() + "'";
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(name + " is a folder; expected a file");
+  int fd = -1;
+  if (regular_only) {
+    fd = open_regular_file(path, O_RDONLY, what, 0, /*follow_links=*/true);
+  } else {
+    fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY | O_CLOEXEC);  // a FIFO waits for its writer, as cat does
+    if (fd < 0) {
+      const int e = errno;
+      const std::string reason = name + " cannot be read: " + error_reason(e);
+      if (e == ENOENT || e == EACCES || e == EPERM || e == ENOTDIR || e == ELOOP || e == ENXIO) throw InputError(reason);
+      throw OutputError(reason);
+    }
+  }
+  std::string text;
+  std::vector<char> buffer(size_t{1} << 16);
+  int error = 0;
+  for (;;) {
+    const size_t want = static_cast<size_t>(std::min<std::uintmax_t>(buffer.size(), max_bytes + 1 - text.size()));
+    const ssize_t n = ::read(fd, buffer.data(), want);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      error = errno;
+      break;
+    }
+    if (n == 0) break;
+    text.append(buffer.data(), static_cast<size_t>(n));
+    if (text.size() > max_bytes) break;
+  }
+  ::close(fd);
+  if (error != 0) throw OutputError(name + " cannot be read: " + error_reason(error));
+  if (text.size() > max_bytes) {
+    const std::uintmax_t mib = max_bytes >> 20;
+    throw InputError(name + " is larger than " +
+                     (mib << 20 == max_bytes ? std::to_string(mib) + " MiB" : std::to_string(max_bytes) + " bytes") +
+                     ", the limit for a " + what + "; it cannot be one cipg wrote");
+  }
+  return text;
+}
+
+std::string read_file(const fs::path& path, const std::string& what, std::uintmax_t max_bytes) {
+  return read_bounded(path, what, max_bytes, true);
 }
 
 void ensure_writable_directory(const fs::path& dir, const std::string& what) {

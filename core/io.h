@@ -16,6 +16,8 @@
 
 #include <sys/types.h>
 
+#include <cstdint>
+
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -135,14 +137,29 @@ std::string error_reason(int errnum);
 /// or written (lstat, then an O_NONBLOCK open checked with fstat, so a FIFO cannot block). The
 /// descriptor is close-on-exec and never 0, 1 or 2 (so a closed standard stream cannot alias it).
 /// Throws InputError naming `what`, the path and what sits there; OutputError on other failures.
-int open_regular_file(const std::filesystem::path& path, int flags, const std::string& what, mode_t mode = 0644);
+/// With `follow_links` (for reading), a symbolic link to a regular file is read; its target must be one.
+int open_regular_file(const std::filesystem::path& path, int flags, const std::string& what, mode_t mode = 0644,
+                      bool follow_links = false);
 /// Makes file descriptors 0, 1 and 2 valid if the process was started with any of them closed:
 /// each missing one is taken by /dev/null opened in the direction that makes its use fail (EBADF),
 /// so nothing cipg opens later lands on a standard stream and a closed stdout is still an error.
 void reserve_standard_descriptors() noexcept;
 
-/// Reads a whole file; throws InputError naming `what` if it cannot be read.
-std::string read_file(const std::filesystem::path& path, const std::string& what);
+/// Largest file read_file reads (1 GiB): cipg's own files are far smaller; the bound keeps a
+/// crafted one from filling memory before it is validated.
+inline constexpr std::uintmax_t kMaxReadBytes = std::uintmax_t{1} << 30;
+
+/// Reads the whole of `path`, at most `max_bytes` (InputError "is larger than ..." beyond, after
+/// reading no more than max_bytes + 1). `regular_only` (files cipg wrote itself: records, configs
+/// and marks in its folders) refuses a FIFO, device or folder before reading anything (no FIFO
+/// blocks, /dev/zero is not read); otherwise (files a user names: --config, --policy) a FIFO or
+/// device is read up to the cap. Errors name `what`, the path and the system's reason: missing or
+/// not permitted is the input's (InputError), anything else (EMFILE, EIO) the machine's (OutputError).
+std::string read_bounded(const std::filesystem::path& path, const std::string& what, std::uintmax_t max_bytes,
+                         bool regular_only);
+/// Reads a whole file cipg wrote (read_bounded with regular_only, at most `max_bytes`).
+std::string read_file(const std::filesystem::path& path, const std::string& what,
+                      std::uintmax_t max_bytes = kMaxReadBytes);
 /// Creates `dir` (and parents) if needed and checks it is writable; throws InputError naming `what`.
 void ensure_writable_directory(const std::filesystem::path& dir, const std::string& what);
 /// True if `dir` is absent, or a folder holding nothing but entries named in `ignored` (".lock");

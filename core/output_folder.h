@@ -34,6 +34,17 @@ std::string folder_kind_description(FolderKind kind);
 /// kind `expected`. `command` prefixes the message ("reproduce", "figure fig2").
 void require_folder_kind(const std::filesystem::path& dir, FolderKind expected, const std::string& command);
 
+/// Writes DIR/STATUS (the one writer of STATUS files): atomically by core/io.h's rule, or, on a full
+/// disk, in place (truncating it frees the space the new text needs; a torn STATUS still says "not
+/// complete"). "running\n" registers the folder as running in this process until a final STATUS
+/// (any other text) is written there; finish_running_folders() finalizes what is left.
+void write_status(const std::filesystem::path& dir, const std::string& text);
+/// Writes "incomplete: stopped by an error: FAILURE" into the STATUS of every folder this process
+/// marked "running" and gave no final STATUS since: the executable calls it on every error exit,
+/// so no failure (a write error while folders are prepared, a bad record found on resume) leaves a
+/// STATUS saying "running". Best effort; never throws.
+void finish_running_folders(const std::string& failure) noexcept;
+
 /// Exclusive use of an output folder by one process: an flock on DIR/.lock (which records the
 /// holder's pid), released when the object is destroyed or the process dies. `run`, `reproduce`
 /// and `sweep` take it before their first write, so two invocations cannot write one folder.

@@ -45,10 +45,17 @@ void AcrobotParams::bind(ParamList& p) {
 }
 
 double wrap_angle(double x, double low, double high) {
+  if (!std::isfinite(x)) return x;  // stays non-finite: the step is a fault (envs/environment.h)
   const double period = high - low;
-  while (x > high) x = x - period;
-  while (x < low) x = x + period;
-  return x;
+  // Gymnasium's loop, one period at a time (bit-identical to it), for up to 16 periods ...
+  for (int i = 0; i < 16 && x > high; ++i) x = x - period;
+  for (int i = 0; i < 16 && x < low; ++i) x = x + period;
+  if (x >= low && x <= high) return x;
+  // ... and beyond, one remainder: the loop would take x / period steps, or never end once
+  // x - period rounds back to x (|x| > 2^53 period)
+  double r = std::fmod(x - low, period);
+  if (r < 0) r += period;
+  return std::clamp(low + r, low, high);
 }
 
 double bound(double x, double low, double high) { return std::min(std::max(x, low), high); }

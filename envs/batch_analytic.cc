@@ -16,6 +16,7 @@
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
+#include "core/interrupt.h"
 #include "envs/cartpole.h"
 #include "envs/mountain_car.h"
 #include "envs/pendulum.h"
@@ -76,7 +77,7 @@ void PendulumStep(const PendulumParams& p, double* theta, double* rate, double* 
   for (int i = 0; i < count; i += n) {
     V th = hn::LoadU(d, theta + i), td = hn::LoadU(d, rate + i), px = hn::LoadU(d, x + i), vx = hn::LoadU(d, x_dot + i);
     const V f = hn::LoadU(d, force + i);
-    for (int k = 0; k < p.substeps; ++k) {
+    for (int k = 0; k < p.substeps && !substep_interrupted(k); ++k) {
       V k1t, k1x, k2t, k2x, k3t, k3x, k4t, k4x;  // theta_dd and x_dd of each stage
       derivative(th, td, f, k1t, k1x);
       // stage states s + (h/2) k1 etc.; the theta and x components of k are td and vx of the stage

@@ -1,6 +1,7 @@
 #include "envs/batch_env.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -78,6 +79,7 @@ BatchEnvironment::BatchEnvironment(EnvSpec spec, int capacity)
       capacity_(capacity),
       stride_(padded(capacity)),
       truncated_(static_cast<size_t>(capacity)),
+      fault_(static_cast<size_t>(capacity)),
       elapsed_(static_cast<size_t>(capacity)) {}
 
 std::string BatchEnvironment::check_lane_state(std::span<const double>) const { return ""; }
@@ -87,7 +89,7 @@ void BatchEnvironment::reset_lane(int lane, uint64_t seed) {
   const auto i = static_cast<size_t>(lane);
   elapsed_[i] = 0;
   reward_[i] = 0;
-  terminated_[i] = truncated_[i] = 0;
+  terminated_[i] = truncated_[i] = fault_[i] = 0;
 }
 
 void BatchEnvironment::set_lane_state(int lane, std::span<const double> state) {
@@ -100,7 +102,7 @@ void BatchEnvironment::set_lane_state(int lane, std::span<const double> state) {
   write_lane(lane, state);
   const auto i = static_cast<size_t>(lane);
   elapsed_[i] = 0;
-  terminated_[i] = truncated_[i] = 0;
+  terminated_[i] = truncated_[i] = fault_[i] = 0;
 }
 
 void BatchEnvironment::step(int count, std::span<const int> actions) {
@@ -114,9 +116,17 @@ void BatchEnvironment::step(int count, std::span<const int> actions) {
       throw InputError(spec_.id + " batch: action " + std::to_string(actions[static_cast<size_t>(i)]) + " of lane " +
                        std::to_string(i) + " is out of range; expected 0.." + std::to_string(m - 1));
   advance(count, actions);
+  // a lane whose observation is not finite ends as a failure and a fault (as Environment::step)
+  const int dim = spec_.observation.dim();
+  for (size_t i = 0; i < static_cast<size_t>(count); ++i) fault_[i] = 0;
+  for (int c = 0; c < dim; ++c) {
+    const double* row = observation_row(c);
+    for (size_t i = 0; i < static_cast<size_t>(count); ++i) if (!std::isfinite(row[i])) fault_[i] = 1;
+  }
   const int limit = spec_.max_episode_steps;
   for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
     ++elapsed_[i];
+    if (fault_[i]) terminated_[i] = 1;
     truncated_[i] = terminated_[i] == 0 && elapsed_[i] >= limit ? 1 : 0;
   }
 }
@@ -128,6 +138,7 @@ void BatchEnvironment::swap_lanes(int a, int b) {
   std::swap(reward_[i], reward_[j]);
   std::swap(terminated_[i], terminated_[j]);
   std::swap(truncated_[i], truncated_[j]);
+  std::swap(fault_[i], fault_[j]);
   std::swap(elapsed_[i], elapsed_[j]);
 }
 

@@ -62,6 +62,9 @@ class BatchEnvironment {
   bool terminated(int lane) const { return terminated_[static_cast<size_t>(lane)] != 0; }
   /// True when lane `lane`'s last step hit the step limit in a non-terminal state.
   bool truncated(int lane) const { return truncated_[static_cast<size_t>(lane)] != 0; }
+  /// True when lane `lane`'s last step gave a non-finite observation: it is terminated and a
+  /// failure (a numerical fault, as StepResult::fault).
+  bool fault(int lane) const { return fault_[static_cast<size_t>(lane)] != 0; }
   /// Steps lane `lane` has taken since its last reset or set_lane_state.
   int elapsed_steps(int lane) const { return elapsed_[static_cast<size_t>(lane)]; }
 
@@ -89,6 +92,7 @@ class BatchEnvironment {
   int capacity_;
   int stride_;
   std::vector<uint8_t> truncated_;
+  std::vector<uint8_t> fault_;
   std::vector<int> elapsed_;
 };
 

@@ -7,6 +7,7 @@
 #include <box2d/box2d.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace cipg {
 
@@ -224,7 +225,7 @@ Box2DMountainCar::World::Outcome Box2DMountainCar::World::step(double a) {
   const float hf = static_cast<float>(h);
   const b2Vec2 force(mass * static_cast<float>(kick / tau), 0.0f);
   Outcome out;
-  for (int i = 0; i < p_.substeps; ++i) {
+  for (int i = 0; i < p_.substeps && !substep_interrupted(i); ++i) {
     if (tangent_) lay_tangent();
     if (!impulse_) car_->ApplyForceToCenter(force, true);  // the world clears forces after every Step
     world_.Step(hf, p_.velocity_iterations, p_.position_iterations);

@@ -1,6 +1,7 @@
 #include "envs/bullet_acrobot.h"
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/bullet_engines.h"
 
 namespace cipg {
@@ -49,7 +50,7 @@ void BulletAcrobot::sample_start_state(Rng& rng, std::span<double> state) const 
 StepResult BulletAcrobot::advance(int action) {
   last_torque_ = acrobot_torque(params_, action, rng());
   const double h = params_.dt / params_.substeps;
-  for (int i = 0; i < params_.substeps; ++i) engine_->step(last_torque_, h);
+  for (int i = 0; i < params_.substeps && !substep_interrupted(i); ++i) engine_->step(last_torque_, h);
   // Gymnasium's post-step map on Bullet's joint coordinates, written back so that Bullet continues
   // from exactly the reported state (the wrap moves an angle by whole turns only)
   state_ = engine_->read();

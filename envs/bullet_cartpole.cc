@@ -1,6 +1,7 @@
 #include "envs/bullet_cartpole.h"
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/bullet_engines.h"
 
 namespace cipg {
@@ -55,7 +56,7 @@ void BulletCartPole::sample_start_state(Rng& rng, std::span<double> state) const
 StepResult BulletCartPole::advance(int action) {
   last_force_ = cartpole_force(params_, action);
   const double h = params_.tau / params_.substeps;
-  for (int i = 0; i < params_.substeps; ++i) engine_->step(last_force_, h);
+  for (int i = 0; i < params_.substeps && !substep_interrupted(i); ++i) engine_->step(last_force_, h);
   state_ = engine_->read();
   StepResult r;
   r.terminated = cartpole_failed(params_, state_);

@@ -1,6 +1,8 @@
 #include "envs/bullet_engines.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -12,6 +14,21 @@ static_assert(sizeof(btScalar) == sizeof(double), "link the double-precision Bul
 namespace cipg::bullet {
 
 namespace {
+
+// Bullet's allocator returns what malloc returns and uses it unchecked: out of memory (a large
+// VectorEnv under RLIMIT_AS) it wrote through a null pointer (SIGSEGV). Every Bullet allocation
+// goes through this one instead, which throws std::bad_alloc (a MemoryError in Python) before
+// Bullet can use the null pointer.
+void* checked_bullet_alloc(size_t size) {
+  void* p = std::malloc(size);
+  if (p == nullptr && size != 0) throw std::bad_alloc();
+  return p;
+}
+void bullet_free(void* p) { std::free(p); }
+const bool kCheckedAllocator = [] {
+  btAlignedAllocSetCustom(checked_bullet_alloc, bullet_free);
+  return true;
+}();
 
 // The collision machinery every Bullet world needs; nothing here ever collides, so the pools that
 // btDefaultCollisionConfiguration preallocates (4096 manifolds and algorithms, 7.2 MB) are cut to

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/bullet_engines.h"
 
 namespace cipg {
@@ -51,7 +52,7 @@ void BulletPendulum::sample_start_state(Rng& rng, std::span<double> state) const
 StepResult BulletPendulum::advance(int action) {
   last_force_ = pendulum_force(params_, action, rng());
   const double h = params_.dt / params_.substeps;
-  for (int i = 0; i < params_.substeps; ++i) engine_->step(last_force_, h);
+  for (int i = 0; i < params_.substeps && !substep_interrupted(i); ++i) engine_->step(last_force_, h);
   state_ = engine_->read();
   StepResult r;
   r.terminated = std::fabs(state_.theta) > params_.failure_angle;

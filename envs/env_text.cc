@@ -1,5 +1,6 @@
 #include "envs/env_text.h"
 
+#include <algorithm>
 #include <charconv>
 
 #include "core/error.h"
@@ -30,12 +31,13 @@ std::vector<double> parse_state(const EnvSpec& spec, std::string_view text) {
   for (size_t i = 0; i < spec.state.names.size(); ++i) names += (i ? "," : "") + spec.state.names[i];
   if (!parse_double_list(text, values))
     throw InputError(where + " is not a comma-separated list of finite numbers; expected " + names);
+  // the unobserved trailing components may be left out (the pendulum's cart position and speed:
+  // 2 to 4 values); an observation larger than the state (the acrobot's cos/sin pairs) needs all
   const int given = static_cast<int>(values.size());
-  if (given < spec.observation.dim() || given > spec.state.dim())
-    throw InputError(where + " has " + std::to_string(given) + " values; expected " +
-                     std::to_string(spec.observation.dim()) +
-                     (spec.state.dim() > spec.observation.dim() ? " to " + std::to_string(spec.state.dim()) : "") +
-                     " (" + names + ")");
+  const int fewest = std::min(spec.observation.dim(), spec.state.dim());
+  if (given < fewest || given > spec.state.dim())
+    throw InputError(where + " has " + std::to_string(given) + " values; expected " + std::to_string(fewest) +
+                     (spec.state.dim() > fewest ? " to " + std::to_string(spec.state.dim()) : "") + " (" + names + ")");
   values.resize(static_cast<size_t>(spec.state.dim()), 0.0);
   const std::string error = check_in_box(spec.state, values, where);
   if (!error.empty()) throw InputError(error);

@@ -7,6 +7,14 @@
 //   - step(a) advances one control step and reports reward, `terminated` (a true terminal state:
 //     the critic bootstraps with discount 0) and `truncated` (the time limit of max_episode_steps:
 //     the state is not terminal) separately; they are never both true.
+//   - a step whose observation is not finite (the model overflowed: NaN or infinity) is a fault:
+//     `terminated` and `fault` are set, so the episode ends as a failure, never as a success and
+//     never by running on to its step limit; callers record the fault (docs/determinism.md).
+//   - a terminal observation beyond the spec's observation box (a failed state at extreme
+//     parameters, e.g. theta past pi) is reported at the box's edge, so every observation step()
+//     and reset() give lies in the box; the termination it caused stands.
+//   - reset() and step() check that the caller's observation buffer has spec().observation.dim()
+//     values (std::invalid_argument otherwise).
 //   - set_state(s) places the system in any valid state (the i.i.d. training samples of the paper:
 //     draw s, set it, apply one action, read s'); it restarts the episode step counter.
 //   - sample_state(rng) draws from the training-state distribution with the caller's RNG.
@@ -61,6 +69,7 @@ struct StepResult {
   double reward = 0;
   bool terminated = false;  ///< reached a terminal state (failure or goal)
   bool truncated = false;   ///< hit the step limit in a non-terminal state
+  bool fault = false;       ///< the observation became non-finite: terminated, and a failure (numerical fault)
   double applied_input = 0;  ///< the force/thrust actually applied, noise included
 
   /// Discount multiplier for bootstrapping: 0 on termination, 1 otherwise.
@@ -120,6 +129,8 @@ class Environment {
   int elapsed_steps_ = 0;
   int num_actions_ = -1;        // spec().num_actions(), cached on the first step
   int max_episode_steps_ = 0;   // spec().max_episode_steps, cached with it
+  size_t observation_dim_ = 0;  // spec().observation.dim(), cached with it
+  void cache_spec();
 };
 
 /// Validates `state` against `spec` (size, finiteness, bounds); returns an error text or "".

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace cipg {
 
@@ -60,7 +61,7 @@ CartPoleState cartpole_integrate(const PendulumParams& p, CartPoleState s, doubl
                                  int substeps) {
   const CartPoleConstants c = constants_of(p);
   const double h = duration / substeps;
-  for (int i = 0; i < substeps; ++i) {
+  for (int i = 0; i < substeps && !substep_interrupted(i); ++i) {
     const CartPoleState k1 = derivative(c, s, force);
     const CartPoleState k2 = derivative(c, axpy(s, h / 2, k1), force);
     const CartPoleState k3 = derivative(c, axpy(s, h / 2, k2), force);

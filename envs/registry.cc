@@ -76,6 +76,11 @@ std::vector<std::string> environment_backends(std::string_view id) {
   return backends;
 }
 
+double environment_step_cost(const EnvironmentEntry& entry, const ParamMap& values) {
+  const double scale = entry.work_scale ? entry.work_scale(values) : 1.0;
+  return (1.0 + entry.sample_cost) * scale - 1.0;  // sample_cost itself at the defaults
+}
+
 const EnvironmentEntry& find_environment(std::string_view id, std::string_view backend) {
   const auto backends = environment_backends(id);
   if (backends.empty())

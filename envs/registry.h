@@ -25,7 +25,15 @@ struct EnvironmentEntry {
   /// Every parameter's value after applying `values` over the defaults, in binding order.
   std::function<std::vector<std::pair<std::string, std::string>>(const ParamMap&)> resolve;
   double sample_cost = 0;  ///< extra cost of one step relative to an analytic step, for the scheduler
+  /// Work of one step under `values` relative to the defaults' (substeps x solver iterations), for
+  /// the budget check; empty = 1. environment_entry fills it for parameter structs with `substeps`.
+  std::function<double(const ParamMap&)> work_scale;
 };
+
+/// The scheduler's and budget's cost of one step of `entry` under `values`, beyond an analytic
+/// step at its defaults: sample_cost at the defaults, scaled with the work of a step (1e6 Bullet
+/// substeps cost 1e5 times the default 10), so no parameter in range hides unbounded work.
+double environment_step_cost(const EnvironmentEntry& entry, const ParamMap& values);
 
 /// Every registered (environment, backend) pair, in listing order (references stay valid).
 const std::deque<EnvironmentEntry>& environment_registry();
@@ -64,6 +72,17 @@ EnvironmentEntry environment_entry(std::string id, std::string backend, std::str
     defaults.bind(list);
     return list.specs();
   };
+  if constexpr (requires(const Params& q) { q.substeps; }) {
+    e.work_scale = [origin](const ParamMap& values) {
+      const Params p = make_params<Params>(values, origin), d;
+      double scale = static_cast<double>(p.substeps) / static_cast<double>(d.substeps > 0 ? d.substeps : 1);
+      if constexpr (requires(const Params& q) { q.velocity_iterations + q.position_iterations; })
+        scale *= (1.0 + p.velocity_iterations + p.position_iterations) / (1.0 + d.velocity_iterations + d.position_iterations);
+      if constexpr (requires(const Params& q) { q.solver_iterations; })
+        scale *= (1.0 + p.solver_iterations) / (1.0 + d.solver_iterations);
+      return scale;
+    };
+  }
   return e;
 }
 

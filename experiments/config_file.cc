@@ -132,25 +132,7 @@ ExperimentSpec parse_experiment_config(const std::string& text, const std::strin
 }
 
 std::string read_input_file(const fs::path& path, const std::string& what, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec))
-    throw InputError(what + " '" + path.string() + "' is a folder; expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(what + " '" + path.string() + "' cannot be read (missing or not permitted)");
-  std::string text;
-  char buffer[1 << 16];
-  while (in) {
-    in.read(buffer, sizeof buffer);
-    text.append(buffer, static_cast<size_t>(in.gcount()));
-    if (text.size() > max_bytes) {
-      const std::uintmax_t mib = max_bytes >> 20;
-      throw InputError(what + " '" + path.string() + "' is larger than " +
-                       (mib << 20 == max_bytes ? std::to_string(mib) + " MiB" : std::to_string(max_bytes) + " bytes") +
-                       ", the limit for a " + what + "; it cannot be one cipg wrote");
-    }
-  }
-  if (in.bad()) throw InputError(what + " '" + path.string() + "' cannot be read (I/O error)");
-  return text;
+  return read_bounded(path, what, max_bytes, /*regular_only=*/false);  // core/io.h: bounded, errno named
 }
 
 ExperimentSpec load_experiment_config(const fs::path& file, const ParamMap& env_overrides, const ParamMap& overrides) {

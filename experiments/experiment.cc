@@ -125,7 +125,19 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
         return;
       }
       m.mean_steps = st.mean_steps;
-      m.success_rate = st.success_rate;
+      m.success_rate = st.success_rate;  // a faulted episode counts as a failure
+      if (st.faults > 0 && !result.diverged) {  // the dynamics overflowed: the run is a fault
+        NumericalFault f;
+        f.kind = NumericalFault::Kind::kNonFinite;
+        f.sample = st.first_fault_step;
+        f.step = "environment state in an evaluation episode";
+        f.value = std::numeric_limits<double>::quiet_NaN();
+        result.diverged = true;
+        result.fault = {f, iteration, "environment"};
+        result.fault_text = result.fault.describe() + " (episode " + std::to_string(st.first_fault_episode) + "; " +
+                            std::to_string(st.faults) + " of " + std::to_string(spec.evaluation.episodes) +
+                            " evaluation episodes)";
+      }
     }
     if (task.value_errors && critic) {
       ValueErrors e = task.value_errors(*train_env, *features, *critic, algorithm->policy(), spec.algorithm_params.gamma);
@@ -141,7 +153,8 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
   if (!interrupted && on_iteration) on_iteration(result.iterations.back());
   Eigen::MatrixXd last_completed_policy = algorithm->policy().parameters();
   bool finished = !interrupted;
-  for (int it = 1; it <= spec.iterations && finished; ++it) {
+  const bool faulted_at_start = result.diverged;  // the start policy's evaluation faulted
+  for (int it = 1; it <= spec.iterations && finished && !faulted_at_start; ++it) {
     if (keep_going && !keep_going()) {
       finished = false;
       break;
@@ -166,6 +179,7 @@ RunResult run_experiment(const ExperimentSpec& spec, int run, const std::functio
       break;
     }
     if (on_iteration) on_iteration(result.iterations.back());
+    if (result.diverged) break;  // an evaluation episode faulted
   }
   result.final_policy = std::move(last_completed_policy);  // a diverged iteration's U may be non-finite
   if (complete) *complete = finished;

@@ -5,6 +5,8 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/output_folder.h"
+#include "experiments/config_file.h"
 #include "experiments/live_metrics.h"
 #include "experiments/metrics.h"
 #include "experiments/plot.h"
@@ -22,16 +24,6 @@ std::string run_list(const std::vector<int>& runs) {
   return out;
 }
 
-// A STATUS file, atomically if possible; on a full disk, overwritten in place (truncating it frees
-// the space the new text needs), since a torn STATUS still says "not complete".
-void write_status(const fs::path& dir, const std::string& text) {
-  try {
-    write_file_atomic(dir / "STATUS", text);
-  } catch (const OutputError&) {
-    if (!overwrite_in_place(dir / "STATUS", text)) throw;
-  }
-}
-
 std::string incomplete_status(const ExperimentJob& job, const std::vector<int>& missing, const std::string& failure) {
   if (missing.empty())  // every run finished; the tables, figures or STATUS could not be written
     return "incomplete: every run is finished, but writing the results stopped\nstopped by an error: " + failure +
@@ -47,7 +39,8 @@ std::string incomplete_status(const ExperimentJob& job, const std::vector<int>& 
 // policy was lost later: to a full disk, or by hand).
 bool policy_matches_record(const ExperimentJob& job, const std::string& config, const RunResult& rec) {
   try {
-    const PolicyFile p = read_policy_file(policy_file_path(job.dir, rec.run));
+    const fs::path path = policy_file_path(job.dir, rec.run);  // a regular file of the folder (no FIFO blocks)
+    const PolicyFile p = parse_policy_text(read_file(path, "policy file", kMaxInputFileBytes), path.string());
     const int iterations = rec.iterations.empty() ? 0 : rec.iterations.back().iteration;
     return p.run == rec.run && p.iterations == iterations && experiment_config_toml(p.spec) == config &&
            p.u.rows() == rec.final_policy.rows() && p.u.cols() == rec.final_policy.cols() && p.u == rec.final_policy;
@@ -70,6 +63,10 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
                                                   const std::vector<std::vector<IterationMetrics>>& per_iteration) {
   std::vector<std::string> warnings;
+  bool any_run = false;
+  for (const auto& runs : per_iteration) any_run = any_run || !runs.empty();
+  if (!any_run)  // every run diverged (a fault each): nothing to draw, said once
+    return {"no figures in " + (job.dir / "figures").string() + ": every run diverged (runs.csv names each fault)"};
   for (const MetricInfo& m : task_metrics(find_task(job.spec.env), false)) {
     Series s;
     s.title = job.spec.algorithm;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -104,6 +105,26 @@ int run_gnuplot(const std::string& defines, const fs::path& folder, const std::s
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The first warning in gnuplot's log that may mean a figure lacks something (a file it could not
+// open, data it skipped), or "": a warning is a failure, except gnuplot widening an empty axis range
+// (a single iteration, a constant curve), which changes no drawn value.
+std::string gnuplot_warning(const fs::path& log) {
+  std::error_code ec;
+  if (fs::file_size(log, ec) == 0 || ec) return "";
+  std::istringstream lines(read_file(log, "gnuplot log"));
+  for (std::string line; std::getline(lines, line);) {
+    std::string lower = line;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const size_t at = lower.find("warning:");
+    if (at == std::string::npos) continue;
+    const std::string what = lower.substr(at + 8);
+    const size_t empty = what.find("empty ");
+    if (empty != std::string::npos && what.find(" range", empty) != std::string::npos) continue;
+    return line.substr(at);
+  }
+  return "";
 }
 
 // The images gnuplot draws into temporary siblings of their final paths; removed unless kept.
@@ -228,7 +249,17 @@ std::string band_caption(int runs, const std::string& statistic) {
 }
 
 bool write_figure(const Figure& figure, const fs::path& stem, std::string* error) {
-  ensure_writable_directory(stem.parent_path().empty() ? fs::path(".") : stem.parent_path(), "figure folder");
+  bool drawable = false;  // gnuplot fails on a plot without one finite point: say so instead
+  for (const Series& ser : figure.series)
+    for (size_t i = 0; i < ser.x.size() && i < ser.y.size() && !drawable; ++i)
+      drawable = std::isfinite(ser.x[i]) && std::isfinite(ser.y[i]);
+  if (!drawable) {
+    if (error) *error = "figure " + stem.string() + " not drawn: it has no finite value";
+    return false;
+  }
+  const fs::path folder = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
+  ensure_writable_directory(folder, "figure folder");
+  remove_stale_temporaries(folder);  // images of a killed gnuplot run (kill -9 leaves them)
   const fs::path dat = fs::path(stem.string() + ".dat"), gp = fs::path(stem.string() + ".gp");
   const std::vector<Series> drawn = drawn_series(figure);
   std::ostringstream data;
@@ -269,12 +300,24 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
   std::vector<std::string> items;
   const std::string datq = "datafile";  // set at the top of the script
   const auto color = [](size_t s) { return std::string(kPalette[s % (sizeof kPalette / sizeof kPalette[0])]); };
+  // a curve or band without one finite point is left out (gnuplot would skip it with a warning)
+  const auto has_points = [](const Series& ser) {
+    for (size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i)
+      if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i])) return true;
+    return false;
+  };
+  const auto has_band = [](const Series& ser) {
+    for (size_t i = 0; i < ser.x.size() && i < ser.lo.size() && i < ser.hi.size(); ++i)
+      if (std::isfinite(ser.x[i]) && std::isfinite(ser.lo[i]) && std::isfinite(ser.hi[i])) return true;
+    return false;
+  };
   for (size_t s = 0; s < drawn.size(); ++s)  // every band under every curve
-    if (drawn[s].style == Series::Style::kBand && !drawn[s].lo.empty())
+    if (drawn[s].style == Series::Style::kBand && !drawn[s].lo.empty() && has_band(drawn[s]))
       items.push_back(datq + " index " + std::to_string(s) +
                       " using 1:3:4 with filledcurves fs transparent solid 0.18 noborder lc rgb '" + color(s) + "' notitle");
   for (size_t s = 0; s < drawn.size(); ++s) {
     const Series& ser = drawn[s];
+    if (!has_points(ser)) continue;
     const std::string index = datq + " index " + std::to_string(s);
     const std::string dash = " dt " + std::to_string(s % kDashTypes + 1);
     const std::string marker = " pt " + std::to_string(kMarkers[s % (sizeof kMarkers / sizeof kMarkers[0])]);
@@ -316,7 +359,6 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
   script << "unset output\n";
   write_file_atomic(gp, script.str());
   const fs::path log = fs::path(stem.string() + ".log");
-  const fs::path folder = stem.parent_path().empty() ? fs::path(".") : stem.parent_path();
   const int rc = run_gnuplot(defines.str(), folder, gp.filename().string(), log);
   std::string empty;
   for (const fs::path& t : images.temps) {
@@ -324,7 +366,8 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
     if (rc == 0 && empty.empty() && (!fs::is_regular_file(t, ec) || fs::file_size(t, ec) == 0 || ec))
       empty = t.filename().string();
   }
-  if (rc != 0 || !empty.empty()) {
+  const std::string warning = rc == 0 ? gnuplot_warning(log) : std::string();
+  if (rc != 0 || !empty.empty() || !warning.empty()) {
     std::error_code ec;
     const bool log_kept = fs::file_size(log, ec) > 0 && !ec;
     if (!log_kept) fs::remove(log, ec);  // an empty log (gnuplot said nothing, or the disk is full) helps no one
@@ -332,7 +375,9 @@ bool write_figure(const Figure& figure, const fs::path& stem, std::string* error
       *error = rc < 0    ? "gnuplot is not installed (apt-get install gnuplot-nox); figure data and script kept at " + gp.string()
                : rc != 0 ? "gnuplot failed on " + gp.string() +
                                (log_kept ? " (see " + log.string() + ")" : std::string(" without a message (a full disk?)"))
-                         : "gnuplot wrote an empty image for " + gp.string() + " (" + empty + "; a full disk?)";
+               : !empty.empty() ? "gnuplot wrote an empty image for " + gp.string() + " (" + empty + "; a full disk?)"
+                                : "gnuplot warned on " + gp.string() + ": " + warning + " (see " + log.string() +
+                                      "); the figure may lack a curve or band, so it was not installed";
     return false;
   }
   for (size_t i = 0; i < images.temps.size(); ++i) {

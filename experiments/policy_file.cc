@@ -1,5 +1,6 @@
 #include "experiments/policy_file.h"
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <tuple>
@@ -45,8 +46,8 @@ PolicyFile parse_policy_text(const std::string& text, const std::string& origin)
     if (j.value("format", "") != "cipg-policy-1")
       throw InputError("policy file '" + path.string() + "' is not a cipg policy (format cipg-policy-1)");
     p.spec = parse_experiment_config(j.at("config").get<std::string>(), path.string() + " (embedded config)");
-    p.run = j.at("run").get<int>();
-    p.iterations = j.at("iterations").get<int>();
+    p.run = result_json::bounded_int(j, "run", 0, std::numeric_limits<int>::max());
+    p.iterations = result_json::bounded_int(j, "iterations", 0, std::numeric_limits<int>::max());
     p.u = result_json::matrix_from(j.at("u"));
     if (p.u.rows() == 0 || p.u.cols() == 0) throw std::runtime_error("empty parameter matrix");
   } catch (const json::exception& e) {

@@ -46,6 +46,19 @@ inline std::string nesting_error(const std::string& text) {
   return "";
 }
 
+/// The integer `j[key]` if it is a JSON integer in [lo, hi]; throws std::runtime_error naming the
+/// key and the range otherwise (nlohmann's get<int>() wraps 2^40 and truncates 1.5 silently).
+inline int bounded_int(const nlohmann::json& j, const char* key, int lo, int hi) {
+  const nlohmann::json& v = j.at(key);
+  if (v.is_number_unsigned() && v.get<unsigned long long>() <= static_cast<unsigned long long>(hi) &&
+      static_cast<long long>(v.get<unsigned long long>()) >= lo)
+    return static_cast<int>(v.get<unsigned long long>());
+  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() >= lo && v.get<long long>() <= hi)
+    return static_cast<int>(v.get<long long>());
+  throw std::runtime_error(std::string(key) + " = " + v.dump() + " is not an integer in [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "]");
+}
+
 /// A matrix as {"rows", "cols", "column_major": [...]}.
 inline nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   nlohmann::json data = nlohmann::json::array();

@@ -85,7 +85,7 @@ std::optional<RunResult> read_run_record(const fs::path& dir, const ExperimentSp
   const fs::path path = run_record_path(dir, run);
   std::error_code ec;
   if (!fs::exists(path, ec)) return std::nullopt;
-  RunResult r = parse_run_record(read_input_file(path, "run record", max_record_bytes(spec)), spec, config,
+  RunResult r = parse_run_record(read_file(path, "run record", max_record_bytes(spec)), spec, config,
                                  "run record '" + path.string() + "'");
   if (r.run != run)
     throw InputError("run record '" + path.string() + "' holds run " + std::to_string(r.run) +
@@ -115,7 +115,7 @@ RunResult parse_run_record(const std::string& text, const ExperimentSpec& spec, 
                      " belongs to a different configuration; resume into the folder it came from, or use a new --out");
   RunResult r;
   try {
-    r.run = j.at("run").get<int>();
+    r.run = result_json::bounded_int(j, "run", 0, std::numeric_limits<int>::max());
     r.seed = j.at("seed").get<unsigned long long>();
     r.diverged = j.at("diverged").get<bool>();
     r.fault_text = j.at("fault").get<std::string>();

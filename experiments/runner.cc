@@ -22,7 +22,8 @@ int resolve_threads(int requested) {
 
 double estimated_cost(const ExperimentSpec& spec) {
   const Task& task = find_task(spec.env);
-  const double engine = find_environment(spec.env, spec.backend).sample_cost;
+  // the engine's cost of a step at these parameters (substeps and solver iterations count)
+  const double engine = environment_step_cost(find_environment(spec.env, spec.backend), spec.env_params);
   const double per_sample = 1.0 + find_algorithm(spec.algorithm).cost_per_feature * task.cost.features + engine;
   // an evaluation step (features, policy, step) costs about 0.2 analytic training samples plus the engine's step
   const double eval_steps = spec.evaluation.max_steps > 0 ? std::min<double>(spec.evaluation.max_steps, task.cost.eval_steps)

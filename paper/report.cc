@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <map>
@@ -22,6 +23,31 @@
 
 namespace cipg {
 namespace {
+
+// `text` as a Markdown code span that holds it verbatim (the command line names the user's paths):
+// fenced by one backtick more than its longest run of backticks (CommonMark), so a backtick in it
+// cannot end the span and nothing after it is read as Markdown or HTML; a control character (a
+// newline would end the list item) is shown as \n, \t or \xNN.
+std::string markdown_code(const std::string& text) {
+  std::string body;
+  size_t run = 0, longest = 0;
+  for (const char c : text) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') body += "\\n";
+    else if (c == '\t') body += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\x%02x", static_cast<unsigned>(u));
+      body += esc;
+    } else {
+      body += c;
+    }
+  }
+  const std::string fence(longest + 1, '`');
+  return longest == 0 ? fence + body + fence : fence + " " + body + " " + fence;
+}
 using namespace report;
 
 // "variant/name" of an experiment
@@ -78,7 +104,7 @@ void write_header(std::ostream& md, const ReportContext& ctx) {
     samples += (samples.empty() ? "" : "/") + std::to_string(ctx.profile.task_samples(task));
   }
   md << "- cipg " << version() << ", commit " << git_commit() << "\n";
-  md << "- command: `" << ctx.command_line << "`\n";
+  md << "- command: " << markdown_code(ctx.command_line) << "\n";
   md << "- profile: **" << ctx.profile.name << "** (" << ctx.profile.runs << " runs, " << ctx.profile.eval_episodes
      << " evaluation episodes, iterations " << ids << " " << its_text << ", samples per iteration " << samples
      << "); backend: " << ctx.backend << "; master seed " << ctx.seed << "\n";

@@ -183,13 +183,13 @@ int reproduce(const ReproduceOptions& o) {
   const FolderLock lock(out);  // refuses a second run or reproduce on this folder
   validate();                  // another process may have written between the check and the lock
   write_file_atomic(invocation_path, invocation);
-  write_file_atomic(out / "STATUS", "running\n");
+  write_status(out, "running\n");
   // An error that stops the work (a full disk: OutputError) leaves STATUS "incomplete" with the
   // error, never "running"; the executable then reports it with exit 1.
   try {
     // An interrupt in any phase: STATUS "incomplete" (with what is missing) and exit code 130.
     auto stop_interrupted = [&](const std::string& phase, const std::string& details, size_t computed) {
-      write_file_atomic(out / "STATUS", "incomplete: interrupted " + phase + "\n" + details +
+      write_status(out, "incomplete: interrupted " + phase + "\n" + details +
                                             "run the same command with --resume to compute only what is missing\n");
       std::cerr << "cipg: interrupted (" << interrupt_cause() << ") " << phase << "; " << computed << " runs finished and kept in " << out.string()
                 << " (see STATUS); rerun with --resume\n";
@@ -264,7 +264,7 @@ int reproduce(const ReproduceOptions& o) {
     ctx.warnings = warnings;
     write_report(ctx);
     write_gallery(ctx);
-    write_file_atomic(out / "STATUS", "complete\n");
+    write_status(out, "complete\n");
     for (const auto& w : warnings) std::cerr << "cipg: warning: " << w << '\n';
     std::cerr << "cipg: reproduction complete in " << static_cast<int>(ctx.wall_seconds + 0.5) << " s ("
               << outcome.computed << " runs computed, " << outcome.reused << " reused); see "

@@ -7,9 +7,12 @@
 // (kept apart so that include sorting cannot swap them)
 #include <GL/glext.h>
 #include <malloc.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstddef>
 #include <cstdio>
 #include <iostream>
@@ -95,6 +98,35 @@ void keep_freed_heap() {
 
 std::string frame_size_text(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
+// Fork safety. Mesa's llvmpipe keeps one rasterizer, with its worker threads, for the whole
+// process; a child forked after the parent created a context inherits that state without the
+// threads, and its first frame (in a new context or an inherited one) waits for them forever.
+// Nothing can restart them, so a child refuses to render, with a message, instead of hanging. The
+// process that created the first context is remembered; any other process is a forked child.
+std::atomic<pid_t> g_gl_process{0};
+
+void require_unforked_gl() {
+  const pid_t owner = g_gl_process.load();
+  if (owner != 0 && owner != ::getpid())
+    throw std::runtime_error(
+        "renderer: this process was forked from process " + std::to_string(owner) +
+        " after it had rendered; Mesa's llvmpipe threads do not survive fork, so a frame here would wait for them "
+        "forever. Render in the parent, or start the worker with the 'spawn' or 'forkserver' method "
+        "(multiprocessing, gymnasium.vector.AsyncVectorEnv(context=...)) or before the parent renders");
+}
+
+// GALLIUM_DRIVER names Mesa's driver; one this OSMesa lacks made Mesa dereference a null screen
+// (SIGSEGV) inside OSMesaCreateContextAttribs. Only the software drivers OSMesa has are accepted.
+void require_known_gallium_driver() {
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  if (driver == nullptr || *driver == '\0') return;
+  const std::string name = driver;
+  if (name == "llvmpipe" || name == "softpipe") return;
+  throw InputError("environment variable GALLIUM_DRIVER='" + name +
+                   "' names no driver of this off-screen Mesa (OSMesa); valid: llvmpipe (the default), softpipe, "
+                   "or unset it");
+}
+
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -178,6 +210,7 @@ struct Renderer::Impl {
   // Also runs when the Renderer constructor throws half-way, so nothing leaks.
   ~Impl() {
     if (!context) return;
+    if (g_gl_process.load() != ::getpid()) return;  // a forked child's copy: Mesa would wait for the parent's threads
     if (OSMesaMakeCurrent(context, default_buffer, GL_UNSIGNED_BYTE, 1, 1)) {
       glDeleteFramebuffers(1, &fbo_msaa);
       glDeleteRenderbuffers(1, &rb_msaa);
@@ -192,6 +225,7 @@ struct Renderer::Impl {
   }
 
   void make_current() {
+    require_unforked_gl();  // an inherited renderer in a forked child would hang in its next frame
     if (OSMesaGetCurrentContext() != context && !OSMesaMakeCurrent(context, default_buffer, GL_UNSIGNED_BYTE, 1, 1))
       throw std::runtime_error("renderer: OSMesaMakeCurrent failed");
   }
@@ -225,7 +259,13 @@ Renderer::Renderer(int width, int height, RendererOptions options)
                             0};
   Impl& m = *impl_;
   keep_freed_heap();
+  require_known_gallium_driver();
+  require_unforked_gl();
   m.context = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (m.context) {
+    pid_t none = 0;
+    g_gl_process.compare_exchange_strong(none, ::getpid());
+  }
   require_input(m.context != nullptr,
                 "cannot create an off-screen OpenGL " + std::to_string(options.gl_major) + "." +
                     std::to_string(options.gl_minor) + " core context (OSMesa) for a " +

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/output_folder.h"
 #include "experiments/config_file.h"
 #include "experiments/run_records.h"
 
@@ -78,7 +79,7 @@ SweepFolderLock prepare_sweep_folder(const SweepPlan& plan, const fs::path& out,
   const std::string shard_text = shard.enabled ? shard.text() + "\n" : "";
   std::error_code ec;
   if (resume && fs::exists(sweep_file, ec)) {
-    const SweepPlan old = parse_sweep(read_input_file(sweep_file, "sweep file"), sweep_file.string());
+    const SweepPlan old = parse_sweep(read_file(sweep_file, "sweep file", kMaxInputFileBytes), sweep_file.string());
     if (auto diff = plan_difference(old, plan))
       throw InputError("cannot resume into '" + out.string() + "': its sweep.toml defines different cells (" + *diff +
                        "); resume with the same sweep file, or choose another --out");
@@ -97,7 +98,7 @@ SweepFolderLock prepare_sweep_folder(const SweepPlan& plan, const fs::path& out,
     if (shard.enabled) write_file_atomic(out / "SHARD", shard_text);
   }
   write_sweep_cells(plan, out);
-  write_file_atomic(out / "STATUS", "running\n");
+  write_status(out, "running\n");
   return lock;
 }
 
@@ -188,15 +189,14 @@ SweepOutcome finish_sweep_unguarded(const SweepPlan& plan, const fs::path& out, 
     write_sweep_summary(plan, out, cells);
     if (options.figures)
       for (auto& w : write_sweep_figures(plan, out, cells)) outcome.warnings.push_back(w);
-    write_file_atomic(out / "STATUS", "complete: " + std::to_string(plan.cells.size()) + " cells, " +
+    write_status(out, "complete: " + std::to_string(plan.cells.size()) + " cells, " +
                                           std::to_string(plan.total_runs()) + " runs\n");
   } else if (outcome.complete) {
-    write_file_atomic(out / "STATUS", "shard " + options.shard.text() + " complete: holds " +
+    write_status(out, "shard " + options.shard.text() + " complete: holds " +
                                           std::to_string(missing.held) + " of " + std::to_string(plan.total_runs()) +
                                           " runs\ncombine all shard folders with `cipg sweep merge OUT DIR...`\n");
   } else {
-    write_file_atomic(out / "STATUS",
-                      "incomplete: " + missing.text() + "\nrun the same command with --resume to compute only these\n");
+    write_status(out, "incomplete: " + missing.text() + "\nrun the same command with --resume to compute only these\n");
   }
   std::sort(outcome.warnings.begin(), outcome.warnings.end());
   outcome.warnings.erase(std::unique(outcome.warnings.begin(), outcome.warnings.end()), outcome.warnings.end());
@@ -254,14 +254,21 @@ SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>&
     if (fs::exists(out, ec) && fs::equivalent(out, p, ec))
       throw InputError("sweep merge: the output folder '" + out.string() + "' is also an input; choose a new folder");
   }
-  if (!folder_is_empty(out, {".lock"}))  // merge has no --resume: say so instead of prepare_sweep_folder's hint
+  // a folder holding an earlier merge (one that failed, a full disk) is merged into again: the same
+  // cells are checked by prepare_sweep_folder, records already there are kept; anything else is refused
+  const bool again = fs::exists(out / "sweep.toml", ec) && !fs::exists(out / "SHARD", ec);
+  if (!again && !folder_is_empty(out, {".lock"}))  // merge has no --resume: say so instead of prepare_sweep_folder's hint
     throw InputError("sweep merge: output folder '" + out.string() +
                      "' already holds results; merge into a new or empty folder");
-  const SweepPlan plan = load_sweep(parts[0] / "sweep.toml");
+  // the parts' sweep.toml are files cipg wrote: regular files only (no FIFO blocks the merge)
+  const auto part_plan = [](const fs::path& file) {
+    return parse_sweep(read_file(file, "sweep file", kMaxInputFileBytes), file.string());
+  };
+  const SweepPlan plan = part_plan(parts[0] / "sweep.toml");
   std::vector<std::optional<SweepShard>> shards;
   for (size_t i = 0; i < parts.size(); ++i) {
     if (i > 0) {
-      const SweepPlan other = load_sweep(parts[i] / "sweep.toml");
+      const SweepPlan other = part_plan(parts[i] / "sweep.toml");
       if (auto diff = plan_difference(plan, other))
         throw InputError("sweep merge: '" + parts[i].string() + "' holds a different sweep than '" +
                          parts[0].string() + "' (" + *diff + ")");
@@ -312,9 +319,9 @@ SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>&
                      "; finish them with `cipg sweep SPEC --shard i/N --resume -o DIR`, then merge again");
   }
   const SweepShard unsharded;
-  const SweepFolderLock lock = prepare_sweep_folder(plan, out, false, unsharded);
+  const SweepFolderLock lock = prepare_sweep_folder(plan, out, again, unsharded);
   const std::vector<ExperimentJob> jobs = sweep_jobs(plan, out);
-  JobsProgress progress = prepare_jobs(jobs, false);
+  JobsProgress progress = prepare_jobs(jobs, again);
   for (size_t i = 0; i < progress.tasks.size(); ++i) {
     const size_t c = progress.task_job[i];
     const int r = progress.tasks[i].run;
@@ -323,7 +330,7 @@ SweepOutcome merge_sweep_parts(const fs::path& out, const std::vector<fs::path>&
   SweepOptions options;
   options.figures = figures;
   SweepOutcome outcome = finish_sweep(plan, out, jobs, progress, options);
-  outcome.reused = outcome.computed;
+  outcome.reused += outcome.computed;  // every run was computed elsewhere
   outcome.computed = 0;
   return outcome;
 }

@@ -288,9 +288,13 @@ class LocalPool {
     std::lock_guard<std::mutex> g(lock_);
     return threads_ - running_ - static_cast<int>(queue_.size());
   }
+  // Nothing queued, running, or finished and not yet taken. (Without the last: a unit that ended
+  // between the caller's take() and this call left the pool "idle" with its result unread, and the
+  // coordinator stopped without it: an Open MPI singleton, whose rank 0 has no other rank to wait
+  // for, then reported the sweep incomplete as "interrupted by " no signal, exit 130; issue 29.)
   bool idle() {
     std::lock_guard<std::mutex> g(lock_);
-    return running_ == 0 && queue_.empty();
+    return running_ == 0 && queue_.empty() && done_.empty();
   }
   void push(const Unit& u) {
     {

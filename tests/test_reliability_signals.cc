@@ -137,6 +137,24 @@ TEST(Signals, HonouredInsideAHugeTrainingIterationOnBullet) {
                                 "eval_episodes=1"});
 }
 
+// Inside one long step (issue 29): 1e6 Bullet substeps take about 10 s per step, and an interrupt
+// was seen only at the next poll of the sample loop (1024 samples: hours). --force passes the
+// budget check, which refuses such a run otherwise.
+TEST(Signals, HonouredInsideALongSingleStepOnBullet) {
+  if (!backend_built("pendulum", "bullet")) GTEST_SKIP() << "the Bullet backend is not built";
+  expect_stops_inside_the_loop("bullet-pendulum-substeps",
+                               {"run", "--env", "pendulum", "--backend", "bullet", "--algorithm", "cipg-rrc", "--runs",
+                                "1", "--iterations", "1", "-p", "substeps=1000000", "-s", "eval_episodes=1", "--force"});
+}
+
+TEST(Signals, HonouredInsideALongSingleStepOnBox2d) {
+  if (!backend_built("mountain_car", "box2d")) GTEST_SKIP() << "the Box2D backend is not built";
+  expect_stops_inside_the_loop("box2d-car-substeps",
+                               {"run", "--env", "mountain_car", "--backend", "box2d", "--algorithm", "cipg-rrc", "--runs",
+                                "1", "--iterations", "1", "-p", "substeps=100000", "-p", "velocity_iterations=1000",
+                                "-s", "eval_episodes=1", "--force"});
+}
+
 TEST(Signals, HonouredInsideAHugeEvaluationOnBox2d) {
   if (!backend_built("mountain_car", "box2d")) GTEST_SKIP() << "the Box2D backend is not built";
   // the initial policy's evaluation alone: 1e5 episodes of up to 1e5 steps

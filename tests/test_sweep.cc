@@ -572,13 +572,9 @@ TEST(SweepIdentity, ThreeOversubscribedMpiRanksEqualTheLocalSweep) {
 // --mpi on without a launcher: an Open MPI singleton (one rank), same results.
 TEST(SweepIdentity, MpiSingletonEqualsTheLocalSweep) {
   if (!sweep_mpi_built()) GTEST_SKIP() << "this build has no MPI (CIPG_WITH_MPI=OFF)";
-  // Known defect, not yet understood: under CTest (the job in its own process group, output to
-  // files) the singleton sometimes ends "interrupted" (exit 130) after about 1 s: 1 in 5 to 1 in 3
-  // suite runs on 2026-12-17, never in 8 direct runs or 6 runs of this test alone. A separate
-  // Open MPI session directory and running the sweep tests one at a time did not help. Skipped
-  // until it is found; the launched sweeps (2 and 3 ranks, killed and resumed) still run.
-  if (!std::getenv("CIPG_TEST_MPI_SINGLETON"))
-    GTEST_SKIP() << "flaky: the Open MPI singleton is sometimes signalled (set CIPG_TEST_MPI_SINGLETON=1 to run it)";
+  // It used to end "interrupted" (exit 130) 1 time in 3 to 5 under load: no signal was sent (the
+  // message named no sender); rank 0's pool looked idle while its last result was still untaken,
+  // and a singleton has no other rank to wait for (sweeps/sweep_mpi.cc, LocalPool::idle).
   const std::string dir = make_temp_dir("sweep_singleton");
   write_text(dir + "/s.toml", kSweep);
   ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/local", "--no-figures"}).exit_code, 0);
@@ -588,6 +584,32 @@ TEST(SweepIdentity, MpiSingletonEqualsTheLocalSweep) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("on 1 MPI rank x 2 threads (runs computed per rank: 16)"), std::string::npos) << r.err;
   expect_same_results(dir + "/local", dir + "/mpi");
+  fs::remove_all(dir);
+}
+
+// Several singletons at once, each in its own session (as under CTest, with load): every one
+// completes. Before the fix of LocalPool::idle, 2 of 24 such sweeps ended "interrupted" (exit 130)
+// with their last run missing, on a loaded 2-core machine.
+TEST(SweepIdentity, ConcurrentMpiSingletonsAllComplete) {
+  if (!sweep_mpi_built()) GTEST_SKIP() << "this build has no MPI (CIPG_WITH_MPI=OFF)";
+  const std::string dir = make_temp_dir("sweep_singletons");
+  write_text(dir + "/s.toml", kSweep);
+  ASSERT_EQ(run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/local", "--no-figures", "-q"}).exit_code, 0);
+  for (int round = 0; round < 2; ++round) {
+    std::vector<int> pids;
+    for (int k = 0; k < 3; ++k) {
+      const std::string name = dir + "/mpi" + std::to_string(round) + std::to_string(k);
+      pids.push_back(testing::spawn_command({"env", kAsan ? "ASAN_OPTIONS=detect_leaks=0" : "CIPG_TEST=1", CIPG_EXE,
+                                             "sweep", dir + "/s.toml", "-o", name, "--no-figures", "--mpi", "on", "-j",
+                                             "2", "-q"},
+                                            name + ".out", name + ".err"));
+    }
+    for (int k = 0; k < 3; ++k) {
+      const std::string name = dir + "/mpi" + std::to_string(round) + std::to_string(k);
+      EXPECT_EQ(testing::wait_command(pids[static_cast<size_t>(k)]), 0) << slurp(name + ".err");
+      expect_same_results(dir + "/local", name);
+    }
+  }
   fs::remove_all(dir);
 }
 

@@ -71,7 +71,14 @@ int run_sweep_planned(const SweepCliOptions& o) {
   }
   for (const auto& w : outcome.warnings) std::cerr << "cipg: warning: " << w << '\n';
   if (!outcome.complete) {
-    std::cerr << "cipg: interrupted by " << interrupt_cause() << "; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
+    const std::string cause = interrupt_cause();
+    if (cause.empty()) {  // not an interrupt: a defect of the scheduler; say so, never "interrupted"
+      std::cerr << "cipg: internal error: the sweep ended with runs missing and no interrupt; finished runs are "
+                   "kept in "
+                << out << " (see STATUS); rerun with --resume\n";
+      return 1;
+    }
+    std::cerr << "cipg: interrupted by " << cause << "; finished runs are kept in " << out << " (see STATUS); rerun with --resume\n";
     return 130;
   }
   std::cerr << "cipg: sweep of " << outcome.cells << " cells" << where << ": " << outcome.runs << " runs ("

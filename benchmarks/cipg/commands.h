@@ -108,6 +108,7 @@ struct SweepMergeOptions {
   std::string out;
   std::vector<std::string> parts;
   bool figures = true;
+  bool progress = true;  ///< -q: accepted like every command's (merge shows no progress)
 };
 int run_sweep_merge(const SweepMergeOptions& o);
 

@@ -10,6 +10,7 @@
 #include "benchmarks/cipg/commands.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "core/output_folder.h"
 #include "core/progress.h"
 #include "core/version.h"
 #include "envs/registry.h"
@@ -205,9 +206,11 @@ void add_sweep(CLI::App& app, cipg::cli::SweepCliOptions& o, cipg::cli::SweepMer
   add_quiet(*cmd, o.progress);
   cmd->add_flag("--list-cells", o.list_cells, "Print the cells (folder, seed, values) and exit");
   auto* merge = cmd->add_subcommand("merge", "Combine shard folders of one sweep into the layout of an unsharded sweep");
-  merge->add_option("out", m.out, "Output folder (must be empty or absent)")->required();
+  merge->add_option("out", m.out, "Output folder (empty, absent, or an earlier merge of the same sweep to redo)")
+      ->required();
   merge->add_option("parts", m.parts, "Shard folders (written by cipg sweep --shard i/N)")->required();
   merge->add_flag("!--no-figures", m.figures, "Do not draw figures (gnuplot)");
+  add_quiet(*merge, m.progress);
   merge->callback([&m] { throw cipg::cli::RunResult{cipg::cli::run_sweep_merge(m)}; });
   cmd->callback([&o, cmd] {
     if (cmd->get_subcommands().empty()) throw cipg::cli::RunResult{cipg::cli::run_sweep(o)};
@@ -301,16 +304,20 @@ int main(int argc, char** argv) {
       return 2;
     } catch (const cipg::InputError& e) {
       std::cerr << "cipg: error: " << e.what() << '\n';
+      cipg::finish_running_folders(e.what());  // no STATUS stays "running" (core/output_folder.h)
       return 2;
     } catch (const cipg::OutputError& e) {  // the machine's fault, not the input's: a full disk
       std::cerr << "cipg: error: " << e.what() << '\n';
+      cipg::finish_running_folders(e.what());
       return 1;
     } catch (const std::exception& e) {
       std::cerr << "cipg: internal error: " << e.what() << '\n';
+      cipg::finish_running_folders(e.what());
       return 1;
     }
     return 0;
   }();
+  if (code != 0 && code != 130) cipg::finish_running_folders("the command ended with exit code " + std::to_string(code));
   try {  // whatever was printed reached standard output (`cipg envs > /dev/full` fails)
     cipg::check_standard_output();
   } catch (const cipg::OutputError& e) {

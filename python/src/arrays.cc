@@ -30,21 +30,58 @@ py::array_t<double, py::array::c_style> real_vector(const py::handle& obj, py::s
   return a;
 }
 
-py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, const std::string& what) {
-  if (py::isinstance<py::array_t<int64_t, py::array::c_style>>(obj))
-    return py::reinterpret_borrow<py::array_t<int64_t, py::array::c_style>>(obj);
-  py::array a = py::module_::import("numpy").attr("asarray")(obj);
-  const char kind = a.dtype().kind();
-  if (kind != 'i' && kind != 'u')
-    throw py::type_error(what + " must hold integers (an integer dtype); got " + dtype_text(a));
-  return py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+namespace {
+
+bool is_python_integer(const py::handle& obj) {
+  return (PyLong_Check(obj.ptr()) && !PyBool_Check(obj.ptr())) ||
+         py::isinstance(obj, py::module_::import("numpy").attr("integer"));
 }
 
-int64_t integer_scalar(const py::handle& obj, const std::string& what) {
-  const bool is_int = (PyLong_Check(obj.ptr()) && !PyBool_Check(obj.ptr())) ||
-                      py::isinstance(obj, py::module_::import("numpy").attr("integer"));
-  if (!is_int) throw py::type_error(what + " must be an integer; got " + dtype_text(obj));
-  return obj.cast<int64_t>();
+// `value` (any Python int) in [lo, hi], compared as Python ints: no cast can overflow.
+bool in_range(const py::object& value, int64_t lo, int64_t hi) {
+  return !value.attr("__lt__")(py::int_(lo)).cast<bool>() && !value.attr("__gt__")(py::int_(hi)).cast<bool>();
+}
+
+[[noreturn]] void out_of_range(const std::string& what, const py::object& value, int64_t lo, int64_t hi) {
+  throw py::value_error(what + " " + py::str(value).cast<std::string>() + " is out of range; expected " +
+                        std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+}  // namespace
+
+py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, const std::string& what, int64_t lo,
+                                                       int64_t hi) {
+  if (!py::isinstance<py::array_t<int64_t, py::array::c_style>>(obj)) {
+    py::array a = py::module_::import("numpy").attr("asarray")(obj);
+    const char kind = a.dtype().kind();
+    if (kind == 'O' || kind == 'u') {  // ints beyond int64 (objects), or uint64 values that would wrap
+      const py::list items = a.attr("ravel")().attr("tolist")();
+      for (size_t i = 0; i < items.size(); ++i) {
+        if (!is_python_integer(items[i])) throw py::type_error(what + " must hold integers (an integer dtype); got " + dtype_text(a));
+        const py::object value = py::module_::import("builtins").attr("int")(items[i]);
+        if (!in_range(value, lo, hi)) out_of_range(what + "[" + std::to_string(i) + "]", value, lo, hi);
+      }
+      if (kind == 'O') a = py::module_::import("numpy").attr("asarray")(items, "int64").attr("reshape")(a.attr("shape"));
+    } else if (kind != 'i') {
+      throw py::type_error(what + " must hold integers (an integer dtype); got " + dtype_text(a));
+    }
+    auto converted = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    for (py::ssize_t i = 0; i < converted.size(); ++i)
+      if (converted.data()[i] < lo || converted.data()[i] > hi)
+        out_of_range(what + "[" + std::to_string(i) + "]", py::int_(converted.data()[i]), lo, hi);
+    return converted;
+  }
+  auto a = py::reinterpret_borrow<py::array_t<int64_t, py::array::c_style>>(obj);
+  for (py::ssize_t i = 0; i < a.size(); ++i)
+    if (a.data()[i] < lo || a.data()[i] > hi) out_of_range(what + "[" + std::to_string(i) + "]", py::int_(a.data()[i]), lo, hi);
+  return a;
+}
+
+int64_t integer_scalar(const py::handle& obj, const std::string& what, int64_t lo, int64_t hi) {
+  if (!is_python_integer(obj)) throw py::type_error(what + " must be an integer; got " + dtype_text(obj));
+  const py::object value = py::module_::import("builtins").attr("int")(obj);
+  if (!in_range(value, lo, hi)) out_of_range(what, value, lo, hi);
+  return value.cast<int64_t>();
 }
 
 uint64_t seed_value(const py::handle& obj, const std::string& what) {

@@ -24,10 +24,15 @@ py::array_t<double, py::array::c_style> real_array(const py::handle& obj, const 
 py::array_t<double, py::array::c_style> real_vector(const py::handle& obj, py::ssize_t size, const std::string& what);
 
 /// `obj` as a C-contiguous int64 array (integer dtypes only; TypeError naming `what` otherwise).
-py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, const std::string& what);
+/// Every value must lie in [lo, hi]: a ValueError "WHAT[i] V is out of range; expected lo..hi"
+/// otherwise, also for Python ints beyond 64 bits (which NumPy holds as objects, or wraps as uint64).
+py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, const std::string& what,
+                                                       int64_t lo = INT64_MIN, int64_t hi = INT64_MAX);
 
-/// A Python int (or NumPy integer), not a bool, as int64; TypeError naming `what` otherwise.
-int64_t integer_scalar(const py::handle& obj, const std::string& what);
+/// A Python int (or NumPy integer), not a bool, in [lo, hi]: TypeError naming `what` for another
+/// type, ValueError "WHAT V is out of range; expected lo..hi" for any int outside, 2^63 and beyond
+/// included (pybind11's cast said only "Unable to cast").
+int64_t integer_scalar(const py::handle& obj, const std::string& what, int64_t lo = INT64_MIN, int64_t hi = INT64_MAX);
 
 /// A non-negative Python integer below 2^64 as a seed; TypeError or ValueError naming `what`.
 uint64_t seed_value(const py::handle& obj, const std::string& what);

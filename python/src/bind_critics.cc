@@ -8,12 +8,15 @@
 #include "core/error.h"
 #include "python/src/arrays.h"
 #include "python/src/bindings.h"
+#include "python/src/object_guard.h"
 
 namespace cipg::python {
 
 namespace {
 
 /// A critic with its discount gamma: update(phi, r, phi', discount) bootstraps with gamma * discount.
+/// update_batch releases the GIL, so every method that touches the critic holds its guard
+/// (python/src/object_guard.h): one critic used from two threads is updated one call at a time.
 class PyCritic {
  public:
   PyCritic(const std::string& kind, int n, double gamma, const CriticParams& params) : gamma_(gamma) {
@@ -23,6 +26,7 @@ class PyCritic {
   }
 
   bool update(const py::handle& phi, double reward, const py::handle& phi_next, double discount) {
+    const auto hold = guard_.hold();
     const int n = critic_->feature_dim();
     const auto p = real_vector(phi, n, "phi");
     const auto q = real_vector(phi_next, n, "phi_next");
@@ -34,6 +38,7 @@ class PyCritic {
 
   int update_batch(const py::handle& phi, const py::handle& rewards, const py::handle& phi_next,
                    const py::handle& discounts) {
+    const auto hold = guard_.hold();
     const int n = critic_->feature_dim();
     const auto p = real_array(phi, "phi"), q = real_array(phi_next, "phi_next");
     const auto r = real_array(rewards, "rewards"), g = real_array(discounts, "discounts");
@@ -57,12 +62,14 @@ class PyCritic {
   }
 
   double value(const py::handle& phi) const {
+    const auto hold = guard_.hold();
     const int n = critic_->feature_dim();
     const auto p = real_vector(phi, n, "phi");
     return critic_->value(Eigen::Map<const Eigen::VectorXd>(p.data(), n));
   }
 
   py::object fault() const {
+    const auto hold = guard_.hold();
     const NumericalFault& f = critic_->fault();
     if (!f) return py::none();
     py::dict d;
@@ -76,6 +83,7 @@ class PyCritic {
   }
 
   Eigen::MatrixXd inverse() const {
+    const auto hold = guard_.hold();
     if (auto* r = dynamic_cast<const RlstdCritic*>(critic_.get())) return r->inverse();
     if (auto* g = dynamic_cast<const GradientCorrectionCritic*>(critic_.get())) return g->inverse();
     throw py::type_error(std::string("critic '") + critic_->name() + "' keeps no inverse matrix");
@@ -84,8 +92,11 @@ class PyCritic {
   Critic& critic() { return *critic_; }
   const Critic& critic() const { return *critic_; }
   double gamma() const { return gamma_; }
+  /// The guard every method that touches the critic holds.
+  ObjectGuard& guard() const { return guard_; }
 
  private:
+  mutable ObjectGuard guard_;
   double gamma_;
   std::unique_ptr<Critic> critic_;
 };
@@ -119,16 +130,37 @@ void bind_critics(py::module_& m) {
       .def("update_batch", &PyCritic::update_batch, py::arg("phi"), py::arg("rewards"), py::arg("phi_next"),
            py::arg("discounts"), "k transitions in order (rows); returns how many were applied before any fault.")
       .def("value", &PyCritic::value, py::arg("phi"), "V(phi) = theta^T phi.")
-      .def("reset", [](PyCritic& c) { c.critic().reset(); }, "Back to theta = 0, P = I / xi, no fault.")
-      .def_property_readonly("theta", [](const PyCritic& c) { return Eigen::VectorXd(c.critic().theta()); },
-                             "Value weights theta (n), a copy.")
-      .def_property_readonly("weights", [](const PyCritic& c) { return Eigen::VectorXd(c.critic().weights()); },
+      .def(
+          "reset",
+          [](PyCritic& c) {
+            const auto hold = c.guard().hold();
+            c.critic().reset();
+          },
+          "Back to theta = 0, P = I / xi, no fault.")
+      .def_property_readonly(
+          "theta",
+          [](const PyCritic& c) {
+            const auto hold = c.guard().hold();
+            return Eigen::VectorXd(c.critic().theta());
+          },
+          "Value weights theta (n), a copy.")
+      .def_property_readonly(
+          "weights",
+          [](const PyCritic& c) {
+            const auto hold = c.guard().hold();
+            return Eigen::VectorXd(c.critic().weights());
+          },
                              "Every learned parameter: [theta; w] (2n) for RC, RRC, FRRC; theta otherwise.")
       .def_property_readonly("inverse", &PyCritic::inverse, "P, the inverse of the state matrix (n x n or 2n x 2n).")
       .def_property_readonly("n", [](const PyCritic& c) { return c.critic().feature_dim(); }, "Feature dimension.")
       .def_property_readonly("gamma", &PyCritic::gamma, "Discount factor.")
       .def_property_readonly("name", [](const PyCritic& c) { return std::string(c.critic().name()); }, "Kind.")
-      .def_property_readonly("samples", [](const PyCritic& c) { return c.critic().samples(); },
+      .def_property_readonly(
+          "samples",
+          [](const PyCritic& c) {
+            const auto hold = c.guard().hold();
+            return c.critic().samples();
+          },
                              "Samples consumed since the last reset.")
       .def_property_readonly("fault", &PyCritic::fault, "None, or the recorded numerical fault as a dict.");
 }

@@ -69,6 +69,7 @@ void bind_vector_env(py::module_& m) {
       .def(
           "reset",
           [](BatchedEnvironments& b, const py::object& seeds) {
+            const auto hold = b.guard.hold();  // one call at a time (python/src/object_guard.h)
             std::vector<std::optional<uint64_t>> values;
             if (!seeds.is_none()) {
               for (const auto& s : seeds)
@@ -87,16 +88,14 @@ void bind_vector_env(py::module_& m) {
       .def(
           "step",
           [](BatchedEnvironments& b, const py::handle& actions) {
-            const auto a = integer_array(actions, "actions");
+            const auto hold = b.guard.hold();
+            const int64_t n = b.env(0).spec().num_actions();
+            // every action in range, Python ints beyond 64 bits included (python/src/arrays.h)
+            const auto a = integer_array(actions, b.env(0).spec().id + ": actions", 0, n - 1);
             if (a.ndim() != 1 || a.shape(0) != b.size())
               throw py::value_error("actions must have shape (" + std::to_string(b.size()) + ",); got " +
                                     py::str(py::tuple(a.attr("shape"))).cast<std::string>());
-            const int64_t n = b.env(0).spec().num_actions();
             const int64_t* data = a.data();
-            for (int i = 0; i < b.size(); ++i)
-              if (data[i] < 0 || data[i] >= n)
-                throw InputError(b.env(0).spec().id + ": action " + std::to_string(data[i]) + " of environment " +
-                                 std::to_string(i) + " is out of range; expected 0.." + std::to_string(n - 1));
             py::gil_scoped_release release;
             b.step({data, static_cast<size_t>(b.size())});
           },
@@ -121,6 +120,7 @@ void bind_vector_env(py::module_& m) {
       .def(
           "get_state",
           [](BatchedEnvironments& b, int i) {
+            const auto hold = b.guard.hold();
             require_input(i >= 0 && i < b.size(), "environment index " + std::to_string(i) + " is outside [0, " +
                                                       std::to_string(b.size() - 1) + "]");
             std::vector<double> s(static_cast<size_t>(b.env(i).spec().state.dim()));

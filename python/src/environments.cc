@@ -103,11 +103,8 @@ py::array_t<double> PyEnvironment::reset(const py::object& seed) {
 }
 
 py::tuple PyEnvironment::step(const py::handle& action) {
-  const int64_t a = integer_scalar(action, spec().id + ": action");
   const int n = spec().num_actions();
-  if (a < 0 || a >= n)
-    throw InputError(spec().id + ": action " + std::to_string(a) + " is out of range; expected 0.." +
-                     std::to_string(n - 1));
+  const int64_t a = integer_scalar(action, spec().id + ": action", 0, n - 1);  // any int: a ValueError outside
   const StepResult r = env_->step(static_cast<int>(a), obs_);
   return py::make_tuple(to_array(obs_), r.reward, r.terminated, r.truncated, r.applied_input);
 }

@@ -5,12 +5,16 @@
 
 namespace cipg::python {
 
-BlockWorkers::BlockWorkers(int threads) {
+BlockWorkers::BlockWorkers(int threads) : pid_(::getpid()) {
   if (threads < 1) throw std::invalid_argument("BlockWorkers: threads must be >= 1");
   for (int t = 1; t < threads; ++t) helpers_.emplace_back([this, t] { helper(t); });
 }
 
 BlockWorkers::~BlockWorkers() {
+  if (pid_ != ::getpid()) {  // a forked child: the helpers live in the parent only
+    for (auto& t : helpers_) t.detach();
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -47,7 +51,7 @@ void BlockWorkers::helper(int index) {
 }
 
 void BlockWorkers::run(int n, const std::function<void(int, int)>& body) {
-  if (helpers_.empty()) {
+  if (helpers_.empty() || pid_ != ::getpid()) {  // no helpers, or a forked child's copy of them
     body(0, n);
     return;
   }

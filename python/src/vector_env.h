@@ -16,7 +16,10 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "envs/environment.h"
+#include "python/src/object_guard.h"
 
 namespace cipg::python {
 
@@ -27,7 +30,9 @@ enum class AutoresetMode {
 };
 
 /// A fixed set of helper threads that run one body over contiguous index blocks; the calling
-/// thread runs the first block. Nothing is allocated per run. (core/thread_pool.h's run_workers
+/// thread runs the first block. Nothing is allocated per run. In a child process forked after they
+/// started, the helpers do not exist: run() does every block in the calling thread (the same
+/// results: blocks are independent) and the destructor leaves them alone (issue 29, class 6). (core/thread_pool.h's run_workers
 /// starts and joins its threads on every call; a step of a few analytic environments is shorter
 /// than that.)
 class BlockWorkers {
@@ -56,6 +61,7 @@ class BlockWorkers {
   int pending_ = 0;
   bool stop_ = false;
   std::exception_ptr error_;
+  pid_t pid_;  // the process that started the helpers
 };
 
 /// The batched environments and their output buffers.
@@ -97,6 +103,8 @@ class BatchedEnvironments {
   uint8_t* ended() { return ended_.data(); }
   /// Next-step mode: 1 where the next step() will reset instead of stepping.
   const uint8_t* pending_reset() const { return pending_reset_.data(); }
+  /// Held by every bound method (python/src/object_guard.h): one object, one call at a time.
+  ObjectGuard guard;
 
  private:
   void step_block(int begin, int end);
