@@ -22,7 +22,7 @@
 #include "algorithms/evaluation.h"
 #include "algorithms/features.h"
 #include "core/error.h"
-#include "envs/acrobot.h"
+#include "envs/acrobot/acrobot.h"
 #include "envs/batch_env.h"
 #include "envs/registry.h"
 #include "experiments/budget.h"
