@@ -115,6 +115,18 @@ void require_unforked_gl() {
         "(multiprocessing, gymnasium.vector.AsyncVectorEnv(context=...)) or before the parent renders");
 }
 
+// Exiting a forked child: Mesa's own exit handler joins llvmpipe's threads, which exist in the
+// parent only, and exit() crashed there (SIGSEGV in pthread_join). This handler is registered
+// after Mesa's (when the first context exists) and exit handlers run in reverse order, so in a
+// forked child it runs first: it flushes stdio and ends the child with its exit status, skipping
+// the handlers registered before it (Mesa's, and C++ static destructors). The parent is untouched.
+void end_forked_child_before_mesa(int status, void*) {
+  const pid_t owner = g_gl_process.load();
+  if (owner == 0 || owner == ::getpid()) return;
+  std::fflush(nullptr);
+  ::_exit(status);
+}
+
 // GALLIUM_DRIVER names Mesa's driver; one this OSMesa lacks made Mesa dereference a null screen
 // (SIGSEGV) inside OSMesaCreateContextAttribs. Only the software drivers OSMesa has are accepted.
 void require_known_gallium_driver() {
@@ -264,7 +276,7 @@ Renderer::Renderer(int width, int height, RendererOptions options)
   m.context = OSMesaCreateContextAttribs(attributes, nullptr);
   if (m.context) {
     pid_t none = 0;
-    g_gl_process.compare_exchange_strong(none, ::getpid());
+    if (g_gl_process.compare_exchange_strong(none, ::getpid())) ::on_exit(end_forked_child_before_mesa, nullptr);
   }
   require_input(m.context != nullptr,
                 "cannot create an off-screen OpenGL " + std::to_string(options.gl_major) + "." +

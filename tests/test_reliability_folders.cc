@@ -57,6 +57,20 @@ void expect_no_running_status(const fs::path& dir, const std::string& what) {
     }
 }
 
+// The computed results of two sweep folders (cells.csv and every cell's raw.csv) are the same
+// bytes; summary.csv is left out, its CPU-time columns are measured, not computed.
+void expect_same_sweep_results(const fs::path& a, const fs::path& b, const std::string& what) {
+  EXPECT_EQ(read_text(a / "cells.csv"), read_text(b / "cells.csv")) << what;
+  int cells = 0;
+  for (const auto& e : fs::directory_iterator(a)) {
+    if (e.path().filename().string().rfind("cell_", 0) != 0) continue;
+    ++cells;
+    const fs::path raw = e.path().filename() / "raw.csv";
+    EXPECT_EQ(read_text(a / raw), read_text(b / raw)) << what << ": " << raw;
+  }
+  EXPECT_EQ(cells, 3) << what;
+}
+
 const char* kSweep = R"(env = "chain"
 algorithm = "c-pg"
 runs = 3
@@ -86,7 +100,7 @@ TEST(FinalStatus, EveryWriteFaultOfASweepLeavesAFinalStatusAndResumes) {
     expect_no_running_status(out, std::to_string(kib) + " KiB");
     const auto resumed = run_cipg({"sweep", dir + "/s.toml", "-o", out, "--no-figures", "-q", "--resume"});
     EXPECT_EQ(resumed.exit_code, 0) << kib << " KiB: " << resumed.err;
-    EXPECT_EQ(read_text(out + "/summary.csv"), read_text(dir + "/ref/summary.csv")) << kib << " KiB";
+    expect_same_sweep_results(dir + "/ref", out, std::to_string(kib) + " KiB");
   }
   EXPECT_GT(failures, 2);
   fs::remove_all(dir);
@@ -115,7 +129,7 @@ TEST(FinalStatus, AFailedMergeLeavesAFinalStatusAndCanBeRedone) {
   EXPECT_EQ(read_text(dir + "/merged/STATUS"), "complete: 3 cells, 9 runs\n");
   const auto reference = run_cipg({"sweep", dir + "/s.toml", "-o", dir + "/ref", "--no-figures", "-q"});
   ASSERT_EQ(reference.exit_code, 0);
-  EXPECT_EQ(read_text(dir + "/merged/summary.csv"), read_text(dir + "/ref/summary.csv"));
+  expect_same_sweep_results(dir + "/ref", dir + "/merged", "merge");
   // a folder of anything else is still refused
   fs::create_directories(dir + "/other");
   std::ofstream(dir + "/other/x") << "x";

@@ -52,8 +52,20 @@ bool in_range(const py::object& value, int64_t lo, int64_t hi) {
 py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, const std::string& what, int64_t lo,
                                                        int64_t hi) {
   if (!py::isinstance<py::array_t<int64_t, py::array::c_style>>(obj)) {
-    py::array a = py::module_::import("numpy").attr("asarray")(obj);
-    const char kind = a.dtype().kind();
+    const py::module_ np = py::module_::import("numpy");
+    py::array a = np.attr("asarray")(obj);
+    char kind = a.dtype().kind();
+    if (kind == 'f' && !py::isinstance<py::array>(obj)) {
+      // NumPy 1.x makes float64 of a list mixing small ints and 2^63 .. 2^64 - 1: read the list's
+      // own Python ints instead (their range is checked below), never a rounded float
+      py::array items = np.attr("asarray")(obj, "object");
+      bool all_integers = true;
+      for (const py::handle item : items.attr("ravel")().attr("tolist")()) all_integers = all_integers && is_python_integer(item);
+      if (all_integers) {
+        a = items;
+        kind = 'O';
+      }
+    }
     if (kind == 'O' || kind == 'u') {  // ints beyond int64 (objects), or uint64 values that would wrap
       const py::list items = a.attr("ravel")().attr("tolist")();
       for (size_t i = 0; i < items.size(); ++i) {

@@ -30,10 +30,10 @@ samples_per_iteration = 200
 critic_xi = [1e-4, 1e-2]
 TOML
 
-# The files whose bytes must not depend on faults and resumes (records and runs.csv hold CPU times,
+# The files whose bytes must not depend on faults and resumes (records, runs.csv and table1.csv hold CPU times,
 # REPORT.md the date; their numbers are in these).
 compared_files() {
-  (cd "$1" && find . -type f \( -name raw.csv -o -name summary.csv -o -name cells.csv -o -name table1.csv \
+  (cd "$1" && find . -type f \( -name raw.csv -o -name summary.csv -o -name cells.csv \
       -o -name config.toml -o -name sweep.toml -o -path '*/policies/*.json' \) | LC_ALL=C sort)
 }
 
