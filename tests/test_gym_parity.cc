@@ -85,7 +85,7 @@ void track(const ReferenceStep& ref, Environment& sim, const State& start, const
            bool angles_modulo_turns, Deviation& d, int& disagreements) {
   State r = start;
   sim.set_state(start);
-  double obs[6];
+  std::vector<double> obs(static_cast<size_t>(sim.spec().observation.dim()));  // step checks the size
   for (int a : actions) {
     bool ref_done = false;
     r = ref(r, a, ref_done);
@@ -389,7 +389,9 @@ std::pair<double, double> cartpole_free_swing(int substeps) {
   double obs[4], worst_e = 0, worst_m = 0, farthest = 0;
   for (int t = 0; t < 500; ++t) {
     env.step(0, obs);
-    const CartPoleState s = read_gym_cartpole_state(obs);
+    // the state, not the observation: past theta_threshold the steps are terminal, and a terminal
+    // observation beyond the observation box is reported at its edge (envs/environment.h)
+    const CartPoleState s = read_gym_cartpole_state(get_state(env));
     worst_e = std::max(worst_e, std::fabs(cartpole_energy(pp, s) - e0));
     worst_m = std::max(worst_m, std::fabs(cartpole_momentum(pp, s) - m0));
     farthest = std::max(farthest, std::fabs(s.theta));
