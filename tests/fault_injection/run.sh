@@ -71,12 +71,13 @@ check_final_status() {  # check_final_status OUT WHAT
   done < <(find "$out" -name STATUS)
 }
 
-# calls NAME SYSCALL -- COMMAND...: how many times the cipg process (not its children) makes SYSCALL
+# calls SYSCALL COMMAND...: how many times the command (with its children) makes SYSCALL; strace stops
+# only at the traced call (--seccomp-bpf: a traced reproduce tiny takes 10 s, not 34)
 calls() {
   local syscall=$1
   shift
   rm -rf count.out
-  strace -c -o count.txt -e trace="$syscall" "$@" > /dev/null 2>&1 || true
+  strace -f --seccomp-bpf -c -o count.txt -e trace="$syscall" "$@" > /dev/null 2>&1 || true
   awk -v s="$syscall" '$NF == s { print $4; found = 1 } END { if (!found) print 0 }' count.txt |
     head -1
 }
@@ -100,7 +101,7 @@ scenario() {
       [ "$when" -ge 1 ] || when=1
       local out="$work/out-$name-$syscall-$when"
       local code=0
-      strace -f -o /dev/null -e trace="$syscall" -e inject="$syscall":error="$errno":when="$when" \
+      strace -f --seccomp-bpf -o /dev/null -e trace="$syscall" -e inject="$syscall":error="$errno":when="$when" \
         "${@//OUT/$out}" > /dev/null 2> "$work/err" || code=$?
       check_final_status "$out" "$name, $syscall #$when ($errno)"
       local again=0
