@@ -17,7 +17,9 @@ set(cipg_component_targets_algorithms cipg_algorithms)
 set(cipg_component_targets_tasks cipg_tasks)
 set(cipg_component_targets_experiments cipg_experiments)
 set(cipg_component_targets_render cipg_render)
-foreach(component core envs envs_bullet envs_box2d algorithms tasks experiments render)
+set(cipg_component_targets_cli cipg_cli cipg_paper cipg_sweep)  # the command line (paper, sweeps: internal)
+set(cipg_component_targets_plugin cipg_plugin)                  # headers only: what a plug-in builds against
+foreach(component core envs envs_bullet envs_box2d algorithms tasks experiments render cli plugin)
   install(TARGETS ${cipg_component_targets_${component}} EXPORT cipg-${component}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
           FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cipg COMPONENT Development)
@@ -25,13 +27,17 @@ foreach(component core envs envs_bullet envs_box2d algorithms tasks experiments 
           DESTINATION ${CIPG_INSTALL_CMAKEDIR} COMPONENT Development)
 endforeach()
 
+# the components' umbrella headers <cipg/envs.h>, <cipg/algorithms.h>, ... (cipg_library)
+get_property(cipg_umbrella_headers GLOBAL PROPERTY CIPG_UMBRELLA_HEADERS)
+install(FILES ${cipg_umbrella_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cipg COMPONENT Development)
+
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/cipgConfig.cmake.in ${PROJECT_BINARY_DIR}/cipgConfig.cmake
                               INSTALL_DESTINATION ${CIPG_INSTALL_CMAKEDIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/cipgConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cipgConfig.cmake ${PROJECT_BINARY_DIR}/cipgConfigVersion.cmake
         DESTINATION ${CIPG_INSTALL_CMAKEDIR} COMPONENT Development)
 
-# pkg-config: the analytic core (core, envs, algorithms), Eigen only.
+# pkg-config: the analytic core (core, envs, algorithms): Eigen, and Highway (libcipg_envs.a's SIMD kernels).
 # Relocatable: the prefix is found from the .pc file's own folder, so --prefix at install time works.
 list(JOIN CIPG_CONSUMER_ISA_FLAGS " " CIPG_PC_ISA_FLAGS)
 file(RELATIVE_PATH CIPG_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")

@@ -1,6 +1,7 @@
 #include "experiments/jobs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "core/error.h"
@@ -43,7 +44,7 @@ bool policy_matches_record(const ExperimentJob& job, const std::string& config, 
     const PolicyFile p = parse_policy_text(read_file(path, "policy file", kMaxInputFileBytes), path.string());
     const int iterations = rec.iterations.empty() ? 0 : rec.iterations.back().iteration;
     return p.run == rec.run && p.iterations == iterations && experiment_config_toml(p.spec) == config &&
-           p.u.rows() == rec.final_policy.rows() && p.u.cols() == rec.final_policy.cols() && p.u == rec.final_policy;
+           p.policy == rec.final_policy;
   } catch (const std::exception&) {
     return false;
   }
@@ -67,7 +68,7 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
   for (const auto& runs : per_iteration) any_run = any_run || !runs.empty();
   if (!any_run)  // every run diverged (a fault each): nothing to draw, said once
     return {"no figures in " + (job.dir / "figures").string() + ": every run diverged (runs.csv names each fault)"};
-  for (const MetricInfo& m : task_metrics(find_task(job.spec.env), false)) {
+  for (const MetricInfo& m : task_metrics(job.spec.task(), false)) {
     Series s;
     s.title = job.spec.algorithm;
     for (int it = 0; it <= job.spec.iterations && it < static_cast<int>(per_iteration.size()); ++it) {
@@ -80,6 +81,8 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
       s.lo.push_back(mi.low);
       s.hi.push_back(mi.high);
     }
+    // A metric the algorithm does not measure (theta_norm without a critic: NaN in every run) gets no figure.
+    if (std::none_of(s.y.begin(), s.y.end(), [](double y) { return std::isfinite(y); })) continue;
     Figure f;
     if (std::string(m.name) == "success_rate") f.y_range = std::make_pair(-0.02, 1.02);
     f.title = job.spec.name() + ": " + m.label;

@@ -5,12 +5,15 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "algorithms/evaluation.h"
+#include "algorithms/gibbs_kind.h"
 #include "envs/batch_env.h"
 #include "envs/registry.h"
+#include "envs/vector_env.h"
 #include "tasks/task.h"
 
 namespace cipg {
@@ -47,6 +50,28 @@ void BM_Batch_Step(benchmark::State& state, std::string id) {
   }
   state.counters["steps/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * lanes, benchmark::Counter::kIsRate);
+}
+
+// One step of the batch engine's vector environment (envs/vector_env.h: the batch plus Gymnasium's
+// next-step autoreset, the work under cipg.VectorEnv) over N environments under fixed random actions;
+// steps/s counts environment steps. Arg 1 is the thread count.
+void BM_Vector_Step(benchmark::State& state, std::string id, std::string backend) {
+  const int n = static_cast<int>(state.range(0));
+  VectorOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  auto v = make_vector_environment(id, backend, {}, n, options);
+  std::vector<std::optional<uint64_t>> seeds;
+  for (int i = 0; i < n; ++i) seeds.emplace_back(i);
+  v->reset(seeds);
+  Rng rng(2);
+  std::vector<int64_t> actions(static_cast<size_t>(n));
+  for (auto& a : actions) a = rng.uniform_int(v->spec().num_actions());
+  for (auto _ : state) {
+    v->step(actions);
+    benchmark::DoNotOptimize(v->observations());
+  }
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * n, benchmark::Counter::kIsRate);
 }
 
 // The scalar step of the same model (BM_Env_Step's loop), for the ratio in the same run.
@@ -116,11 +141,11 @@ void BM_Batch_ScalarEvalRollout(benchmark::State& state, std::string id) {
 // A whole evaluation of the task protocol's 100 episodes, batched (arg 1) or one at a time (arg 0).
 void BM_Batch_Evaluate(benchmark::State& state, std::string id) {
   auto env = make_environment(id, "analytic");
-  auto features = make_task_features(env->spec());
-  const GibbsPolicy pi = random_policy(features->dim(), env->spec().num_actions());
+  const std::shared_ptr<const FeatureMap> features = make_task_features(env->spec());
+  const FeatureGibbsPolicy pi(features, random_policy(features->dim(), env->spec().num_actions()).parameters());
   EvaluationOptions options;
   options.batched = state.range(0) != 0;
-  PolicyEvaluator evaluator(*env, *features, options);
+  PolicyEvaluator evaluator(*env, options);
   double steps = 0;
   uint64_t seed = 1;
   for (auto _ : state) {
@@ -133,7 +158,7 @@ void BM_Batch_Evaluate(benchmark::State& state, std::string id) {
 void register_all() {
   for (const char* id : {"mountain_car", "pendulum", "cartpole"}) {
     benchmark::RegisterBenchmark((std::string("BM_Batch_Step/") + id).c_str(), BM_Batch_Step, id)
-        ->Arg(1)->Arg(8)->Arg(64)->Arg(1024);
+        ->Arg(1)->Arg(8)->Arg(64)->Arg(1024)->Arg(4096);
     benchmark::RegisterBenchmark((std::string("BM_Batch_ScalarStep/") + id).c_str(), BM_Batch_ScalarStep, id);
     benchmark::RegisterBenchmark((std::string("BM_Batch_EvalRollout/") + id).c_str(), BM_Batch_EvalRollout, id)
         ->Arg(1)->Arg(8)->Arg(64)->Arg(1024);
@@ -144,7 +169,16 @@ void register_all() {
   }
 }
 
-const bool registered = (register_all(), true);
+void register_vector() {
+  for (const char* id : {"mountain_car", "pendulum", "cartpole"})
+    benchmark::RegisterBenchmark((std::string("BM_Vector_Step/") + id + "/analytic").c_str(), BM_Vector_Step, id,
+                                 "analytic")
+        ->Args({1, 1})->Args({64, 1})->Args({1024, 1})->Args({4096, 1});
+  benchmark::RegisterBenchmark("BM_Vector_Step/mountain_car/box2d", BM_Vector_Step, "mountain_car", "box2d")
+      ->Args({64, 1})->Args({1024, 1})->Args({1024, 2})->Unit(benchmark::kMicrosecond);
+}
+
+const bool registered = (register_all(), register_vector(), true);
 
 }  // namespace
 }  // namespace cipg

@@ -29,6 +29,7 @@ except ImportError as error:
     raise _explain_import_failure(error) from error
 
 from cipg import critics, features  # noqa: E402
+from cipg.benchmark import benchmark  # noqa: E402
 from cipg._core import (  # noqa: E402
     Rng, __version__, environment_backends, environment_ids, environment_params, environment_summary)
 from cipg._gymnasium import gymnasium  # noqa: E402
@@ -43,7 +44,7 @@ HAS_GYMNASIUM = gymnasium is not None
 register_with_gymnasium()
 
 __all__ = [
-    "BUILD_INFO", "Env", "EnvSpec", "HAS_GYMNASIUM", "ResetNeeded", "Rng", "VectorEnv", "critics",
+    "BUILD_INFO", "Env", "EnvSpec", "HAS_GYMNASIUM", "ResetNeeded", "Rng", "VectorEnv", "benchmark", "critics",
     "environment_backends", "environment_ids", "environment_params", "environment_summary", "features", "gym_id",
     "gym_ids", "make", "register_with_gymnasium",
 ]

@@ -71,7 +71,7 @@ class RawVectorEnv:
 
     def __init__(self, id: str, num_envs: int, backend: str = "analytic",
                  params: dict[str, Union[bool, int, float, str]] = ..., noise: bool = True, num_threads: int = 1,
-                 autoreset_mode: str = "next_step") -> None: ...
+                 autoreset_mode: str = "next_step", registered_batch: bool = True) -> None: ...
     @property
     def num_envs(self) -> int:
         """Number of environments N."""
@@ -82,10 +82,14 @@ class RawVectorEnv:
     def autoreset_mode(self) -> str:
         """'next_step' or 'same_step'."""
     @property
+    def kind(self) -> str:
+        """How the lanes are computed: 'simd' (the problem's SIMD kernel), 'engine' (an engine's shared worlds) or 'scalar'."""
+    @property
     def id(self) -> str:
         """The environment id."""
-    def reset(self, seeds: Optional[Sequence[Optional[_Seed]]] = None) -> None:
-        """Resets every environment; seeds is None (continue every stream) or one int-or-None per environment."""
+    def reset(self, seeds: Optional[Sequence[Optional[_Seed]]] = None,
+              mask: Optional[Sequence[bool]] = None) -> None:
+        """Resets the environments flagged by mask (None: every one); seeds is None (continue every stream) or one int-or-None per environment."""
     def step(self, actions: _Array) -> None:
         """Steps every environment (one integer action each) and applies the autoreset rule."""
     def views(self) -> dict[str, np.ndarray]:
@@ -155,3 +159,26 @@ def rbf_features(axis_centers: Sequence[Sequence[float]], scale: _Array, sigma: 
 
 def task_features(env: RawEnvironment) -> FeatureMap:
     """The default feature map of the environment's task (tasks/, docs/tasks.md)."""
+
+class Sampler:
+    """The protocol's training samples of one iteration (cipg.benchmark)."""
+
+    @property
+    def remaining(self) -> int:
+        """Samples left in this iteration."""
+    @property
+    def used(self) -> int:
+        """Samples taken in this iteration."""
+    def draw(self) -> npt.NDArray[np.float64]:
+        """A training state drawn i.i.d. (the paper's samples); its observation."""
+    def reset(self) -> npt.NDArray[np.float64]:
+        """A start state of an episode; its observation."""
+    def step(self, action: int) -> tuple[float, npt.NDArray[np.float64], bool, bool]:
+        """One sample from the current state: (reward, next observation, terminated, truncated)."""
+    @property
+    def rng(self) -> Rng:
+        """The run's training generator (cipg.Rng), seeded from the run's seed."""
+
+def run_agent(task: str, backend: str, name: str, factory: Any, params: dict[str, float], overrides: dict[str, Any],
+              out: str, resume: bool, threads: int, progress: bool, figures: bool) -> dict[str, Any]:
+    """Runs a Python agent through a task's protocol into a result folder (see cipg.benchmark)."""

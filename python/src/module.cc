@@ -28,4 +28,5 @@ PYBIND11_MODULE(_core, m) {
   cipg::python::bind_critics(m);
   cipg::python::bind_features(m);
   cipg::python::bind_tasks(m);
+  cipg::python::bind_benchmark(m);
 }
