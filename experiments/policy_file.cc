@@ -1,5 +1,6 @@
 #include "experiments/policy_file.h"
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -44,8 +45,8 @@ PolicyFile parse_policy_text(const std::string& text, const std::string& origin)
     if (format != "cipg-policy-2" && format != "cipg-policy-1")
       throw InputError("policy file '" + path.string() + "' is not a cipg policy (format cipg-policy-2)");
     p.spec = parse_experiment_config(j.at("config").get<std::string>(), path.string() + " (embedded config)");
-    p.run = j.at("run").get<int>();
-    p.iterations = j.at("iterations").get<int>();
+    p.run = result_json::bounded_int(j, "run", 0, std::numeric_limits<int>::max());
+    p.iterations = result_json::bounded_int(j, "iterations", 0, std::numeric_limits<int>::max());
     if (format == "cipg-policy-1") {  // before policy kinds: the Gibbs policy's U
       p.policy.kind = kGibbsPolicyKind;
       p.policy.arrays.emplace_back("u", result_json::matrix_from(j.at("u")));

@@ -1,6 +1,7 @@
 #include "envs/bullet/acrobot.h"
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/bullet/engines.h"
 
 namespace cipg {
@@ -25,7 +26,7 @@ void BulletAcrobotDynamics::write(const Params&, const AcrobotState& s) { engine
 
 AcrobotState BulletAcrobotDynamics::advance(const Params& p, const AcrobotState&, double torque) {
   const double h = p.dt / p.substeps;
-  for (int i = 0; i < p.substeps; ++i) engine_->step(torque, h);
+  for (int i = 0; i < p.substeps && !substep_interrupted(i); ++i) engine_->step(torque, h);
   return engine_->read();
 }
 

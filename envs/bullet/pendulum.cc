@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/bullet/engines.h"
 
 namespace cipg {
@@ -33,7 +34,7 @@ void BulletPendulumDynamics::write(const Params&, const CartPoleState& s) { engi
 
 CartPoleState BulletPendulumDynamics::advance(const Params& p, const CartPoleState&, double force) {
   const double h = p.dt / p.substeps;
-  for (int i = 0; i < p.substeps; ++i) engine_->step(force, h);
+  for (int i = 0; i < p.substeps && !substep_interrupted(i); ++i) engine_->step(force, h);
   return engine_->read();
 }
 

@@ -10,6 +10,7 @@
 #include "envs/vector_env.h"
 #include "python/src/arrays.h"
 #include "python/src/bindings.h"
+#include "python/src/object_guard.h"
 
 namespace cipg::python {
 
@@ -19,6 +20,7 @@ namespace {
 struct RawVectorEnv {
   std::unique_ptr<VectorEnvironment> env;
   int threads = 1;
+  ObjectGuard guard;  // held by every method that touches env: one call at a time (object_guard.h)
 };
 
 AutoresetMode parse_mode(const std::string& mode) {
@@ -99,6 +101,7 @@ void bind_vector_env(py::module_& m) {
       .def(
           "reset",
           [](RawVectorEnv& r, const py::object& seeds, const py::object& mask) {
+            const auto hold = r.guard.hold();
             const int n = r.env->size();
             std::vector<std::optional<uint64_t>> values;
             if (!seeds.is_none()) {
@@ -126,7 +129,9 @@ void bind_vector_env(py::module_& m) {
       .def(
           "step",
           [](RawVectorEnv& r, const py::handle& actions) {
-            const auto a = integer_array(actions, "actions");
+            const auto hold = r.guard.hold();
+            // every action in range, Python ints beyond 64 bits included (python/src/arrays.h)
+            const auto a = integer_array(actions, r.env->spec().id + ": actions", 0, r.env->spec().num_actions() - 1);
             const int n = r.env->size();
             if (a.ndim() != 1 || a.shape(0) != n)
               throw py::value_error("actions must have shape (" + std::to_string(n) + ",); got " +
@@ -190,7 +195,8 @@ void bind_vector_env(py::module_& m) {
           "Read-only NumPy views of the output buffers, overwritten in place by every reset() and step().")
       .def(
           "get_state",
-          [](const RawVectorEnv& r, int i) {
+          [](RawVectorEnv& r, int i) {
+            const auto hold = r.guard.hold();
             require_input(i >= 0 && i < r.env->size(), "environment index " + std::to_string(i) + " is outside [0, " +
                                                            std::to_string(r.env->size() - 1) + "]");
             std::vector<double> s(static_cast<size_t>(r.env->spec().state.dim()));
