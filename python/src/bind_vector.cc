@@ -66,6 +66,17 @@ py::array view(const py::object& owner, const T* data, std::vector<py::ssize_t> 
   return a;
 }
 
+// The actions of a step: shape (N,), every one in range, Python ints beyond 64 bits included
+// (python/src/arrays.h).
+py::array_t<int64_t, py::array::c_style> step_actions(const RawVectorEnv& r, const py::handle& actions) {
+  auto a = integer_array(actions, r.env->spec().id + ": actions", 0, r.env->spec().num_actions() - 1);
+  const int n = r.env->size();
+  if (a.ndim() != 1 || a.shape(0) != n)
+    throw py::value_error("actions must have shape (" + std::to_string(n) + ",); got " +
+                          py::str(py::tuple(a.attr("shape"))).cast<std::string>());
+  return a;
+}
+
 // A new C-contiguous NumPy array of NumPy type number `type` and shape dims[0..ndim). Through the
 // NumPy C API table pybind11 holds: py::array(dtype, shape) costs about 40 ns more per array (shape
 // and stride vectors, a dtype object), which at four arrays a step is 5% of a 1024-car step.
@@ -130,12 +141,8 @@ void bind_vector_env(py::module_& m) {
           "step",
           [](RawVectorEnv& r, const py::handle& actions) {
             const auto hold = r.guard.hold();
-            // every action in range, Python ints beyond 64 bits included (python/src/arrays.h)
-            const auto a = integer_array(actions, r.env->spec().id + ": actions", 0, r.env->spec().num_actions() - 1);
+            const auto a = step_actions(r, actions);
             const int n = r.env->size();
-            if (a.ndim() != 1 || a.shape(0) != n)
-              throw py::value_error("actions must have shape (" + std::to_string(n) + ",); got " +
-                                    py::str(py::tuple(a.attr("shape"))).cast<std::string>());
             py::gil_scoped_release release;
             r.env->step({a.data(), static_cast<size_t>(n)});
           },
@@ -143,11 +150,9 @@ void bind_vector_env(py::module_& m) {
       .def(
           "step_arrays",
           [](RawVectorEnv& r, const py::handle& actions, bool float32) {
-            const auto a = integer_array(actions, "actions");
+            const auto hold = r.guard.hold();
+            const auto a = step_actions(r, actions);
             const int n = r.env->size();
-            if (a.ndim() != 1 || a.shape(0) != n)
-              throw py::value_error("actions must have shape (" + std::to_string(n) + ",); got " +
-                                    py::str(py::tuple(a.attr("shape"))).cast<std::string>());
             const py::ssize_t rows = n, d = r.env->obs_dim();
             Py_intptr_t dims[2] = {rows, d};
             using Npy = py::detail::npy_api;
