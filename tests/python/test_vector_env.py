@@ -151,7 +151,8 @@ def test_step_before_reset_is_refused(pair):
 
 
 def test_disabled_mode_refuses_to_step_an_ended_environment():
-    venv = cipg.VectorEnv("chain", 3, autoreset_mode="disabled", max_episode_steps=2)
+    pair = next(p for p in cipg.gym_ids() if short_limit(p))
+    venv = cipg.VectorEnv(pair[0], 3, backend=pair[1], autoreset_mode="disabled", max_episode_steps=2)
     venv.reset(seed=0)
     for _ in range(2):
         _, _, term, trunc, _ = venv.step(np.zeros(3, dtype=np.int64))
@@ -168,7 +169,8 @@ def test_disabled_mode_refuses_to_step_an_ended_environment():
 
 
 def test_reset_mask_is_checked_as_gymnasium_checks_it():
-    venv = cipg.VectorEnv("chain", 3)
+    pair = next(iter(cipg.gym_ids()))
+    venv = cipg.VectorEnv(pair[0], 3, backend=pair[1])
     venv.reset(seed=0)
     for bad, error, text in (([True, False, True], TypeError, "NumPy array"),
                              (np.ones(2, dtype=bool), ValueError, r"shape \(3,\)"),
