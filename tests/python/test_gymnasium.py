@@ -122,3 +122,6 @@ def test_make_vec_vector_entry_point_gives_cipg_vector_env(pair, gymnasium):
     for _ in range(4):
         _, _, term, trunc, _ = limited.step(np.zeros(2, dtype=np.int64))
     assert np.all(term | trunc)
+    for mode in gymnasium.vector.AutoresetMode:  # a custom vector environment takes its options as kwargs
+        venv = gymnasium.make_vec(cipg.gym_id(*pair), 2, vectorization_mode="vector_entry_point", autoreset_mode=mode)
+        assert venv.metadata["autoreset_mode"] == mode
