@@ -66,8 +66,9 @@ def _integer(value: Any, name: str) -> int:
 class VectorEnv(_Base):
     """num_envs copies of (env_id, backend) stepped in C++ on num_threads threads.
 
-    observation_dtype: as cipg.make's (None: the task's default). copy=False returns the C++
-    buffers as read-only views instead of new arrays. Other keyword parameters are the
+    autoreset_mode: "next_step" (the default), "same_step", "disabled" or Gymnasium's
+    AutoresetMode. observation_dtype: as cipg.make's (None: the task's default). copy=False (the
+    zero-copy option) returns the C++ buffers as read-only views instead of new arrays. Other keyword parameters are the
     environment's own (max_episode_steps among them: gymnasium.make_vec passes the registered limit).
     """
 
