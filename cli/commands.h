@@ -28,6 +28,23 @@ struct EnvsOptions {
 };
 int run_envs(const EnvsOptions& o);
 
+/// `cipg algorithms`: lists algorithms and their own parameters with defaults, and the task
+/// protocol's parameters every algorithm receives.
+struct AlgorithmsOptions {
+  std::string algorithm;  ///< only this algorithm, if set
+  bool markdown = false;
+};
+int run_algorithms(const AlgorithmsOptions& o);
+
+/// `cipg compare DIR...`: result folders of one task side by side (experiments/compare.h).
+struct CompareCliOptions {
+  std::vector<std::string> dirs;  ///< result folders
+  std::string out;                ///< output folder (default results/compare-<time>)
+  std::string metric;             ///< the metric of the final table, improvement and profile ("" = the task's)
+  bool figures = true;
+};
+int run_compare(const CompareCliOptions& o);
+
 /// `cipg rollout`: one episode to a CSV trajectory.
 struct RolloutOptions {
   std::string env;

@@ -1,6 +1,7 @@
 #include "experiments/jobs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "core/error.h"
@@ -50,7 +51,7 @@ bool policy_matches_record(const ExperimentJob& job, const std::string& config, 
     const PolicyFile p = read_policy_file(policy_file_path(job.dir, rec.run));
     const int iterations = rec.iterations.empty() ? 0 : rec.iterations.back().iteration;
     return p.run == rec.run && p.iterations == iterations && experiment_config_toml(p.spec) == config &&
-           p.u.rows() == rec.final_policy.rows() && p.u.cols() == rec.final_policy.cols() && p.u == rec.final_policy;
+           p.policy == rec.final_policy;
   } catch (const std::exception&) {
     return false;
   }
@@ -70,7 +71,7 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job, cons
 std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
                                                   const std::vector<std::vector<IterationMetrics>>& per_iteration) {
   std::vector<std::string> warnings;
-  for (const MetricInfo& m : task_metrics(find_task(job.spec.env), false)) {
+  for (const MetricInfo& m : task_metrics(job.spec.task(), false)) {
     Series s;
     s.title = job.spec.algorithm;
     for (int it = 0; it <= job.spec.iterations && it < static_cast<int>(per_iteration.size()); ++it) {
@@ -83,6 +84,8 @@ std::vector<std::string> write_experiment_figures(const ExperimentJob& job,
       s.lo.push_back(mi.low);
       s.hi.push_back(mi.high);
     }
+    // A metric the algorithm does not measure (theta_norm without a critic: NaN in every run) gets no figure.
+    if (std::none_of(s.y.begin(), s.y.end(), [](double y) { return std::isfinite(y); })) continue;
     Figure f;
     if (std::string(m.name) == "success_rate") f.y_range = std::make_pair(-0.02, 1.02);
     f.title = job.spec.name() + ": " + m.label;

@@ -135,7 +135,7 @@ std::vector<double> optimal_action_probability(JobRuns job, int iteration) {
 
 double episode_step_cap(JobRuns job) {
   for (const auto& [key, value] :
-       find_environment(job->spec.env, job->spec.backend).resolve(evaluation_env_params(job->spec)))
+       job->spec.environment().resolve(evaluation_env_params(job->spec)))
     if (key == "max_episode_steps") return std::stod(value);
   return std::numeric_limits<double>::infinity();
 }

@@ -48,7 +48,7 @@ Task chain() {
   t.value_errors = chain_value_errors;
   t.gymnasium.name = "PaperChain-v0";
   t.gymnasium.render_fps = 4;  // [choice] one state per step, slow enough to follow
-  t.check_params = [](const AlgorithmParams& p) -> std::string {
+  t.check_params = [](const ProtocolParams& p) -> std::string {
     if (p.gamma < 1) return "";
     return "gamma = 1 is invalid on the chain (it never terminates, so V* and V^pi are undefined); expected gamma in "
            "[0, 1)";
@@ -65,7 +65,7 @@ Task pendulum() {
   t.features = rbf({axis(0, {-0.5, 0.0, 0.5}, std::numbers::pi / 2, "pendulum_theta_scale", "rad", "theta normalisation"),
                     axis(1, {-0.5, 0.0, 0.5}, 2.0, "pendulum_rate_scale", "rad/s", "theta_dot normalisation")},
                    0.5, "pendulum_sigma", "RBF width of the pendulum features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {10, 300};
   t.paper = true;
   t.physics_backend = "bullet";
@@ -88,7 +88,7 @@ Task mountain_car() {
   // on which the paper's centres span the track (OPEN, docs/reading.md)
   t.features.axes[0].offset_param = "car_position_offset";
   t.features.axes[0].offset_doc = "x normalisation offset: z = (x - offset) / scale (OPEN)";
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {13, 600};
   t.paper = true;
   t.physics_backend = "box2d";
@@ -111,7 +111,7 @@ Task cartpole() {
                     axis(2, c, 12 * 2 * std::numbers::pi / 360, "cartpole_theta_scale", "rad", "theta normalisation"),
                     axis(3, c, 3.0, "cartpole_rate_scale", "rad/s", "theta_dot normalisation")},
                    0.5, "cartpole_sigma", "RBF width of the cart-pole features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {82, 200};
   t.gymnasium = {"CartPole-v1", true, 475, 50};  // [Gymnasium CartPole-v1; 50 fps = tau 0.02 s]
   return t;
@@ -136,7 +136,7 @@ Task acrobot() {
                     axis(4, c, std::numbers::pi, "acrobot_rate1_scale", "rad/s", "dtheta1 normalisation"),
                     axis(5, c, 2 * std::numbers::pi, "acrobot_rate2_scale", "rad/s", "dtheta2 normalisation")},
                    0.75, "acrobot_sigma", "RBF width of the acrobot features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {37, 300};
   t.gymnasium = {"Acrobot-v1", true, -100, 15};  // [Gymnasium Acrobot-v1]
   return t;
@@ -153,7 +153,7 @@ Task gym_mountain_car() {
   t.features = rbf({axis(0, {-1.1, -0.6, -0.1, 0.4}, 1.0, "gym_car_position_scale", "unit", "x normalisation"),
                     axis(1, {-0.7, 0.0, 0.7}, 0.07, "gym_car_velocity_scale", "unit/step", "v normalisation")},
                    0.5, "gym_car_sigma", "RBF width of the Gymnasium mountain-car features");
-  t.metrics = {"mean_steps", "success_rate"};
+  t.metrics = {"mean_steps", "success_rate", "mean_return"};
   t.cost = {13, 200};
   t.gymnasium = {"MountainCar-v0", true, -110, 30};  // [Gymnasium MountainCar-v0]
   return t;

@@ -73,5 +73,7 @@ void bind_critics(py::module_& m);
 void bind_features(py::module_& m);
 /// The task table's Gymnasium registration data.
 void bind_tasks(py::module_& m);
+/// cipg.benchmark: a Python agent through a task's protocol (bind_benchmark.cc).
+void bind_benchmark(py::module_& m);
 
 }  // namespace cipg::python
