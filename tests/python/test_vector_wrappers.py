@@ -194,7 +194,6 @@ def run(g, pair, mode, make_wrapper):
             assert close(obs_a, obs_b, kind), t
             same_infos(strip(info_a), strip(info_b), kind, f"reset {t}")
     return ended, masked
-    return ended, masked
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -204,7 +203,7 @@ def test_wrapper_on_cipg_vector_env_equals_it_on_sync_vector_env(gymnasium, pair
     counts = run(gymnasium, pair, mode, wrapper_cases(gymnasium)[name])
     if counts is not None:  # None: refused alike by both (checked inside run)
         ended, masked = counts
-        assert ended > 0 and masked > 0  # episodes ended (and autoreset) and a masked reset ran
+        assert ended > 0 and masked > 0  # episodes ended (and autoreset); masked resets made (or refused alike)
 
 
 def test_record_episode_statistics_keeps_the_unmasked_episodes(gymnasium):
