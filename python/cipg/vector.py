@@ -103,6 +103,7 @@ class VectorEnv(_Base):
         self.spec = None
         self.id = gym_id(env_id, backend)
         self._mode = mode
+        self._disabled = mode == "disabled"
         self._views = self._raw.views()
         self._unseeded = np.ones(num_envs, dtype=bool)  # never reset: no seed drawn yet
         self._ready = False  # every environment has been reset at least once
@@ -184,7 +185,7 @@ class VectorEnv(_Base):
         if not self._ready:
             raise ResetNeeded(f"{self.id}: environments {np.flatnonzero(self._unseeded).tolist()} were never "
                               "reset; call reset() before step()")
-        if self._mode == "disabled" and self._ended.any():
+        if self._disabled and self._ended.any():
             raise ResetNeeded(f"{self.id}: environments {np.flatnonzero(self._ended).tolist()} ended and autoreset "
                               "is disabled; reset them with reset(options={'reset_mask': mask}) before step()")
         self._raw.step(actions)
@@ -198,7 +199,7 @@ class VectorEnv(_Base):
                     final[i] = v["final_observations"][i].astype(self._dtype)
                 infos = {"final_obs": final, "_final_obs": ended.copy(),
                          "final_info": {}, "_final_info": ended.copy()}
-        elif self._mode == "disabled":
+        elif self._disabled:
             np.logical_or(v["terminated"], v["truncated"], out=self._ended)
         return (self._out(v["observations"], observation=True), self._out(v["rewards"]), self._out(v["terminated"]),
                 self._out(v["truncated"]), infos)
