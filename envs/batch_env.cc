@@ -1,6 +1,7 @@
 #include "envs/batch_env.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -104,6 +105,7 @@ BatchEnvironment::BatchEnvironment(EnvSpec spec, int capacity)
       capacity_(capacity),
       stride_(padded(capacity)),
       truncated_(static_cast<size_t>(capacity)),
+      fault_(static_cast<size_t>(capacity)),
       elapsed_(static_cast<size_t>(capacity)) {}
 
 std::string BatchEnvironment::check_lane_state(std::span<const double>) const { return ""; }
@@ -113,7 +115,7 @@ void BatchEnvironment::reset_lane(int lane, uint64_t seed) {
   const auto i = static_cast<size_t>(lane);
   elapsed_[i] = 0;
   reward_[i] = 0;
-  terminated_[i] = truncated_[i] = 0;
+  terminated_[i] = truncated_[i] = fault_[i] = 0;
 }
 
 void BatchEnvironment::set_lane_state(int lane, std::span<const double> state) {
@@ -126,7 +128,7 @@ void BatchEnvironment::set_lane_state(int lane, std::span<const double> state) {
   write_lane(lane, state);
   const auto i = static_cast<size_t>(lane);
   elapsed_[i] = 0;
-  terminated_[i] = truncated_[i] = 0;
+  terminated_[i] = truncated_[i] = fault_[i] = 0;
 }
 
 void BatchEnvironment::step(int count, std::span<const int> actions) { step(count, actions, {}); }
@@ -156,6 +158,14 @@ void BatchEnvironment::step(int count, std::span<const int> actions, std::span<c
         throw InputError(spec_.id + " batch: action " + std::to_string(a[i]) + " of lane " + std::to_string(i) +
                          " is out of range; expected 0.." + std::to_string(m - 1));
   advance(count, actions, again);
+  // a lane whose observation is not finite ends as a failure and a fault (as Environment::step)
+  uint8_t* __restrict fault = fault_.data();
+  for (int i = 0; i < count; ++i) fault[i] = 0;
+  for (int c = 0; c < spec_.observation.dim(); ++c) {
+    const double* __restrict row = observation_row(c);
+    for (int i = 0; i < count; ++i) fault[i] |= static_cast<uint8_t>(!std::isfinite(row[i]));
+  }
+  for (int i = 0; i < count; ++i) terminated_[static_cast<size_t>(i)] |= fault[i];
   const int limit = spec_.max_episode_steps;
   int* __restrict elapsed = elapsed_.data();
   uint8_t* __restrict truncated = truncated_.data();
@@ -175,7 +185,7 @@ void BatchEnvironment::restart_lane(int lane) {
   const auto i = static_cast<size_t>(lane);
   elapsed_[i] = 0;
   reward_[i] = 0;
-  terminated_[i] = truncated_[i] = 0;
+  terminated_[i] = truncated_[i] = fault_[i] = 0;
 }
 
 void BatchEnvironment::swap_lanes(int a, int b) {
@@ -185,6 +195,7 @@ void BatchEnvironment::swap_lanes(int a, int b) {
   std::swap(reward_[i], reward_[j]);
   std::swap(terminated_[i], terminated_[j]);
   std::swap(truncated_[i], truncated_[j]);
+  std::swap(fault_[i], fault_[j]);
   std::swap(elapsed_[i], elapsed_[j]);
 }
 

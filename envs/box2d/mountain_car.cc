@@ -9,6 +9,7 @@
 #include <box2d/box2d.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/thread_pool.h"
 #include "envs/batch_env.h"
 
@@ -279,7 +280,7 @@ void Box2DMountainCarDynamics::World::step(const double* thrust, Outcome* out) {
       govern(car);
     }
   }
-  for (int i = 0; i < p_.substeps; ++i) {
+  for (int i = 0; i < p_.substeps && !substep_interrupted(i); ++i) {
     for (size_t k = 0; k < lanes_.size(); ++k) {
       const Lane& lane = lanes_[k];
       if (lane.tangent) lay_tangent(lane);

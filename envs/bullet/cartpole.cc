@@ -1,6 +1,7 @@
 #include "envs/bullet/cartpole.h"
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "envs/bullet/engines.h"
 
 namespace cipg {
@@ -31,7 +32,7 @@ void BulletCartPoleDynamics::write(const Params&, const CartPoleState& s) { engi
 
 CartPoleState BulletCartPoleDynamics::advance(const Params& p, const CartPoleState&, double force) {
   const double h = p.tau / p.substeps;
-  for (int i = 0; i < p.substeps; ++i) engine_->step(force, h);
+  for (int i = 0; i < p.substeps && !substep_interrupted(i); ++i) engine_->step(force, h);
   return engine_->read();
 }
 
