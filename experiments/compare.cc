@@ -21,15 +21,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 // "0.1234", "-31.5", "1.2e+05": four significant digits; "n/a" for NaN
 std::string num(double x) {
   if (!std::isfinite(x)) return "n/a";
@@ -64,7 +55,7 @@ ComparedFolder read_folder(const fs::path& dir, const std::vector<std::string>& 
   std::istringstream raw(read_file(dir / "raw.csv", "raw table"));
   std::string line;
   std::getline(raw, line);
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = split_csv_line(line);
   auto column = [&](const std::string& name) -> int {
     const auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
@@ -80,7 +71,7 @@ ComparedFolder read_folder(const fs::path& dir, const std::vector<std::string>& 
   bool run_diverged = false;
   while (std::getline(raw, line)) {
     if (line.empty()) continue;
-    const std::vector<std::string> row = split(line);
+    const std::vector<std::string> row = split_csv_line(line);
     require_input(row.size() == header.size(), "compare: '" + (dir / "raw.csv").string() + "' has a malformed row");
     const int run = std::stoi(row[static_cast<size_t>(run_col)]);
     if (run != last_run) {

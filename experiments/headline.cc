@@ -8,18 +8,10 @@
 #include "core/io.h"
 #include "experiments/config_file.h"
 #include "experiments/metrics.h"
+#include "experiments/tables.h"
 
 namespace cipg {
 namespace {
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
 
 std::string short_number(const std::string& cell) {
   if (cell.empty()) return "n/a";

@@ -13,6 +13,15 @@ namespace fs = std::filesystem;
 
 std::string csv_number(double x) { return std::isfinite(x) ? format_double(x) : ""; }
 
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
 ResultTables::ResultTables(const fs::path& dir, const ExperimentSpec& spec)
     : dir_(dir), spec_(spec), per_iteration_(static_cast<size_t>(std::max(spec.iterations, 0)) + 1) {
   ensure_writable_directory(dir, "output folder");

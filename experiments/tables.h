@@ -55,4 +55,8 @@ void write_result_tables(const std::filesystem::path& dir, const ExperimentSpec&
 /// A number as a CSV cell: format_double, or empty if it is not finite (no run contributed).
 std::string csv_number(double x);
 
+/// The cells of one line of these tables (no quoting: their cells hold no commas); a trailing
+/// comma gives a last empty cell.
+std::vector<std::string> split_csv_line(const std::string& line);
+
 }  // namespace cipg

@@ -27,6 +27,7 @@
 #include "envs/registry.h"
 #include "experiments/budget.h"
 #include "experiments/experiment.h"
+#include "tests/child_process.h"
 #include "tests/cli_harness.h"
 
 namespace cipg {
@@ -43,19 +44,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Runs `body` in a forked child for at most `seconds`; true if it returned (exit 0) in time. A hang
 // (the acrobot's old wrap loop) is killed instead of hanging the test.
 bool finishes_within(double seconds, const std::function<bool()>& body) {
-  const pid_t pid = ::fork();
-  if (pid == 0) _exit(body() ? 0 : 1);
-  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-  int status = 0;
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (Clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return testing::run_in_child(seconds, [&] { return body() ? 0 : 1; }) == 0;
 }
 
 // Runs cipg with `args` for at most `seconds` (then kills it): the exit code, or -1 when killed.

@@ -18,28 +18,11 @@
 #include "core/thread_pool.h"
 #include "envs/registry.h"
 #include "render/renderer.h"
+#include "tests/child_process.h"
 
 namespace cipg {
 namespace {
-using Clock = std::chrono::steady_clock;
 
-// Runs `body` in a forked child and returns its exit code, or -1 if it had not ended after
-// `seconds` (then it is killed: it hung).
-int in_child(double seconds, const std::function<int()>& body) {
-  const pid_t pid = ::fork();
-  if (pid == 0) _exit(body());
-  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-  int status = 0;
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (Clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 // 0: the call threw a runtime_error that names fork; 1: it returned (rendered); 2: another error.
 int refuses_with_fork_message(const std::function<void()>& call) {
@@ -58,13 +41,13 @@ TEST(ForkSafety, AChildOfAProcessThatRenderedRefusesToRenderInsteadOfHanging) {
   Renderer parent(64, 48);
   parent.draw(scene);  // llvmpipe's rasterizer threads now run in this process
   // a new renderer in the child, and the inherited one, each get the error (before: a hang)
-  EXPECT_EQ(in_child(30, [&] { return refuses_with_fork_message([&] { Renderer child(64, 48); child.draw(scene); }); }), 0);
-  EXPECT_EQ(in_child(30, [&] { return refuses_with_fork_message([&] { parent.draw(scene); }); }), 0);
+  EXPECT_EQ(testing::run_in_child(30, [&] { return refuses_with_fork_message([&] { Renderer child(64, 48); child.draw(scene); }); }), 0);
+  EXPECT_EQ(testing::run_in_child(30, [&] { return refuses_with_fork_message([&] { parent.draw(scene); }); }), 0);
   // the child may destroy an inherited renderer (its destructor leaves the parent's context alone)
   // and exit normally (atexit handlers, static destructors), and the parent keeps rendering
   auto* inherited = new Renderer(32, 32);
   inherited->draw(scene);
-  EXPECT_EQ(in_child(30, [&]() -> int {
+  EXPECT_EQ(testing::run_in_child(30, [&]() -> int {
               delete inherited;
               std::exit(0);
             }),
@@ -75,7 +58,7 @@ TEST(ForkSafety, AChildOfAProcessThatRenderedRefusesToRenderInsteadOfHanging) {
 
 TEST(ForkSafety, TheRunEnginesThreadPoolWorksInAChild) {
   run_workers(2, [] {});  // threads started and joined in the parent
-  EXPECT_EQ(in_child(30, [] {
+  EXPECT_EQ(testing::run_in_child(30, [] {
               std::atomic<int> n{0};
               run_workers(2, [&] { ++n; });
               return n == 2 ? 0 : 1;
