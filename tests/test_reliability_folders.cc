@@ -15,7 +15,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -313,7 +312,12 @@ TEST(Messages, MergeQuietOversizedRunNumbersAndAnUnknownGalliumDriver) {
   ASSERT_EQ(run_cipg(run).exit_code, 0);
   const std::string policy = read_text(dir + "/x/policies/run_001.json");
   for (const std::string bad : {"4294967297", "1.5", "-1"}) {
-    std::string text = std::regex_replace(policy, std::regex("\"run\": 1"), "\"run\": " + bad);
+    // the run number replaced by hand (std::regex: GCC 12's false maybe-uninitialized under the sanitizers)
+    const std::string key = "\"run\": 1";
+    const size_t at = policy.find(key);
+    ASSERT_NE(at, std::string::npos) << policy;
+    std::string text = policy;
+    text.replace(at, key.size(), "\"run\": " + bad);
     ASSERT_NE(text, policy);
     std::ofstream(dir + "/p.json") << text;
     const auto r = run_cipg({"rollout", "--env", "chain", "--policy", dir + "/p.json"});
