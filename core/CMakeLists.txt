@@ -7,8 +7,10 @@ add_custom_target(cipg_git_commit
   COMMENT "Reading the git commit" VERBATIM)
 add_library(cipg_core STATIC params.cc io.cc thread_pool.cc interrupt.cc output_folder.cc progress.cc "${cipg_version_cc}")
 add_dependencies(cipg_core cipg_git_commit)
-# Not installed: toml_text.h (TOML helpers of the configuration readers, needs toml++).
-cipg_library(cipg_core core HEADERS error.h hash.h interrupt.h io.h output_folder.h params.h progress.h rng.h thread_pool.h version.h)
+# Installed: what the public headers of every component use (docs/library.md). Not installed: the
+# executable's plumbing, toml_text.h (TOML helpers, needs toml++), hash.h, io.h, output_folder.h,
+# progress.h, thread_pool.h, version.h.
+cipg_library(cipg_core core HEADERS error.h interrupt.h params.h rng.h)
 # rng.h includes <pcg_random.hpp>: the installed package finds it again as cipg::pcg (cipgConfig.cmake)
 target_link_libraries(cipg_core PUBLIC $<BUILD_INTERFACE:cipg_pcg> $<INSTALL_INTERFACE:cipg::pcg> Threads::Threads)
 # The instruction set the libraries were compiled for, when CIPG_NATIVE picked one (Eigen's ABI

@@ -16,7 +16,8 @@
 set(CIPG_PROBLEMS chain_walk pendulum mountain_car cartpole acrobot)
 
 set(sources scene.cc environment.cc registry.cc env_text.cc batch_env.cc vector_env.cc simd_target.cc)
-set(headers environment.h scene.h registry.h env_text.h model.h batch_env.h simd_batch.h vector_env.h)
+# env_text.h (the command line's text forms of states) is not installed
+set(headers environment.h scene.h registry.h model.h batch_env.h simd_batch.h vector_env.h)
 foreach(problem ${CIPG_PROBLEMS})
   file(GLOB problem_sources CONFIGURE_DEPENDS ${problem}/*.cc)
   file(GLOB problem_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${problem}/*.h)

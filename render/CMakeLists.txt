@@ -7,7 +7,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libswscale libavutil)
 
 add_library(cipg_render STATIC view.cc font.cc stroke_font.cc tessellator.cc renderer.cc png.cc video.cc output.cc episodes.cc)
-cipg_library(cipg_render render
-             HEADERS view.h font.h stroke_font.h tessellator.h renderer.h png.h video.h output.h episodes.h)
+# Not installed: the renderer's internals font.h, stroke_font.h, tessellator.h.
+cipg_library(cipg_render render HEADERS view.h renderer.h png.h video.h output.h episodes.h)
 # OSMesa only, never OpenGL::GL: libOSMesa exports the GL API itself (docs/rendering.md)
 target_link_libraries(cipg_render PUBLIC cipg_envs PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype)

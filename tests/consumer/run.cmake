@@ -40,11 +40,21 @@ set(prefix "${WORK_DIR}/prefix")
 
 # 1. install
 step("install" COMMAND "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}")
-foreach(internal core/toml_text.h experiments/result_json.h envs/bullet/engines.h)
+# internals (docs/library.md, "Not installed"): one of each kind
+foreach(internal core/toml_text.h core/io.h core/thread_pool.h experiments/result_json.h experiments/config_file.h
+                 experiments/stats.h envs/env_text.h envs/bullet/engines.h envs/bullet/pendulum.h envs/box2d/mountain_car.h
+                 tasks/task_table.h render/font.h render/stroke_font.h render/tessellator.h cli/commands.h)
   if(EXISTS "${prefix}/include/cipg/${internal}")
     message(FATAL_ERROR "consumer test: the internal header ${internal} is installed")
   endif()
 endforeach()
+file(GLOB_RECURSE installed_headers "${prefix}/include/cipg/*.h")
+list(LENGTH installed_headers installed_count)
+message(STATUS "installed headers: ${installed_count}")
+file(READ "${SOURCE_DIR}/docs/library.md" library_md)
+if(NOT library_md MATCHES "umbrella headers \\(([0-9]+) files;" OR NOT CMAKE_MATCH_1 EQUAL installed_count)
+  message(FATAL_ERROR "consumer test: ${installed_count} headers are installed; docs/library.md says '${CMAKE_MATCH_1}'")
+endif()
 foreach(f include/cipg/envs/environment.h include/cipg/envs.h include/cipg/algorithms.h include/cipg/core.h lib/cmake/cipg/cipgConfig.cmake lib/cmake/cipg/cipgConfigVersion.cmake
           bin/cipg)
   if(NOT EXISTS "${prefix}/${f}")
