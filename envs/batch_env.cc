@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -15,6 +16,9 @@ namespace cipg {
 namespace {
 
 int padded(int capacity) { return (capacity + 15) / 16 * 16; }
+
+// |x| <= this exactly when x is finite (false for NaN too): a compare that vectorises
+constexpr double kLargestFinite = std::numeric_limits<double>::max();
 
 // B scalar environments behind the batch interface: the fallback for every pair without a batch of
 // its own. Lane i is environment envs_[i]; its observation is scattered into the block. The lanes
@@ -156,13 +160,16 @@ void BatchEnvironment::step(int count, std::span<const int> actions, std::span<c
                          " is out of range; expected 0.." + std::to_string(m - 1));
   advance(count, actions, again);
   // a lane whose observation is not finite ends as a failure and a fault (as Environment::step)
+  // (restrict-qualified locals: a byte store through a member vector keeps these loops scalar)
   uint8_t* __restrict fault = fault_.data();
+  uint8_t* __restrict ended = terminated_.data();
+  const int dims = spec_.observation.dim();
   for (int i = 0; i < count; ++i) fault[i] = 0;
-  for (int c = 0; c < spec_.observation.dim(); ++c) {
+  for (int c = 0; c < dims; ++c) {
     const double* __restrict row = observation_row(c);
-    for (int i = 0; i < count; ++i) fault[i] |= static_cast<uint8_t>(!std::isfinite(row[i]));
+    for (int i = 0; i < count; ++i) fault[i] |= static_cast<uint8_t>(!(std::fabs(row[i]) <= kLargestFinite));
   }
-  for (int i = 0; i < count; ++i) terminated_[static_cast<size_t>(i)] |= fault[i];
+  for (int i = 0; i < count; ++i) ended[i] |= fault[i];
   const int limit = spec_.max_episode_steps;
   int* __restrict elapsed = elapsed_.data();
   uint8_t* __restrict truncated = truncated_.data();

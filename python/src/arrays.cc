@@ -47,6 +47,17 @@ bool in_range(const py::object& value, int64_t lo, int64_t hi) {
                         std::to_string(lo) + ".." + std::to_string(hi));
 }
 
+// Throws out_of_range for the first of data[0, size) outside [lo, hi]; one branch-free pass
+// first (a per-element test with the array's accessors in the loop cost about 2 ns an element).
+void require_in_range(const int64_t* data, py::ssize_t size, const std::string& what, int64_t lo, int64_t hi) {
+  unsigned outside = 0;
+  for (py::ssize_t i = 0; i < size; ++i)
+    outside |= static_cast<unsigned>(data[i] < lo) | static_cast<unsigned>(data[i] > hi);
+  if (!outside) return;
+  for (py::ssize_t i = 0; i < size; ++i)
+    if (data[i] < lo || data[i] > hi) out_of_range(what + "[" + std::to_string(i) + "]", py::int_(data[i]), lo, hi);
+}
+
 }  // namespace
 
 py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, const std::string& what, int64_t lo,
@@ -78,14 +89,11 @@ py::array_t<int64_t, py::array::c_style> integer_array(const py::handle& obj, co
       throw py::type_error(what + " must hold integers (an integer dtype); got " + dtype_text(a));
     }
     auto converted = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
-    for (py::ssize_t i = 0; i < converted.size(); ++i)
-      if (converted.data()[i] < lo || converted.data()[i] > hi)
-        out_of_range(what + "[" + std::to_string(i) + "]", py::int_(converted.data()[i]), lo, hi);
+    require_in_range(converted.data(), converted.size(), what, lo, hi);
     return converted;
   }
   auto a = py::reinterpret_borrow<py::array_t<int64_t, py::array::c_style>>(obj);
-  for (py::ssize_t i = 0; i < a.size(); ++i)
-    if (a.data()[i] < lo || a.data()[i] > hi) out_of_range(what + "[" + std::to_string(i) + "]", py::int_(a.data()[i]), lo, hi);
+  require_in_range(a.data(), a.size(), what, lo, hi);
   return a;
 }
 

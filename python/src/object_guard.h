@@ -9,13 +9,27 @@
 // for the guard, so the GIL and the guard cannot deadlock. In a child process forked while
 // another thread held the guard, the guard starts unlocked (its holder does not exist there).
 
+#include <pthread.h>
 #include <pybind11/pybind11.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <mutex>
 #include <new>
 
 namespace cipg::python {
+
+/// This process's id without a system call per use (getpid is one: about 1 us a call on this
+/// project's VM, a third of a 1024-car VectorEnv step): read once, and again in every forked child.
+inline pid_t process_id() {
+  static std::atomic<pid_t> pid{::getpid()};
+  static const bool registered = [] {
+    pthread_atfork(nullptr, nullptr, [] { pid.store(::getpid(), std::memory_order_relaxed); });
+    return true;
+  }();
+  (void)registered;
+  return pid.load(std::memory_order_relaxed);
+}
 
 /// Serialises the method calls of one bound object across Python threads.
 class ObjectGuard {
@@ -28,9 +42,9 @@ class ObjectGuard {
   /// Call with the GIL held, first thing in a method: returns at once if no other thread is inside
   /// a method of the object, else releases the GIL while it waits. Held until the lock is destroyed.
   [[nodiscard]] std::unique_lock<std::mutex> hold() {
-    if (pid_ != ::getpid()) {  // forked: a holder in the parent does not exist here
+    if (pid_ != process_id()) {  // forked: a holder in the parent does not exist here
       new (&mutex_) std::mutex();
-      pid_ = ::getpid();
+      pid_ = process_id();
     }
     std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
     if (!lock.owns_lock()) {
@@ -42,7 +56,7 @@ class ObjectGuard {
 
  private:
   std::mutex mutex_;
-  pid_t pid_ = ::getpid();
+  pid_t pid_ = process_id();
 };
 
 }  // namespace cipg::python
