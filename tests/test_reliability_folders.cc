@@ -185,12 +185,16 @@ TEST(Messages, AReadFailureNamesTheSystemsReason) {
     ::getrlimit(RLIMIT_NOFILE, &r);
     const int lowest_free = ::open("/dev/null", O_RDONLY);  // the descriptor the next open would get
     ::close(lowest_free);
+    const rlim_t saved = r.rlim_cur;
     r.rlim_cur = static_cast<rlim_t>(lowest_free);  // so the next open fails with EMFILE
     ::setrlimit(RLIMIT_NOFILE, &r);
     try {
       read_file(dir + "/f.txt", "record");
       _exit(1);
     } catch (const OutputError& e) {
+      // descriptors back first: UBSan's vptr check of e.what() probes memory through a pipe
+      r.rlim_cur = saved;
+      ::setrlimit(RLIMIT_NOFILE, &r);
       _exit(std::string(e.what()).find("too many open files") != std::string::npos ? 0 : 2);
     } catch (...) {
       _exit(3);
